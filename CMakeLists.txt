@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(sam VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g1")
+
+add_compile_options(-Wall -Wextra)
+
+option(SAM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(SAM_BUILD_LEARNER "Build the LibTorch learner" ON)
+
+# Every target includes headers by their path from the repository root: "server/sim/config.h".
+set(SAM_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
+set(SAM_GENERATED_ROOT ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+find_package(Threads REQUIRED)
+find_package(Bullet REQUIRED)
+find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(spdlog REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+if(SAM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+foreach(part proto server learner robot_bridge)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
+
+if(SAM_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

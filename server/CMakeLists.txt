@@ -1,0 +1,7 @@
+add_subdirectory(sim)
+add_subdirectory(tools)
+foreach(part service client)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

@@ -1,0 +1,77 @@
+// Every knob of one simulated environment, named as the authors' experiment files name them,
+// the four paper presets, and validation whose errors name the offending key and value.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace sam::sim {
+
+// A bad configuration value or name: the message names the key, the value and what is allowed.
+class ConfigError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+enum class ObstacleConfig { kSmallEmpty, kSmallColumns, kLargeColumns, kLargeDivider };
+
+std::string_view ObstacleConfigName(ObstacleConfig config);            // "small_empty", ...
+ObstacleConfig ParseObstacleConfig(std::string_view name);             // throws ConfigError
+
+struct EnvConfig {
+  // Room
+  double room_length = 1.0;  // metres, along x
+  double room_width = 0.5;   // metres, along y
+  int num_cubes = 10;
+  ObstacleConfig obstacle_config = ObstacleConfig::kSmallEmpty;
+
+  // State representation
+  bool use_distance_to_receptacle_channel = false;
+  double distance_to_receptacle_channel_scale = 0.25;
+  bool use_shortest_path_to_receptacle_channel = true;
+  bool use_shortest_path_channel = true;
+  double shortest_path_channel_scale = 0.25;
+  bool use_position_channel = false;
+  double position_channel_scale = 0.25;
+
+  // Rewards (partial_rewards_scale 0 is the "no partial rewards" mode)
+  double partial_rewards_scale = 2.0;
+  bool use_shortest_path_partial_rewards = true;
+  double collision_penalty = 0.25;
+  double nonmovement_penalty = 0.25;
+
+  // Movement
+  bool use_shortest_path_movement = true;
+  std::optional<double> fixed_step_size;  // metres; null = go to the chosen pixel
+  bool use_steering_commands = false;
+  int steering_commands_num_turns = 4;
+
+  // Episode
+  double ministep_size = 0.25;  // metres
+  int inactivity_cutoff = 100;  // steps without a delivered cube
+  std::optional<std::uint64_t> random_seed;  // null = seed 0
+
+  bool operator==(const EnvConfig&) const = default;
+};
+
+// The paper's environments: "SmallEmpty", "SmallColumns", "LargeColumns", "LargeDivider".
+const std::vector<std::string>& PresetNames();
+EnvConfig PresetConfig(std::string_view env_name);  // throws ConfigError listing the names
+
+// Key/value access shared by YAML files, gRPC requests and --set flags.
+const std::vector<std::string>& ConfigKeys();
+bool IsConfigKey(std::string_view key);
+// Parses `value` ("true", "0.25", "null", "large_columns", ...) into `key`; throws ConfigError.
+void SetConfigValue(EnvConfig& config, std::string_view key, std::string_view value);
+std::string GetConfigValue(const EnvConfig& config, std::string_view key);  // same text form
+std::vector<std::pair<std::string, std::string>> ConfigToKeyValues(const EnvConfig& config);
+
+// Throws ConfigError naming the first impossible value (no cubes, room too small, negative scale...).
+void ValidateConfig(const EnvConfig& config);
+
+}  // namespace sam::sim

@@ -1,0 +1,157 @@
+// One simulated environment: create from a config, reset with a seed, step with an action,
+// read the state. The same object serves the gRPC server, the learner's in-process actors and
+// the robot bridge's mirror (through the mirror hooks at the bottom).
+//
+// Thread safety: one Environment must be used by one thread at a time; distinct Environments
+// may run in parallel threads (each owns its Bullet world and its own EGL context).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "server/sim/config.h"
+#include "server/sim/geometry.h"
+
+namespace sam::sim {
+
+// An action index outside [0, num_actions).
+class InvalidActionError : public std::out_of_range {
+ public:
+  using std::out_of_range::out_of_range;
+};
+
+// Step before the first Reset or after the episode ended; a mirror hook with a bad cube index.
+class EpisodeStateError : public std::logic_error {
+ public:
+  using std::logic_error::logic_error;
+};
+
+// State tensor, float32 in C-H-W order.
+struct Observation {
+  int channels = 0;
+  int height = 0;
+  int width = 0;
+  std::vector<float> data;
+
+  float at(int channel, int row, int col) const {
+    return data[(static_cast<std::size_t>(channel) * height + row) * width + col];
+  }
+};
+
+enum class ActionKind { kSpatialMap, kSteeringCommands };
+
+// Everything a client needs to know about an environment's observations and actions.
+struct EnvSpec {
+  int channels = 0;
+  int height = 0;
+  int width = 0;
+  std::vector<std::string> channel_names;  // in channel order
+  int num_actions = 0;
+  ActionKind action_kind = ActionKind::kSpatialMap;
+};
+
+struct StepInfo {
+  double reward = 0.0;
+  bool done = false;
+  bool truncated = false;       // ended by the inactivity cutoff, not by clearing every cube
+  double ministeps = 0.0;       // distance_m / ministep_size; the learner discounts by 0.99^ministeps
+  double distance_m = 0.0;      // whole path driven this step, including before a collision
+  int cubes = 0;                // delivered this step
+  int cubes_out_of_play = 0;    // knocked out of play this step (no reward)
+  int cumulative_cubes = 0;
+  double cumulative_distance_m = 0.0;
+  double cumulative_reward = 0.0;
+  bool collision = false;
+  bool nonmovement = false;
+  int inactivity = 0;           // steps in a row without a delivered cube
+  int physics_steps = 0;        // physics steps this action took, settling included
+  int steps = 0;                // steps taken this episode, this one included
+};
+
+struct StepResult {
+  Observation observation;  // also returned when the step ends the episode
+  StepInfo info;
+};
+
+// What an action would do, computed without moving anything (for the robot bridge and tools).
+struct ActionPlan {
+  Vec2 blade_target_m;             // where the blade should end up, clamped to the room
+  std::vector<Vec2> waypoints_m;   // robot-origin waypoints, the first is the current position
+  bool backs_up_to_last_waypoint = false;
+  bool straight_line = false;      // true when no shortest path was needed
+};
+
+// Milliseconds spent in each part of the last Step (or Reset).
+struct StepTimings {
+  double total_ms = 0.0;
+  double physics_ms = 0.0;
+  double render_ms = 0.0;
+  double mapping_ms = 0.0;
+  double paths_ms = 0.0;
+  int renders = 0;
+};
+
+// The true scene, for pictures and tests.
+struct ObstacleFootprint {
+  std::vector<Vec2> polygon_m;  // convex outline seen from above, counter-clockwise
+};
+struct CubeState {
+  Pose2 pose;
+  double z_m = 0.0;
+  bool removed = false;
+};
+struct SceneSnapshot {
+  double room_length_m = 0.0;
+  double room_width_m = 0.0;
+  Vec2 receptacle_center_m;
+  double receptacle_width_m = 0.0;
+  Pose2 robot;
+  std::vector<CubeState> cubes;
+  std::vector<ObstacleFootprint> obstacles;  // walls, corner fillets, columns, divider
+};
+
+class Environment {
+ public:
+  // Throws ConfigError for an impossible config.
+  explicit Environment(const EnvConfig& config);
+  ~Environment();
+  Environment(const Environment&) = delete;
+  Environment& operator=(const Environment&) = delete;
+
+  const EnvConfig& config() const;
+  const EnvSpec& spec() const;
+
+  // Starts a new episode with a new layout drawn from the environment's generator. With a seed,
+  // the generator is reseeded first, so Reset(s) gives the same episode whatever came before.
+  const Observation& Reset(std::optional<std::uint64_t> seed = std::nullopt);
+
+  // Throws InvalidActionError for an action outside [0, num_actions) and EpisodeStateError before
+  // the first Reset or after the episode ended; the environment is unchanged in both cases.
+  StepResult Step(int action);
+
+  const Observation& observation() const;
+  bool episode_active() const;  // reset and not done
+  const StepInfo& last_info() const;
+  const StepTimings& last_timings() const;
+  SceneSnapshot Scene() const;
+
+  // --- Mirror hooks (robot bridge). Poses are in the room frame. -----------------------------
+  int num_cubes() const;  // cubes created at reset, removed ones included
+  void SetRobotPose(const Pose2& pose);
+  void SetCubePose(int cube_index, const Pose2& pose);  // throws EpisodeStateError on a bad index
+  void RemoveCube(int cube_index);
+  // Renders the camera from the current poses and updates the maps and the observation.
+  const Observation& UpdateMapsFromCurrentPoses();
+  // The target and waypoints `action` would use from the current state; moves nothing.
+  ActionPlan PlanAction(int action) const;
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sam::sim
