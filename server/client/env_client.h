@@ -1,0 +1,177 @@
+// A C++ client for the sam.v1.Environment gRPC service (sam_env_server).
+//
+// EnvClient talks to one server: create, reset, step and close any number of instances on it.
+// RemoteEnvironment owns one instance on one server and closes it when destroyed; it has the
+// same Reset/Step shape as the in-process sam::sim::Environment, so an actor can drive either.
+//
+// Every call has a deadline (EnvClientOptions::call_timeout) and throws EnvClientError on any
+// failure; the error carries the gRPC status code, the RPC name and the server's message.
+// EnvClient is thread-safe (calls on one client may run from many threads at once);
+// a RemoteEnvironment must be used by one thread at a time, like a sim::Environment.
+//
+// The public types here are the simulation's own plain structs (server/sim/environment.h,
+// header-only), so users of this header never see generated protobuf types.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "server/sim/environment.h"
+
+namespace sam::client {
+
+// The gRPC status codes (same numbers as grpc::StatusCode), so callers can branch on them
+// without including gRPC headers.
+enum class RpcCode {
+  kOk = 0,
+  kCancelled = 1,
+  kUnknown = 2,
+  kInvalidArgument = 3,
+  kDeadlineExceeded = 4,
+  kNotFound = 5,
+  kAlreadyExists = 6,
+  kPermissionDenied = 7,
+  kResourceExhausted = 8,
+  kFailedPrecondition = 9,
+  kAborted = 10,
+  kOutOfRange = 11,
+  kUnimplemented = 12,
+  kInternal = 13,
+  kUnavailable = 14,
+  kDataLoss = 15,
+  kUnauthenticated = 16,
+};
+
+const char* RpcCodeName(RpcCode code);  // "NOT_FOUND", ...
+
+// A failed RPC. what() reads "<rpc> to <address> failed: <CODE>: <server message>".
+class EnvClientError : public std::runtime_error {
+ public:
+  EnvClientError(RpcCode code, std::string rpc, std::string address, std::string server_message);
+  RpcCode code() const { return code_; }
+  const std::string& rpc() const { return rpc_; }
+  const std::string& address() const { return address_; }
+  const std::string& server_message() const { return server_message_; }
+
+ private:
+  RpcCode code_;
+  std::string rpc_;
+  std::string address_;
+  std::string server_message_;
+};
+
+struct EnvClientOptions {
+  std::string address = "127.0.0.1:50051";  // host:port
+  std::chrono::milliseconds call_timeout{30000};    // deadline of each unary call
+  std::chrono::milliseconds connect_timeout{10000};  // Connect() waits this long for the channel
+  std::string token;         // sent as "authorization: Bearer <token>" when not empty
+  bool use_tls = false;
+  std::string tls_root_certs_pem;      // PEM of the CA / self-signed cert; empty = system roots
+  std::string tls_server_name_override;  // e.g. "localhost" when the cert names another host
+};
+
+// What the server says about itself (GetServerInfo).
+struct ServerInfo {
+  std::string server_version;
+  int protocol_version = 0;
+  std::vector<std::string> env_names;  // presets it can host
+  std::string default_env_name;        // what an empty config means (--env)
+  int max_envs = 0;                    // capacity
+  int envs_in_use = 0;
+};
+
+// How to build an instance: a preset name (empty = the server's --env default), then
+// overrides by config key ("num_cubes" -> "5", "fixed_step_size" -> "null", ...), applied in
+// order with the same names and text form as sam::sim::SetConfigValue.
+struct EnvRequest {
+  std::string env_name;
+  std::vector<std::pair<std::string, std::string>> overrides;
+  std::optional<std::uint64_t> seed;  // seeds the instance's generator (else the config's)
+};
+
+struct CreatedEnv {
+  std::string env_id;
+  sim::EnvSpec spec;
+};
+
+class EnvClient {
+ public:
+  explicit EnvClient(EnvClientOptions options);
+  ~EnvClient();
+  EnvClient(const EnvClient&) = delete;
+  EnvClient& operator=(const EnvClient&) = delete;
+
+  const EnvClientOptions& options() const;
+
+  // Waits up to connect_timeout for the channel to be ready; throws EnvClientError
+  // (UNAVAILABLE or DEADLINE_EXCEEDED) naming the address otherwise. Optional: the first call
+  // connects anyway.
+  void Connect();
+
+  ServerInfo GetServerInfo();
+  CreatedEnv CreateEnv(const EnvRequest& request);
+  sim::Observation Reset(const std::string& env_id, std::optional<std::uint64_t> seed = std::nullopt);
+  sim::StepResult Step(const std::string& env_id, int action);
+  void CloseEnv(const std::string& env_id);
+
+  // Opens the bidirectional StepStream for one instance: one request, one response, in order.
+  class StepStream {
+   public:
+    ~StepStream();  // half-closes and finishes the stream
+    StepStream(const StepStream&) = delete;
+    StepStream& operator=(const StepStream&) = delete;
+    sim::StepResult Step(int action);
+    // Ends the stream; throws EnvClientError when the server ended it with an error.
+    void Finish();
+
+   private:
+    friend class EnvClient;
+    class Impl;
+    explicit StepStream(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+  };
+  // The stream has no overall deadline; each Step waits at most call_timeout for its answer.
+  std::unique_ptr<StepStream> OpenStepStream(const std::string& env_id);
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// One instance on one server, closed (best effort, errors logged not thrown) on destruction.
+class RemoteEnvironment {
+ public:
+  RemoteEnvironment(std::shared_ptr<EnvClient> client, const EnvRequest& request);
+  ~RemoteEnvironment();
+  RemoteEnvironment(const RemoteEnvironment&) = delete;
+  RemoteEnvironment& operator=(const RemoteEnvironment&) = delete;
+
+  const std::string& env_id() const { return env_id_; }
+  const sim::EnvSpec& spec() const { return spec_; }
+  const std::string& address() const;
+
+  const sim::Observation& Reset(std::optional<std::uint64_t> seed = std::nullopt);
+  // Throws EnvClientError: INVALID_ARGUMENT for a bad action, FAILED_PRECONDITION before the
+  // first Reset or after done.
+  sim::StepResult Step(int action);
+  const sim::Observation& observation() const { return observation_; }
+  void Close();  // idempotent
+
+ private:
+  std::shared_ptr<EnvClient> client_;
+  std::string env_id_;
+  sim::EnvSpec spec_;
+  sim::Observation observation_;
+  bool closed_ = false;
+};
+
+// "a:50051,b:50051" -> {"a:50051", "b:50051"}; throws std::invalid_argument naming a bad entry.
+std::vector<std::string> ParseServerList(const std::string& comma_separated);
+
+}  // namespace sam::client
