@@ -136,7 +136,8 @@ class EnvClient {
     explicit StepStream(std::unique_ptr<Impl> impl);
     std::unique_ptr<Impl> impl_;
   };
-  // The stream has no overall deadline; each Step waits at most call_timeout for its answer.
+  // The stream has no deadline (it lives as long as the instance is driven); the channel's
+  // keepalive pings end it with UNAVAILABLE when the server goes away.
   std::unique_ptr<StepStream> OpenStepStream(const std::string& env_id);
 
  private:

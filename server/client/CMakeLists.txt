@@ -1,0 +1,11 @@
+# sam_wire: sim structs <-> sam.v1 messages. sam_env_client: the C++ client library.
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+
+add_library(sam_wire STATIC proto_convert.cpp)
+target_include_directories(sam_wire PUBLIC ${SAM_SOURCE_ROOT})
+target_link_libraries(sam_wire PUBLIC sam_proto)
+
+add_library(sam_env_client STATIC env_client.cpp)
+target_include_directories(sam_env_client PUBLIC ${SAM_SOURCE_ROOT})
+target_link_libraries(sam_env_client PUBLIC gRPC::grpc++ PRIVATE sam_wire sam_proto spdlog::spdlog)

@@ -1,0 +1,116 @@
+#include "server/client/proto_convert.h"
+
+#include <bit>
+#include <cstring>
+#include <stdexcept>
+
+namespace sam::wire {
+
+static_assert(std::endian::native == std::endian::little,
+              "observation bytes are float32 little-endian; add a byte swap for this platform");
+static_assert(sizeof(float) == 4);
+
+void ObservationToProto(const sim::Observation& observation, v1::Observation* out) {
+  out->set_channels(static_cast<std::uint32_t>(observation.channels));
+  out->set_height(static_cast<std::uint32_t>(observation.height));
+  out->set_width(static_cast<std::uint32_t>(observation.width));
+  out->set_data(reinterpret_cast<const char*>(observation.data.data()),
+                observation.data.size() * sizeof(float));
+}
+
+sim::Observation ObservationFromProto(const v1::Observation& proto) {
+  sim::Observation observation;
+  observation.channels = static_cast<int>(proto.channels());
+  observation.height = static_cast<int>(proto.height());
+  observation.width = static_cast<int>(proto.width());
+  const std::size_t expected_bytes = static_cast<std::size_t>(proto.channels()) * proto.height() *
+                                     proto.width() * sizeof(float);
+  if (proto.data().size() != expected_bytes) {
+    throw std::invalid_argument("observation data has " + std::to_string(proto.data().size()) +
+                                " bytes; shape [" + std::to_string(proto.channels()) + ", " +
+                                std::to_string(proto.height()) + ", " + std::to_string(proto.width()) +
+                                "] needs " + std::to_string(expected_bytes));
+  }
+  observation.data.resize(expected_bytes / sizeof(float));
+  if (expected_bytes > 0) std::memcpy(observation.data.data(), proto.data().data(), expected_bytes);
+  return observation;
+}
+
+void SpecToProto(const sim::EnvSpec& spec, v1::EnvSpec* out) {
+  out->clear_observation_shape();
+  out->add_observation_shape(static_cast<std::uint32_t>(spec.channels));
+  out->add_observation_shape(static_cast<std::uint32_t>(spec.height));
+  out->add_observation_shape(static_cast<std::uint32_t>(spec.width));
+  out->clear_channel_names();
+  for (const std::string& name : spec.channel_names) out->add_channel_names(name);
+  out->set_num_actions(static_cast<std::uint32_t>(spec.num_actions));
+  out->set_action_kind(spec.action_kind == sim::ActionKind::kSteeringCommands
+                           ? v1::ACTION_KIND_STEERING_COMMANDS
+                           : v1::ACTION_KIND_SPATIAL_MAP);
+}
+
+sim::EnvSpec SpecFromProto(const v1::EnvSpec& proto) {
+  if (proto.observation_shape_size() != 3) {
+    throw std::invalid_argument("env spec observation_shape has " +
+                                std::to_string(proto.observation_shape_size()) +
+                                " dimensions; expected 3 ([C, H, W])");
+  }
+  sim::EnvSpec spec;
+  spec.channels = static_cast<int>(proto.observation_shape(0));
+  spec.height = static_cast<int>(proto.observation_shape(1));
+  spec.width = static_cast<int>(proto.observation_shape(2));
+  spec.channel_names.assign(proto.channel_names().begin(), proto.channel_names().end());
+  spec.num_actions = static_cast<int>(proto.num_actions());
+  spec.action_kind = proto.action_kind() == v1::ACTION_KIND_STEERING_COMMANDS
+                         ? sim::ActionKind::kSteeringCommands
+                         : sim::ActionKind::kSpatialMap;
+  return spec;
+}
+
+void StepInfoToProto(const sim::StepInfo& info, v1::StepInfo* out) {
+  out->set_ministeps(info.ministeps);
+  out->set_distance(info.distance_m);
+  out->set_cubes(info.cubes);
+  out->set_cumulative_cubes(info.cumulative_cubes);
+  out->set_cumulative_distance(info.cumulative_distance_m);
+  out->set_cumulative_reward(info.cumulative_reward);
+  out->set_collision(info.collision);
+  out->set_inactivity(info.inactivity);
+  out->set_cubes_out_of_play(info.cubes_out_of_play);
+  out->set_nonmovement(info.nonmovement);
+  out->set_physics_steps(info.physics_steps);
+  out->set_steps(info.steps);
+}
+
+void StepResultToProto(const sim::StepResult& result, v1::StepResponse* out) {
+  ObservationToProto(result.observation, out->mutable_observation());
+  out->set_reward(result.info.reward);
+  out->set_done(result.info.done);
+  out->set_truncated(result.info.truncated);
+  StepInfoToProto(result.info, out->mutable_info());
+}
+
+sim::StepResult StepResultFromProto(const v1::StepResponse& proto) {
+  sim::StepResult result;
+  result.observation = ObservationFromProto(proto.observation());
+  sim::StepInfo& info = result.info;
+  const v1::StepInfo& wire = proto.info();
+  info.reward = proto.reward();
+  info.done = proto.done();
+  info.truncated = proto.truncated();
+  info.ministeps = wire.ministeps();
+  info.distance_m = wire.distance();
+  info.cubes = wire.cubes();
+  info.cubes_out_of_play = wire.cubes_out_of_play();
+  info.cumulative_cubes = wire.cumulative_cubes();
+  info.cumulative_distance_m = wire.cumulative_distance();
+  info.cumulative_reward = wire.cumulative_reward();
+  info.collision = wire.collision();
+  info.nonmovement = wire.nonmovement();
+  info.inactivity = wire.inactivity();
+  info.physics_steps = wire.physics_steps();
+  info.steps = wire.steps();
+  return result;
+}
+
+}  // namespace sam::wire
