@@ -1,0 +1,123 @@
+#include "server/service/env_server.h"
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/grpcpp.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <spdlog/spdlog.h>
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace sam::service {
+
+namespace {
+
+std::string ReadFile(const std::string& path, const char* what) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw std::runtime_error(std::string("cannot read ") + what + " file '" + path + "'");
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+std::shared_ptr<grpc::ServerCredentials> MakeCredentials(const EnvServerOptions& options) {
+  const bool has_cert = !options.tls_cert_path.empty();
+  const bool has_key = !options.tls_key_path.empty();
+  if (has_cert != has_key) {
+    throw std::runtime_error("TLS needs both --tls-cert and --tls-key; got only " +
+                             std::string(has_cert ? "--tls-cert '" + options.tls_cert_path + "'"
+                                                  : "--tls-key '" + options.tls_key_path + "'"));
+  }
+  if (!has_cert) return grpc::InsecureServerCredentials();
+  grpc::SslServerCredentialsOptions ssl;
+  ssl.pem_key_cert_pairs.push_back(
+      {ReadFile(options.tls_key_path, "TLS key"), ReadFile(options.tls_cert_path, "TLS certificate")});
+  return grpc::SslServerCredentials(ssl);
+}
+
+std::string JoinHostPort(const std::string& host, int port) {
+  const bool ipv6 = host.find(':') != std::string::npos && host.front() != '[';
+  return (ipv6 ? "[" + host + "]" : host) + ":" + std::to_string(port);
+}
+
+}  // namespace
+
+EnvServer::EnvServer(const EnvServerOptions& options) : options_(options) {
+  if (options.port < 0 || options.port > 65535) {
+    throw std::runtime_error("port must be in [0, 65535] (0 = any free port); got " + std::to_string(options.port));
+  }
+  service_ = std::make_unique<EnvironmentService>(options.service);
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  const std::string listen_address = JoinHostPort(options.host, options.port);
+  builder.AddListeningPort(listen_address, MakeCredentials(options), &port_);
+  builder.RegisterService(service_.get());
+  builder.SetMaxReceiveMessageSize(4 * 1024 * 1024);
+  builder.SetMaxSendMessageSize(64 * 1024 * 1024);
+  server_ = builder.BuildAndStart();
+  if (!server_ || port_ == 0) {
+    throw std::runtime_error("cannot listen on " + listen_address + " (in use, or not an address of this machine)");
+  }
+  server_->GetHealthCheckService()->SetServingStatus(true);
+  spdlog::info("sam_env_server {} listening on {} ({}), default env {}, {} workers, at most {} instances{}{}",
+               ServerVersion(), address(), options.tls_cert_path.empty() ? "plaintext" : "TLS",
+               options.service.default_env_name, service_->num_workers(), options.service.max_envs,
+               options.service.token.empty() ? "" : ", token required",
+               options.idle_timeout.count() > 0
+                   ? fmt::format(", idle timeout {:.1f} s", options.idle_timeout.count() / 1000.0)
+                   : std::string());
+  housekeeping_ = std::thread([this] { Housekeeping(); });
+}
+
+EnvServer::~EnvServer() { Shutdown(); }
+
+std::string EnvServer::address() const { return JoinHostPort(options_.host, port_); }
+
+void EnvServer::Shutdown(std::chrono::milliseconds grace) {
+  {
+    std::lock_guard lock(mutex_);
+    if (shut_down_) return;
+    shut_down_ = true;
+    stopping_ = true;
+    wake_.notify_all();
+  }
+  if (housekeeping_.joinable()) housekeeping_.join();
+  spdlog::info("shutting down: no new calls, finishing in-flight ones");
+  server_->GetHealthCheckService()->SetServingStatus(false);
+  server_->Shutdown(std::chrono::system_clock::now() + grace);
+  server_->Wait();
+  const int closed = service_->CloseAll();
+  spdlog::info("shut down after {} steps; closed {} instances", service_->steps_total(), closed);
+}
+
+void EnvServer::Housekeeping() {
+  using Clock = std::chrono::steady_clock;
+  const auto idle_timeout = options_.idle_timeout;
+  auto tick = std::chrono::milliseconds(1000);
+  if (idle_timeout.count() > 0) tick = std::min(tick, std::max(std::chrono::milliseconds(10), idle_timeout / 4));
+  Clock::time_point last_stats = Clock::now();
+  std::uint64_t last_steps = service_->steps_total();
+  std::unique_lock lock(mutex_);
+  while (!stopping_) {
+    wake_.wait_for(lock, tick);
+    if (stopping_) break;
+    lock.unlock();
+    if (idle_timeout.count() > 0) service_->CloseIdle(idle_timeout);
+    const Clock::time_point now = Clock::now();
+    if (options_.stats_interval.count() > 0 && now - last_stats >= options_.stats_interval) {
+      const std::uint64_t steps = service_->steps_total();
+      const double seconds = std::chrono::duration<double>(now - last_stats).count();
+      spdlog::info("throughput: {:.1f} steps/s over {:.0f} s, {} instances, {} steps total",
+                   static_cast<double>(steps - last_steps) / seconds, seconds,
+                   service_->instances_in_use(), steps);
+      last_stats = now;
+      last_steps = steps;
+    }
+    lock.lock();
+  }
+}
+
+}  // namespace sam::service

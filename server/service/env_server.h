@@ -1,0 +1,61 @@
+// A running sam_env_server: the Environment service plus the standard health and reflection
+// services on one listening port, TLS when asked, and a housekeeping thread that closes idle
+// instances and logs throughput. Used by the sam_env_server binary and in-process by tests.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include <grpcpp/server.h>
+
+#include "server/service/environment_service.h"
+
+namespace sam::service {
+
+struct EnvServerOptions {
+  std::string host = "127.0.0.1";
+  int port = 50051;  // 0 = any free port (see EnvServer::port())
+  EnvServiceOptions service;
+  std::chrono::milliseconds idle_timeout{0};  // 0 = never close idle instances
+  std::chrono::milliseconds stats_interval{10000};  // throughput log period; 0 = never
+  std::string tls_cert_path;  // PEM certificate chain; with tls_key_path enables TLS
+  std::string tls_key_path;   // PEM private key
+};
+
+class EnvServer {
+ public:
+  // Binds and starts serving. Throws std::runtime_error naming the address when it cannot
+  // bind, or a TLS file that cannot be read; sim::ConfigError for a bad default env.
+  explicit EnvServer(const EnvServerOptions& options);
+  ~EnvServer();  // Shutdown()
+  EnvServer(const EnvServer&) = delete;
+  EnvServer& operator=(const EnvServer&) = delete;
+
+  int port() const { return port_; }
+  std::string address() const;  // host:port as clients dial it
+  EnvironmentService& service() { return *service_; }
+
+  // Stops accepting calls, lets in-flight calls finish (cancelling those still running after
+  // `grace`), then closes every instance. Idempotent and thread-safe.
+  void Shutdown(std::chrono::milliseconds grace = std::chrono::milliseconds(5000));
+
+ private:
+  void Housekeeping();
+
+  EnvServerOptions options_;
+  std::unique_ptr<EnvironmentService> service_;
+  std::unique_ptr<grpc::Server> server_;
+  int port_ = 0;
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stopping_ = false;
+  bool shut_down_ = false;
+  std::thread housekeeping_;
+};
+
+}  // namespace sam::service

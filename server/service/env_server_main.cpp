@@ -1,0 +1,93 @@
+// sam_env_server: hosts simulated Spatial Action Maps environments over gRPC (sam.v1).
+//   sam_env_server --port 50051 --env LargeColumns
+// SIGINT/SIGTERM: stop accepting, finish in-flight steps, close instances, exit 0.
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <csignal>
+#include <cstdlib>
+#include <pthread.h>
+
+#include "server/service/env_server.h"
+#include "server/sim/config.h"
+
+namespace {
+
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string joined;
+  for (const auto& name : names) joined += (joined.empty() ? "" : ", ") + name;
+  return joined;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  sam::service::EnvServerOptions options;
+  double idle_timeout_s = 1800.0;
+  double stats_interval_s = 10.0;
+  std::string log_level = "info";
+
+  CLI::App app{"sam_env_server: simulated Spatial Action Maps environments over gRPC (sam.v1.Environment)."};
+  app.add_option("--port", options.port, "TCP port to listen on (0 = any free port, printed at start)")
+      ->capture_default_str()->check(CLI::Range(0, 65535));
+  app.add_option("--host", options.host,
+                 "address to bind; the default serves this machine only, 0.0.0.0 serves every network "
+                 "(pair it with --token and TLS)")
+      ->capture_default_str();
+  app.add_option("--env", options.service.default_env_name,
+                 "preset used when CreateEnv sends an empty config: " + JoinNames(sam::sim::PresetNames()))
+      ->capture_default_str();
+  app.add_option("--max-envs", options.service.max_envs,
+                 "capacity: at most this many instances at once (more: RESOURCE_EXHAUSTED)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--threads", options.service.threads,
+                 "worker threads stepping instances in parallel (0 = one per core)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--idle-timeout", idle_timeout_s,
+                 "seconds: instances unused this long are closed (0 = never)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--token", options.service.token,
+                 "require 'authorization: Bearer <token>' metadata on every Environment call "
+                 "(health and reflection stay open for probes)");
+  app.add_option("--tls-cert", options.tls_cert_path, "PEM certificate chain; with --tls-key serves TLS")
+      ->check(CLI::ExistingFile);
+  app.add_option("--tls-key", options.tls_key_path, "PEM private key of --tls-cert")->check(CLI::ExistingFile);
+  app.add_option("--stats-interval", stats_interval_s, "seconds between throughput log lines (0 = never)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  CLI11_PARSE(app, argc, argv);
+
+  // Logs go to stderr; stdout carries only the "ready" line.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("sam_env_server"));
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  options.idle_timeout = std::chrono::milliseconds(static_cast<long long>(idle_timeout_s * 1000.0));
+  options.stats_interval = std::chrono::milliseconds(static_cast<long long>(stats_interval_s * 1000.0));
+
+  // Block the stop signals in every thread (gRPC's and ours inherit this mask); main waits for them.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  std::unique_ptr<sam::service::EnvServer> server;
+  try {
+    server = std::make_unique<sam::service::EnvServer>(options);
+  } catch (const std::exception& error) {
+    spdlog::critical("cannot start: {}", error.what());
+    return EXIT_FAILURE;
+  }
+  // A line a supervisor (or test) can wait for, with the real port when --port 0.
+  std::printf("sam_env_server ready on %s\n", server->address().c_str());
+  std::fflush(stdout);
+
+  int signal_number = 0;
+  sigwait(&stop_signals, &signal_number);
+  spdlog::info("received {}", signal_number == SIGTERM ? "SIGTERM" : "SIGINT");
+  server->Shutdown();
+  server.reset();
+  return EXIT_SUCCESS;
+}

@@ -1,0 +1,83 @@
+// The instances one server hosts: capacity, env_id lookup, which worker each is pinned to,
+// and which have been idle too long. Thread-safe. It never touches a sim::Environment: the
+// service creates, steps and destroys those on the instance's worker thread.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "server/sim/environment.h"
+
+namespace sam::service {
+
+struct EnvInstance {
+  std::string env_id;
+  int worker_index = 0;
+  std::string env_name;  // preset it was built from
+  sim::EnvSpec spec;
+  // Touched only on the worker thread `worker_index`; null once the instance is closed.
+  std::unique_ptr<sim::Environment> environment;
+};
+
+class InstanceRegistry {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  InstanceRegistry(int max_envs, int num_workers);
+
+  int max_envs() const { return max_envs_; }
+  int size() const;  // hosted plus reserved
+
+  // Reserves capacity for one instance and picks the least-loaded worker for it. Throws
+  // CapacityError naming the capacity when the server is full.
+  int Reserve();
+  void CancelReservation(int worker_index);
+  // Turns a reservation into a hosted instance and gives it a fresh env_id.
+  void Insert(const std::shared_ptr<EnvInstance>& instance);
+
+  // Holds an instance for one call: it is not idle while a lease is alive.
+  class Lease {
+   public:
+    Lease(InstanceRegistry& registry, std::shared_ptr<EnvInstance> instance);
+    ~Lease();
+    Lease(const Lease&) = delete;
+    Lease& operator=(const Lease&) = delete;
+    EnvInstance& operator*() const { return *instance_; }
+    EnvInstance* operator->() const { return instance_.get(); }
+
+   private:
+    InstanceRegistry& registry_;
+    std::shared_ptr<EnvInstance> instance_;
+  };
+  // Throws UnknownEnvError naming the env_id.
+  std::unique_ptr<Lease> Acquire(const std::string& env_id);
+
+  // Forgets an instance; throws UnknownEnvError. The caller destroys its environment.
+  std::shared_ptr<EnvInstance> Remove(const std::string& env_id);
+  // Forgets every instance without a call in flight and unused for at least `idle_timeout`.
+  std::vector<std::shared_ptr<EnvInstance>> RemoveIdle(Clock::duration idle_timeout);
+  std::vector<std::shared_ptr<EnvInstance>> RemoveAll();
+
+ private:
+  struct Entry {
+    std::shared_ptr<EnvInstance> instance;
+    Clock::time_point last_used;
+    int calls_in_flight = 0;
+  };
+  void ReleaseWorker(int worker_index);
+
+  const int max_envs_;
+  const std::string id_prefix_;  // random per server run, so stale ids from a restart miss
+  mutable std::mutex mutex_;
+  std::map<std::string, Entry> entries_;
+  std::vector<int> instances_per_worker_;
+  int reserved_ = 0;
+  std::uint64_t next_serial_ = 1;
+};
+
+}  // namespace sam::service

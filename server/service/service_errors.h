@@ -1,0 +1,27 @@
+// Errors raised by the service layer itself; status_from_exception.h maps them (and the
+// simulation's errors) to gRPC status codes.
+#pragma once
+
+#include <stdexcept>
+
+namespace sam::service {
+
+// An env_id the server does not host (never created, closed, or closed for idleness).
+class UnknownEnvError : public std::out_of_range {
+ public:
+  using std::out_of_range::out_of_range;
+};
+
+// The server already hosts --max-envs instances.
+class CapacityError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A malformed request (empty env_id, action out of range, stream mixing env_ids...).
+class BadRequestError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+}  // namespace sam::service
