@@ -1,0 +1,412 @@
+#include "server/sim/environment.h"
+
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "server/sim/actions.h"
+#include "server/sim/camera.h"
+#include "server/sim/configuration_space.h"
+#include "server/sim/constants.h"
+#include "server/sim/layout.h"
+#include "server/sim/overhead_map.h"
+#include "server/sim/random.h"
+#include "server/sim/rewards.h"
+#include "server/sim/shortest_path_field.h"
+#include "server/sim/state.h"
+#include "server/sim/world.h"
+
+namespace sam::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MillisecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+class ScopedTimer {
+ public:
+  explicit ScopedTimer(double& total_ms) : total_ms_(total_ms), start_(Clock::now()) {}
+  ~ScopedTimer() { total_ms_ += MillisecondsSince(start_); }
+
+ private:
+  double& total_ms_;
+  Clock::time_point start_;
+};
+
+EnvSpec MakeSpec(const EnvConfig& config) {
+  EnvSpec spec;
+  spec.channel_names = ChannelNames(config);
+  spec.channels = static_cast<int>(spec.channel_names.size());
+  spec.height = kLocalMapSize_px;
+  spec.width = kLocalMapSize_px;
+  spec.num_actions = NumActions(config);
+  spec.action_kind = config.use_steering_commands ? ActionKind::kSteeringCommands : ActionKind::kSpatialMap;
+  return spec;
+}
+
+const EnvConfig& Validated(const EnvConfig& config) {
+  ValidateConfig(config);
+  return config;
+}
+
+}  // namespace
+
+class Environment::Impl {
+ public:
+  explicit Impl(const EnvConfig& config)
+      : config_(Validated(config)),
+        spec_(MakeSpec(config_)),
+        random_(config_.random_seed.value_or(0)),
+        geometry_(config_.room_length, config_.room_width),
+        receptacle_(ReceptacleCenter(config_.room_length, config_.room_width)),
+        maps_(geometry_),
+        cspace_(geometry_, config_.room_length, config_.room_width),
+        state_builder_(config_, geometry_, receptacle_) {}
+
+  const Observation& Reset(std::optional<std::uint64_t> seed) {
+    timings_ = StepTimings{};
+    const auto start = Clock::now();
+    if (seed) random_.Seed(*seed);
+    layout_ = GenerateRoomLayout(config_, random_);
+    {
+      ScopedTimer timer(timings_.physics_ms);
+      world_ = std::make_unique<World>(layout_);
+      world_->SettleUntilStill(kActionPhysicsStepLimit);
+    }
+    {
+      ScopedTimer timer(timings_.render_ms);
+      camera_.SetStaticScene(layout_);
+    }
+    maps_.Clear();
+    cspace_.Clear();
+    receptacle_field_version_ = kNoVersion;
+    robot_field_version_ = kNoVersion;
+    Observe();
+    RefreshFieldsAndState();
+    info_ = StepInfo{};
+    inactivity_ = 0;
+    active_ = true;
+    reset_once_ = true;
+    timings_.total_ms = MillisecondsSince(start);
+    return observation_;
+  }
+
+  StepResult Step(int action) {
+    if (action < 0 || action >= spec_.num_actions) {
+      throw InvalidActionError("Environment::Step: action " + std::to_string(action) + " is outside [0, " +
+                               std::to_string(spec_.num_actions) + ")");
+    }
+    if (!reset_once_) throw EpisodeStateError("Environment::Step: called before the first Reset");
+    if (!active_) throw EpisodeStateError("Environment::Step: the episode has ended; call Reset");
+    timings_ = StepTimings{};
+    const auto start = Clock::now();
+    StepInfo info;
+    info.steps = info_.steps + 1;
+
+    // Plan.
+    const Pose2 initial = world_->RobotPose();
+    const Vec2 blade_target = DecodeBladeTarget(config_, action, initial);
+    Waypoints plan;
+    {
+      ScopedTimer timer(timings_.paths_ms);
+      if (config_.use_shortest_path_movement) EnsureRobotField(initial);
+      plan = PlanWaypoints(config_, initial, blade_target, cspace_, &robot_field_);
+    }
+
+    // Distances of the cubes before moving, over the configuration space of the step's start.
+    std::vector<std::optional<double>> initial_distances(world_->num_cubes());
+    std::optional<ConfigurationSpace> start_cspace;
+    if (config_.use_shortest_path_partial_rewards && config_.partial_rewards_scale != 0.0) {
+      ScopedTimer timer(timings_.paths_ms);
+      EnsureReceptacleField();
+      start_cspace = cspace_;
+    }
+    for (int c = 0; c < world_->num_cubes() && config_.partial_rewards_scale != 0.0; ++c) {
+      if (world_->CubeRemoved(c)) continue;
+      initial_distances[c] = CubeDistanceToReceptacle_m(config_, world_->CubePose(c).pose.position(), receptacle_,
+                                                        start_cspace ? &*start_cspace : nullptr, &receptacle_field_);
+    }
+
+    // Drive along the waypoints.
+    double distance_m = 0.0;
+    int physics_steps = 0;
+    Execute(plan, distance_m, physics_steps, info.collision);
+    {
+      ScopedTimer timer(timings_.physics_ms);
+      physics_steps += world_->SettleUntilStill(kActionPhysicsStepLimit);
+    }
+
+    // Cubes: out of play, partial rewards, delivered.
+    double reward = 0.0;
+    for (int c = 0; c < world_->num_cubes(); ++c) {
+      if (world_->CubeRemoved(c)) continue;
+      if (CubeOutOfPlay(world_->CubePose(c).z_m)) {
+        world_->RemoveCube(c);
+        ++info.cubes_out_of_play;
+      }
+    }
+    if (config_.partial_rewards_scale != 0.0) {
+      for (int c = 0; c < world_->num_cubes(); ++c) {
+        if (world_->CubeRemoved(c) || !initial_distances[c]) continue;
+        const auto final_distance = CubeDistanceToReceptacle_m(config_, world_->CubePose(c).pose.position(), receptacle_,
+                                                               start_cspace ? &*start_cspace : nullptr, &receptacle_field_);
+        if (final_distance) reward += config_.partial_rewards_scale * (*initial_distances[c] - *final_distance);
+      }
+    }
+    for (int c = 0; c < world_->num_cubes(); ++c) {
+      if (world_->CubeRemoved(c)) continue;
+      if (CubeInReceptacle(world_->CubePose(c).pose.position(), config_.room_length, config_.room_width)) {
+        world_->RemoveCube(c);
+        ++info.cubes;
+        reward += 1.0;
+      }
+    }
+
+    Observe();
+    RefreshFieldsAndState();
+
+    // Bookkeeping.
+    const Pose2 final_pose = world_->RobotPose();
+    const double turn_rad = HeadingDifference(initial.heading_rad, final_pose.heading_rad);
+    inactivity_ = info.cubes > 0 ? 0 : inactivity_ + 1;
+    info.nonmovement = distance_m < kNonmovementDistance_m && std::abs(turn_rad) < kNonmovementTurn_rad;
+    if (info.collision) reward -= config_.collision_penalty;
+    if (info.nonmovement) reward -= config_.nonmovement_penalty;
+    int remaining = 0;
+    for (int c = 0; c < world_->num_cubes(); ++c) remaining += world_->CubeRemoved(c) ? 0 : 1;
+    const bool cleared = remaining == 0;
+    info.done = cleared || inactivity_ >= config_.inactivity_cutoff;
+    info.truncated = info.done && !cleared;
+    info.reward = reward;
+    info.distance_m = distance_m;
+    info.ministeps = distance_m / config_.ministep_size;
+    info.physics_steps = physics_steps;
+    info.inactivity = inactivity_;
+    info.cumulative_cubes = info_.cumulative_cubes + info.cubes;
+    info.cumulative_distance_m = info_.cumulative_distance_m + distance_m;
+    info.cumulative_reward = info_.cumulative_reward + reward;
+    info_ = info;
+    active_ = !info.done;
+    timings_.total_ms = MillisecondsSince(start);
+    return StepResult{observation_, info_};
+  }
+
+  // --- mirror hooks -------------------------------------------------------------------------
+  void RequireWorld(const char* function) const {
+    if (!world_) throw EpisodeStateError(std::string("Environment::") + function + ": called before the first Reset");
+  }
+  void RequireCube(const char* function, int index) const {
+    RequireWorld(function);
+    if (index < 0 || index >= world_->num_cubes()) {
+      throw EpisodeStateError(std::string("Environment::") + function + ": cube index " + std::to_string(index) +
+                              " is outside [0, " + std::to_string(world_->num_cubes()) + ")");
+    }
+  }
+
+  ActionPlan PlanAction(int action) {
+    RequireWorld("PlanAction");
+    if (action < 0 || action >= spec_.num_actions) {
+      throw InvalidActionError("Environment::PlanAction: action " + std::to_string(action) + " is outside [0, " +
+                               std::to_string(spec_.num_actions) + ")");
+    }
+    const Pose2 robot = world_->RobotPose();
+    ActionPlan result;
+    result.blade_target_m = DecodeBladeTarget(config_, action, robot);
+    if (config_.use_shortest_path_movement) EnsureRobotField(robot);
+    const Waypoints plan = PlanWaypoints(config_, robot, result.blade_target_m, cspace_, &robot_field_);
+    result.waypoints_m = plan.positions;
+    result.backs_up_to_last_waypoint = plan.last_move_sign < 0;
+    result.straight_line = plan.straight_line;
+    return result;
+  }
+
+  const Observation& UpdateMapsFromCurrentPoses() {
+    RequireWorld("UpdateMapsFromCurrentPoses");
+    Observe();
+    RefreshFieldsAndState();
+    return observation_;
+  }
+
+  SceneSnapshot Scene() const {
+    SceneSnapshot scene;
+    scene.room_length_m = config_.room_length;
+    scene.room_width_m = config_.room_width;
+    scene.receptacle_center_m = receptacle_;
+    scene.receptacle_width_m = kReceptacleWidth_m;
+    if (!world_) return scene;
+    scene.robot = world_->RobotPose();
+    for (int c = 0; c < world_->num_cubes(); ++c) {
+      const BodyPose3 pose = world_->CubePose(c);
+      scene.cubes.push_back(CubeState{pose.pose, pose.z_m, world_->CubeRemoved(c)});
+    }
+    for (const Obstacle& obstacle : layout_.obstacles) {
+      for (auto& polygon : ObstacleFootprints(obstacle)) scene.obstacles.push_back(ObstacleFootprint{std::move(polygon)});
+    }
+    return scene;
+  }
+
+  const EnvConfig config_;
+  const EnvSpec spec_;
+  std::unique_ptr<World> world_;
+  Observation observation_;
+  StepInfo info_;
+  StepTimings timings_;
+  bool active_ = false;
+  bool reset_once_ = false;
+
+ private:
+  static constexpr std::uint64_t kNoVersion = ~std::uint64_t{0};
+
+  bool NeedsRobotField() const { return config_.use_shortest_path_channel || config_.use_shortest_path_movement; }
+  bool NeedsReceptacleField() const {
+    return config_.use_shortest_path_to_receptacle_channel || config_.use_shortest_path_partial_rewards;
+  }
+
+  // Renders the camera at the robot's pose and adds the view to the maps.
+  void Observe() {
+    const Pose2 robot = world_->RobotPose();
+    cubes_for_render_.clear();
+    for (int c = 0; c < world_->num_cubes(); ++c) {
+      if (world_->CubeRemoved(c)) continue;
+      const BodyPose3 pose = world_->CubePose(c);
+      cubes_for_render_.push_back(CubeRenderPose{pose.pose, pose.z_m});
+    }
+    const CameraImage* image = nullptr;
+    {
+      ScopedTimer timer(timings_.render_ms);
+      image = &camera_.Render(robot, cubes_for_render_);
+      ++timings_.renders;
+    }
+    ScopedTimer timer(timings_.mapping_ms);
+    newly_occupied_.clear();
+    maps_.Integrate(*image, newly_occupied_);
+    cspace_.AddOccupiedPixels(newly_occupied_);
+  }
+
+  void EnsureRobotField(const Pose2& robot) {
+    const Pixel source = cspace_.NearestFree(geometry_.PositionToPixel(robot.position()));
+    if (robot_field_version_ == cspace_.version() && robot_field_.source() == source) return;
+    robot_field_.Compute(cspace_.free(), source);
+    robot_field_version_ = cspace_.version();
+  }
+
+  void EnsureReceptacleField() {
+    if (receptacle_field_version_ == cspace_.version()) return;
+    receptacle_field_.Compute(cspace_.free(), cspace_.NearestFree(geometry_.PositionToPixel(receptacle_)));
+    receptacle_field_version_ = cspace_.version();
+  }
+
+  void RefreshFieldsAndState() {
+    const Pose2 robot = world_->RobotPose();
+    {
+      ScopedTimer timer(timings_.paths_ms);
+      if (NeedsRobotField()) EnsureRobotField(robot);
+      if (NeedsReceptacleField()) EnsureReceptacleField();
+    }
+    ScopedTimer timer(timings_.mapping_ms);
+    state_builder_.Build(robot, maps_, &robot_field_, &receptacle_field_, observation_);
+  }
+
+  // Turns, then advances, towards each waypoint in turn (SPEC §5).
+  void Execute(const Waypoints& plan, double& distance_m, int& physics_steps, bool& collision) {
+    const std::vector<Vec2>& w = plan.positions;
+    const std::size_t last = w.size() - 1;
+    std::size_t index = 1;
+    Pose2 pose = world_->RobotPose();
+    int steps = 0;
+    while (true) {
+      const Pose2 previous = pose;
+      const Vec2 waypoint = w[index];
+      Pose2 target = pose;
+      const double heading_error = HeadingDifference(pose.heading_rad, plan.headings_rad[index]);
+      if (std::abs(heading_error) > kTurnStep_rad) {
+        target.heading_rad = WrapHeading(pose.heading_rad + std::copysign(kTurnStep_rad, heading_error));
+      } else if (Distance(pose.position(), waypoint) < kMoveStep_m) {
+        target.x_m = waypoint.x_m;
+        target.y_m = waypoint.y_m;
+      } else {
+        const double sign = index == last ? plan.last_move_sign : 1;
+        const double heading = std::atan2(sign * (waypoint.y_m - pose.y_m), sign * (waypoint.x_m - pose.x_m));
+        target.heading_rad = heading;
+        target.x_m += sign * kMoveStep_m * std::cos(heading);
+        target.y_m += sign * kMoveStep_m * std::sin(heading);
+      }
+      {
+        ScopedTimer timer(timings_.physics_ms);
+        world_->Step(target, kRobotDriveForce_N);
+      }
+      ++steps;
+      pose = world_->RobotPose();
+
+      if (Distance(w[index - 1], pose.position()) > kMoveStep_m && world_->RobotTouchesObstacle()) {
+        collision = true;
+        distance_m += Distance(w[index - 1], pose.position());
+        break;
+      }
+      if (Distance(pose.position(), previous.position()) < kNotMovingThreshold_m &&
+          std::abs(HeadingDifference(previous.heading_rad, pose.heading_rad)) < kNotTurningThreshold_rad) {
+        distance_m += Distance(w[index - 1], pose.position());
+        if (index == last) break;
+        ++index;
+      }
+      if (steps >= kActionPhysicsStepLimit) {
+        distance_m += Distance(w[index - 1], pose.position());
+        break;
+      }
+      if (steps % kMapUpdatePhysicsSteps == 0) Observe();
+    }
+    physics_steps += steps;
+  }
+
+  Random random_;
+  MapGeometry geometry_;
+  Vec2 receptacle_;
+  RoomLayout layout_;
+  Camera camera_;
+  OverheadMap maps_;
+  ConfigurationSpace cspace_;
+  StateBuilder state_builder_;
+  ShortestPathField robot_field_;
+  ShortestPathField receptacle_field_;
+  std::uint64_t robot_field_version_ = kNoVersion;
+  std::uint64_t receptacle_field_version_ = kNoVersion;
+  int inactivity_ = 0;
+  std::vector<CubeRenderPose> cubes_for_render_;
+  std::vector<Pixel> newly_occupied_;
+};
+
+Environment::Environment(const EnvConfig& config) : impl_(std::make_unique<Impl>(config)) {}
+Environment::~Environment() = default;
+
+const EnvConfig& Environment::config() const { return impl_->config_; }
+const EnvSpec& Environment::spec() const { return impl_->spec_; }
+const Observation& Environment::Reset(std::optional<std::uint64_t> seed) { return impl_->Reset(seed); }
+StepResult Environment::Step(int action) { return impl_->Step(action); }
+const Observation& Environment::observation() const { return impl_->observation_; }
+bool Environment::episode_active() const { return impl_->active_; }
+const StepInfo& Environment::last_info() const { return impl_->info_; }
+const StepTimings& Environment::last_timings() const { return impl_->timings_; }
+SceneSnapshot Environment::Scene() const { return impl_->Scene(); }
+
+int Environment::num_cubes() const {
+  impl_->RequireWorld("num_cubes");
+  return impl_->world_->num_cubes();
+}
+void Environment::SetRobotPose(const Pose2& pose) {
+  impl_->RequireWorld("SetRobotPose");
+  impl_->world_->SetRobotPose(pose);
+}
+void Environment::SetCubePose(int cube_index, const Pose2& pose) {
+  impl_->RequireCube("SetCubePose", cube_index);
+  impl_->world_->SetCubePose(cube_index, pose);
+}
+void Environment::RemoveCube(int cube_index) {
+  impl_->RequireCube("RemoveCube", cube_index);
+  impl_->world_->RemoveCube(cube_index);
+}
+const Observation& Environment::UpdateMapsFromCurrentPoses() { return impl_->UpdateMapsFromCurrentPoses(); }
+ActionPlan Environment::PlanAction(int action) const { return impl_->PlanAction(action); }
+
+}  // namespace sam::sim

@@ -1,0 +1,44 @@
+#include "server/sim/overhead_map.h"
+
+#include <limits>
+
+namespace sam::sim {
+
+namespace {
+constexpr float kUnseen = -std::numeric_limits<float>::infinity();
+}
+
+OverheadMap::OverheadMap(const MapGeometry& geometry)
+    : geometry_(geometry),
+      overhead_(geometry.rows(), geometry.cols(), 0.0f),
+      occupancy_(geometry.rows(), geometry.cols(), 0),
+      view_top_z_(geometry.rows(), geometry.cols(), kUnseen) {}
+
+void OverheadMap::Clear() {
+  overhead_.Fill(0.0f);
+  occupancy_.Fill(0);
+}
+
+void OverheadMap::Integrate(const CameraImage& image, std::vector<Pixel>& newly_occupied) {
+  touched_.clear();
+  const std::size_t num_points = image.points.size();
+  for (std::size_t k = 0; k < num_points; ++k) {
+    const ObjectClass object_class = image.classes[k];
+    if (object_class == ObjectClass::kNone) continue;
+    const Vec3f& point = image.points[k];
+    const Pixel pixel = geometry_.PositionToPixel({point.x, point.y});
+    const std::size_t index = static_cast<std::size_t>(pixel.row) * geometry_.cols() + pixel.col;
+    if (object_class == ObjectClass::kObstacle && occupancy_[index] == 0) {
+      occupancy_[index] = 1;
+      newly_occupied.push_back(pixel);
+    }
+    if (view_top_z_[index] == kUnseen) touched_.push_back(static_cast<std::uint32_t>(index));
+    if (point.z > view_top_z_[index]) {
+      view_top_z_[index] = point.z;
+      overhead_[index] = static_cast<float>(static_cast<int>(object_class) / kMaxClass);
+    }
+  }
+  for (std::uint32_t index : touched_) view_top_z_[index] = kUnseen;
+}
+
+}  // namespace sam::sim

@@ -1,0 +1,33 @@
+// The global overhead map and occupancy map of one episode (SPEC §3), accumulated from camera
+// point clouds: each view overwrites the pixels it sees with the class of its highest point there.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "server/sim/camera.h"
+#include "server/sim/grid.h"
+
+namespace sam::sim {
+
+class OverheadMap {
+ public:
+  explicit OverheadMap(const MapGeometry& geometry);
+
+  void Clear();
+  // Adds a view; appends to `newly_occupied` every pixel that became occupied by it.
+  void Integrate(const CameraImage& image, std::vector<Pixel>& newly_occupied);
+
+  const MapGeometry& geometry() const { return geometry_; }
+  const Grid<float>& overhead() const { return overhead_; }          // class / 8, 0 = unobserved
+  const Grid<std::uint8_t>& occupancy() const { return occupancy_; }  // 1 where an obstacle was seen
+
+ private:
+  MapGeometry geometry_;
+  Grid<float> overhead_;
+  Grid<std::uint8_t> occupancy_;
+  Grid<float> view_top_z_;          // scratch: highest point of the current view per pixel
+  std::vector<std::uint32_t> touched_;
+};
+
+}  // namespace sam::sim

@@ -1,0 +1,2 @@
+add_executable(sam_bench_env sam_bench_env.cpp)
+target_link_libraries(sam_bench_env PRIVATE sam_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
