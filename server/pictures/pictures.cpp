@@ -1,0 +1,133 @@
+#include "server/pictures/pictures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace sam::pictures {
+namespace {
+
+cv::Mat ChannelMat(const sim::Observation& observation, int channel) {
+  cv::Mat mat(observation.height, observation.width, CV_32F);
+  const float* source = observation.data.data() + static_cast<std::size_t>(channel) * observation.height * observation.width;
+  std::copy(source, source + observation.height * observation.width, mat.ptr<float>());
+  return mat;
+}
+
+cv::Mat Jet(const cv::Mat& values) {
+  double low = 0, high = 0;
+  cv::minMaxLoc(values, &low, &high);
+  cv::Mat scaled;
+  values.convertTo(scaled, CV_8U, high > low ? 255.0 / (high - low) : 0.0, high > low ? -low * 255.0 / (high - low) : 0.0);
+  cv::Mat colored;
+  cv::applyColorMap(scaled, colored, cv::COLORMAP_JET);
+  return colored;
+}
+
+void MarkAction(cv::Mat& image, std::optional<ActionPixel> action, int scale) {
+  if (!action) return;
+  const cv::Point center(action->col * scale + scale / 2, action->row * scale + scale / 2);
+  cv::circle(image, center, 3 * scale, cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
+  cv::circle(image, center, 3 * scale, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+}
+
+}  // namespace
+
+cv::Mat StatePicture(const sim::Observation& observation, const std::vector<std::string>& channel_names,
+                     std::optional<ActionPixel> action, int scale) {
+  const int title_px = 18, gap_px = 4;
+  const int tile_w = observation.width * scale, tile_h = observation.height * scale;
+  cv::Mat canvas(tile_h + title_px, observation.channels * (tile_w + gap_px) - gap_px, CV_8UC3, cv::Scalar(40, 40, 40));
+  for (int c = 0; c < observation.channels; ++c) {
+    cv::Mat tile;
+    cv::resize(Jet(ChannelMat(observation, c)), tile, cv::Size(tile_w, tile_h), 0, 0, cv::INTER_NEAREST);
+    MarkAction(tile, action, scale);
+    tile.copyTo(canvas(cv::Rect(c * (tile_w + gap_px), title_px, tile_w, tile_h)));
+    const std::string name = c < static_cast<int>(channel_names.size()) ? channel_names[c] : "channel " + std::to_string(c);
+    cv::putText(canvas, name, cv::Point(c * (tile_w + gap_px) + 2, title_px - 5), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                cv::Scalar(230, 230, 230), 1, cv::LINE_AA);
+  }
+  return canvas;
+}
+
+cv::Mat QValuePicture(const sim::Observation& observation, const std::vector<float>& q_values,
+                      std::optional<ActionPixel> action, int scale) {
+  if (q_values.size() != static_cast<std::size_t>(observation.height) * observation.width) {
+    throw std::invalid_argument("QValuePicture: " + std::to_string(q_values.size()) + " Q values for a " +
+                                std::to_string(observation.height) + "x" + std::to_string(observation.width) + " state");
+  }
+  cv::Mat overhead = ChannelMat(observation, 0);
+  cv::Mat grey8, grey;
+  overhead.convertTo(grey8, CV_8U, 255.0);
+  cv::cvtColor(grey8, grey, cv::COLOR_GRAY2BGR);
+  cv::Mat q(observation.height, observation.width, CV_32F, const_cast<float*>(q_values.data()));
+  cv::Mat blended;
+  cv::addWeighted(Jet(q), 0.6, grey, 0.4, 0.0, blended);
+  cv::Mat picture;
+  cv::resize(blended, picture, cv::Size(observation.width * scale, observation.height * scale), 0, 0, cv::INTER_NEAREST);
+  MarkAction(picture, action, scale);
+  return picture;
+}
+
+cv::Mat ScenePicture(const sim::SceneSnapshot& scene, const std::vector<sim::Vec2>& path, double pixels_per_meter) {
+  const double margin_m = 0.05;
+  const int width = static_cast<int>(std::ceil((scene.room_length_m + 2 * margin_m) * pixels_per_meter));
+  const int height = static_cast<int>(std::ceil((scene.room_width_m + 2 * margin_m) * pixels_per_meter));
+  cv::Mat image(height, width, CV_8UC3, cv::Scalar(200, 200, 200));
+  auto to_px = [&](sim::Vec2 p) {
+    return cv::Point(static_cast<int>(std::lround((p.x_m + scene.room_length_m / 2 + margin_m) * pixels_per_meter)),
+                     static_cast<int>(std::lround((scene.room_width_m / 2 + margin_m - p.y_m) * pixels_per_meter)));
+  };
+  auto fill_polygon = [&](const std::vector<sim::Vec2>& polygon, const cv::Scalar& color) {
+    std::vector<cv::Point> points;
+    for (const auto& v : polygon) points.push_back(to_px(v));
+    cv::fillConvexPoly(image, points, color, cv::LINE_AA);
+  };
+  const double hl = scene.room_length_m / 2, hw = scene.room_width_m / 2;
+  fill_polygon({{-hl, -hw}, {hl, -hw}, {hl, hw}, {-hl, hw}}, cv::Scalar(250, 250, 250));
+  const double hr = scene.receptacle_width_m / 2;
+  const sim::Vec2 r = scene.receptacle_center_m;
+  fill_polygon({{r.x_m - hr, r.y_m - hr}, {r.x_m + hr, r.y_m - hr}, {r.x_m + hr, r.y_m + hr}, {r.x_m - hr, r.y_m + hr}},
+               cv::Scalar(89, 87, 255));
+  for (const auto& obstacle : scene.obstacles) fill_polygon(obstacle.polygon_m, cv::Scalar(120, 120, 120));
+  const double cube_half = 0.022;
+  for (const auto& cube : scene.cubes) {
+    if (cube.removed) continue;
+    std::vector<sim::Vec2> square;
+    for (auto [dx, dy] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
+      const double c = std::cos(cube.pose.heading_rad), s = std::sin(cube.pose.heading_rad);
+      square.push_back({cube.pose.x_m + cube_half * (c * dx - s * dy), cube.pose.y_m + cube_half * (s * dx + c * dy)});
+    }
+    fill_polygon(square, cv::Scalar(72, 201, 237));
+  }
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    cv::line(image, to_px(path[k - 1]), to_px(path[k]), cv::Scalar(167, 121, 78), 2, cv::LINE_AA);
+  }
+  // Robot: the base box ahead of the origin, the cylinder behind, and a heading tick.
+  const sim::Pose2& robot = scene.robot;
+  const double c = std::cos(robot.heading_rad), s = std::sin(robot.heading_rad);
+  auto robot_point = [&](double forward, double left) {
+    return sim::Vec2{robot.x_m + forward * c - left * s, robot.y_m + forward * s + left * c};
+  };
+  cv::circle(image, to_px(robot_point(-0.0135, 0)), static_cast<int>(0.03 * pixels_per_meter), cv::Scalar(90, 90, 90), -1,
+             cv::LINE_AA);
+  fill_polygon({robot_point(-0.0135, -0.03), robot_point(0.0565, -0.03), robot_point(0.0565, 0.03), robot_point(-0.0135, 0.03)},
+               cv::Scalar(90, 90, 90));
+  cv::line(image, to_px(robot.position()), to_px(robot_point(0.0565, 0)), cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
+  return image;
+}
+
+void WriteImage(const std::string& path, const cv::Mat& image) {
+  const std::filesystem::path target(path);
+  const std::filesystem::path temporary = target.parent_path() / (target.stem().string() + ".tmp" + target.extension().string());
+  if (!cv::imwrite(temporary.string(), image)) throw std::runtime_error("WriteImage: could not write '" + temporary.string() + "'");
+  std::error_code error;
+  std::filesystem::rename(temporary, target, error);
+  if (error) throw std::runtime_error("WriteImage: could not rename to '" + path + "': " + error.message());
+}
+
+}  // namespace sam::pictures

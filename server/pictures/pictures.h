@@ -1,0 +1,35 @@
+// Pictures people look at: the state channels side by side, a Q-value map over the overhead
+// channel, and the true scene from above with the robot's path. BGR 8-bit OpenCV images.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "server/sim/environment.h"
+
+namespace sam::pictures {
+
+struct ActionPixel {
+  int row = 0;
+  int col = 0;
+};
+
+// Every channel colour-mapped (jet, scaled to the channel's own range), side by side, each
+// `scale`x enlarged, titled, with the chosen action marked on each.
+cv::Mat StatePicture(const sim::Observation& observation, const std::vector<std::string>& channel_names,
+                     std::optional<ActionPixel> action = std::nullopt, int scale = 3);
+
+// A 96x96 Q-value map (row-major) in jet over the grey overhead channel, chosen pixel marked.
+cv::Mat QValuePicture(const sim::Observation& observation, const std::vector<float>& q_values,
+                      std::optional<ActionPixel> action = std::nullopt, int scale = 4);
+
+// The room from above: floor, receptacle, obstacles, cubes, robot, and `path` (robot origins).
+cv::Mat ScenePicture(const sim::SceneSnapshot& scene, const std::vector<sim::Vec2>& path, double pixels_per_meter = 400);
+
+// Writes an image atomically (temporary file, then rename); throws std::runtime_error naming the path.
+void WriteImage(const std::string& path, const cv::Mat& image);
+
+}  // namespace sam::pictures
