@@ -1,0 +1,50 @@
+# Env servers: a Deployment with one server per node (pod anti-affinity) behind a headless
+# Service, whose DNS name resolves to every ready pod's IP. Scale with
+#   kubectl scale deployment/sam-env --replicas=N
+apiVersion: apps/v1
+kind: Deployment
+metadata:
+  name: sam-env
+  labels: {app: sam-env}
+spec:
+  replicas: 4
+  selector:
+    matchLabels: {app: sam-env}
+  template:
+    metadata:
+      labels: {app: sam-env}
+    spec:
+      terminationGracePeriodSeconds: 30  # SIGTERM: finish in-flight steps, close instances, exit 0
+      affinity:
+        podAntiAffinity:
+          requiredDuringSchedulingIgnoredDuringExecution:
+            - labelSelector:
+                matchLabels: {app: sam-env}
+              topologyKey: kubernetes.io/hostname
+      containers:
+        - name: sam-env-server
+          image: sam:latest
+          imagePullPolicy: IfNotPresent
+          # The image's entrypoint is sam_env_server --host 0.0.0.0 --port 50051.
+          args: ["--env", "LargeColumns", "--threads", "0", "--max-envs", "32", "--idle-timeout", "1800"]
+          ports:
+            - {name: grpc, containerPort: 50051}
+          readinessProbe:
+            grpc: {port: 50051}  # the standard grpc.health.v1.Health service
+            periodSeconds: 5
+          livenessProbe:
+            grpc: {port: 50051}
+            periodSeconds: 20
+          resources:
+            requests: {cpu: "2", memory: 2Gi}
+            limits: {memory: 8Gi}
+---
+apiVersion: v1
+kind: Service
+metadata:
+  name: sam-env
+spec:
+  clusterIP: None  # headless: DNS answers with every ready pod
+  selector: {app: sam-env}
+  ports:
+    - {name: grpc, port: 50051, targetPort: grpc}

@@ -1,0 +1,46 @@
+# The learner as a Job. An init container resolves the headless Service to the ready env
+# server pods and writes the --servers list; the learner then drives instances on all of them.
+apiVersion: batch/v1
+kind: Job
+metadata:
+  name: sam-learner
+spec:
+  backoffLimit: 0
+  template:
+    spec:
+      restartPolicy: Never
+      volumes:
+        - {name: shared, emptyDir: {}}
+        - {name: runs, persistentVolumeClaim: {claimName: sam-runs}}
+      initContainers:
+        - name: find-env-servers
+          image: sam:latest
+          command: ["/bin/sh", "-c"]  # the image's entrypoint is the server; override it
+          args:
+            - |
+              until getent ahostsv4 sam-env >/dev/null; do sleep 2; done
+              getent ahostsv4 sam-env | awk '{print $1}' | sort -u | sed 's/$/:50051/' | paste -sd, - > /shared/servers
+              echo "env servers: $(cat /shared/servers)"
+          volumeMounts: [{name: shared, mountPath: /shared}]
+      containers:
+        - name: sam-learner
+          image: sam:latest
+          command: ["/bin/sh", "-c"]
+          args:
+            - exec sam_learner --env LargeColumns --servers "$(cat /shared/servers)"
+              --envs-per-server 2
+          workingDir: /runs
+          volumeMounts:
+            - {name: shared, mountPath: /shared}
+            - {name: runs, mountPath: /runs}
+          resources:
+            requests: {cpu: "4", memory: 8Gi}
+---
+apiVersion: v1
+kind: PersistentVolumeClaim
+metadata:
+  name: sam-runs
+spec:
+  accessModes: [ReadWriteOnce]
+  resources:
+    requests: {storage: 10Gi}
