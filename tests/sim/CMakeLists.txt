@@ -1,0 +1,10 @@
+# One GoogleTest binary per test_<module>.cpp, linked against the simulation library.
+file(GLOB SAM_SIM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(test_source ${SAM_SIM_TESTS})
+  get_filename_component(test_name ${test_source} NAME_WE)
+  set(target sim_${test_name})
+  add_executable(${target} ${test_source})
+  target_include_directories(${target} PRIVATE ${SAM_SOURCE_ROOT})
+  target_link_libraries(${target} PRIVATE sam_sim sam_pictures GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${target} TEST_PREFIX "sim." DISCOVERY_TIMEOUT 60)
+endforeach()
