@@ -97,9 +97,12 @@ class PythonClientTest(unittest.TestCase):
                 env.step(96 * 96)
             self.assertEqual(bad_action.exception.code(), grpc.StatusCode.INVALID_ARGUMENT)
             self.assertIn("9216", bad_action.exception.details())
-        with self.assertRaises(grpc.RpcError) as unknown:
-            env.step(0)  # closed
-        self.assertIn(unknown.exception.code(), (grpc.StatusCode.NOT_FOUND, grpc.StatusCode.CANCELLED))
+            real_id, env.env_id = env.env_id, "env-bogus"
+            with self.assertRaises(grpc.RpcError) as unknown:
+                env.step(0)
+            self.assertEqual(unknown.exception.code(), grpc.StatusCode.NOT_FOUND)
+            self.assertIn("env-bogus", unknown.exception.details())
+            env.env_id = real_id
         from sam_env_client import SamEnv
         with self.assertRaises(grpc.RpcError) as anonymous:
             SamEnv(self.server.address)

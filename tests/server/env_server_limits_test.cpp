@@ -1,0 +1,55 @@
+// Capacity (RESOURCE_EXHAUSTED) and the idle timeout.
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "tests/server/test_server.h"
+
+namespace sam::testing {
+namespace {
+
+using client::RpcCode;
+
+TEST(EnvServerLimits, CapacityReachedIsResourceExhaustedUntilAnInstanceCloses) {
+  auto options = TestServerOptions();
+  options.service.max_envs = 2;
+  auto server = StartServer(options);
+  auto client = ClientFor(*server);
+  const auto a = client->CreateEnv({});
+  const auto b = client->CreateEnv({});
+  try {
+    client->CreateEnv({});
+    FAIL() << "a third instance was created on a server with --max-envs 2";
+  } catch (const client::EnvClientError& error) {
+    EXPECT_EQ(error.code(), RpcCode::kResourceExhausted);
+    EXPECT_NE(error.server_message().find("2"), std::string::npos) << error.what();
+  }
+  EXPECT_EQ(client->GetServerInfo().envs_in_use, 2);
+  client->Reset(a.env_id, 0);
+  EXPECT_EQ(client->Step(a.env_id, 10).info.steps, 1);  // existing instances still serve
+  client->CloseEnv(b.env_id);
+  const auto c = client->CreateEnv({});
+  EXPECT_NE(c.env_id, b.env_id);
+}
+
+TEST(EnvServerLimits, IdleInstancesAreClosedAndBusyOnesKept) {
+  auto options = TestServerOptions();
+  options.idle_timeout = std::chrono::milliseconds(600);
+  auto server = StartServer(options);
+  auto client = ClientFor(*server);
+  const auto idle = client->CreateEnv({});
+  const auto busy = client->CreateEnv({});
+  client->Reset(busy.env_id, 0);
+  const auto start = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - start < std::chrono::milliseconds(1500)) {
+    sim::StepResult result = client->Step(busy.env_id, 4000);
+    if (result.info.done) client->Reset(busy.env_id);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_EQ(CodeOf([&] { client->Reset(idle.env_id); }), RpcCode::kNotFound);
+  EXPECT_EQ(CodeOf([&] { client->Step(busy.env_id, 4000); }), RpcCode::kOk);
+  EXPECT_EQ(client->GetServerInfo().envs_in_use, 1);
+}
+
+}  // namespace
+}  // namespace sam::testing

@@ -1,0 +1,124 @@
+// Fuzz target: arbitrary bytes become requests to the Environment handlers. The first byte
+// picks the RPC, the rest is parsed as its request message (unparsable bytes give the empty
+// request). A one-byte env_id names one of the instances the run created, so the fuzzer reaches
+// live instances. Every answer must be one of the contract's codes; INTERNAL or a crash is a bug.
+#include <grpcpp/server_context.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "server/service/environment_service.h"
+
+namespace {
+
+sam::service::EnvironmentService& Service() {
+  static sam::service::EnvironmentService* service = [] {
+    spdlog::set_level(spdlog::level::off);
+    sam::service::EnvServiceOptions options;
+    options.default_env_name = "SmallEmpty";
+    options.max_envs = 3;
+    options.threads = 1;
+    return new sam::service::EnvironmentService(options);
+  }();
+  return *service;
+}
+
+std::vector<std::string>& KnownIds() {
+  static std::vector<std::string> ids;
+  return ids;
+}
+
+void ResolveEnvId(std::string* env_id) {
+  if (env_id->size() == 1 && !KnownIds().empty()) {
+    *env_id = KnownIds()[static_cast<unsigned char>((*env_id)[0]) % KnownIds().size()];
+  }
+}
+
+void Check(const grpc::Status& status, const char* rpc) {
+  switch (status.error_code()) {
+    case grpc::StatusCode::OK:
+    case grpc::StatusCode::NOT_FOUND:
+    case grpc::StatusCode::INVALID_ARGUMENT:
+    case grpc::StatusCode::FAILED_PRECONDITION:
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      return;
+    default:
+      std::fprintf(stderr, "%s answered code %d: %s\n", rpc, static_cast<int>(status.error_code()),
+                   status.error_message().c_str());
+      std::abort();
+  }
+}
+
+// Keeps fuzzed configs from building rooms so big that one input takes seconds.
+bool TooExpensive(const sam::v1::CreateEnvRequest& request) {
+  const auto& config = request.config();
+  if (config.has_room_length() && config.room_length() > 3.0) return true;
+  if (config.has_room_width() && config.room_width() > 3.0) return true;
+  if (config.has_num_cubes() && config.num_cubes() > 50) return true;
+  for (const auto& entry : config.overrides()) {
+    if (entry.key() == "room_length" || entry.key() == "room_width" || entry.key() == "num_cubes") return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return 0;
+  auto& service = Service();
+  const std::uint8_t selector = data[0] % 6;
+  const void* body = data + 1;
+  const int body_size = static_cast<int>(size - 1);
+  grpc::ServerContext context;
+  switch (selector) {
+    case 0: {
+      sam::v1::GetServerInfoRequest request;
+      (void)request.ParseFromArray(body, body_size);
+      sam::v1::GetServerInfoResponse response;
+      Check(service.GetServerInfo(&context, &request, &response), "GetServerInfo");
+      break;
+    }
+    case 1: {
+      sam::v1::CreateEnvRequest request;
+      if (!request.ParseFromArray(body, body_size)) request.Clear();
+      if (TooExpensive(request)) return 0;
+      sam::v1::CreateEnvResponse response;
+      const grpc::Status status = service.CreateEnv(&context, &request, &response);
+      Check(status, "CreateEnv");
+      if (status.ok()) KnownIds().push_back(response.env_id());
+      break;
+    }
+    case 2: {
+      sam::v1::ResetRequest request;
+      if (!request.ParseFromArray(body, body_size)) request.Clear();
+      ResolveEnvId(request.mutable_env_id());
+      sam::v1::ResetResponse response;
+      Check(service.Reset(&context, &request, &response), "Reset");
+      break;
+    }
+    case 3:
+    case 4: {
+      sam::v1::StepRequest request;
+      if (!request.ParseFromArray(body, body_size)) request.Clear();
+      ResolveEnvId(request.mutable_env_id());
+      sam::v1::StepResponse response;
+      Check(service.Step(&context, &request, &response), "Step");
+      break;
+    }
+    case 5: {
+      sam::v1::CloseEnvRequest request;
+      if (!request.ParseFromArray(body, body_size)) request.Clear();
+      ResolveEnvId(request.mutable_env_id());
+      sam::v1::CloseEnvResponse response;
+      const grpc::Status status = service.CloseEnv(&context, &request, &response);
+      Check(status, "CloseEnv");
+      if (status.ok()) std::erase(KnownIds(), request.env_id());
+      break;
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,86 @@
+// The real sam_env_server binary: --help explains every flag, a bad flag value fails to
+// start with a message, and SIGTERM mid-stepping finishes in-flight steps and exits 0.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdio>
+#include <thread>
+
+#include "server/service/server_process.h"
+#include "tests/server/test_server.h"
+
+#ifndef SAM_ENV_SERVER_BINARY
+#error "SAM_ENV_SERVER_BINARY must name the sam_env_server executable"
+#endif
+
+namespace sam::testing {
+namespace {
+
+std::string RunAndCapture(const std::string& command, int* exit_status) {
+  std::string output;
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  char buffer[512];
+  while (pipe && fgets(buffer, sizeof(buffer), pipe)) output += buffer;
+  const int status = pipe ? pclose(pipe) : -1;
+  *exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return output;
+}
+
+TEST(ServerProcess, HelpExplainsEveryFlag) {
+  int status = -1;
+  const std::string help = RunAndCapture(std::string(SAM_ENV_SERVER_BINARY) + " --help", &status);
+  EXPECT_EQ(status, 0);
+  for (const char* flag : {"--port", "--host", "--env", "--max-envs", "--threads", "--idle-timeout", "--token",
+                           "--tls-cert", "--tls-key", "--log-level", "--stats-interval"}) {
+    EXPECT_NE(help.find(flag), std::string::npos) << flag << " missing from:\n" << help;
+  }
+}
+
+TEST(ServerProcess, UnknownDefaultEnvFailsToStartWithTheName) {
+  int status = 0;
+  const std::string output =
+      RunAndCapture(std::string(SAM_ENV_SERVER_BINARY) + " --port 0 --env NoSuchRoom", &status);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(output.find("NoSuchRoom"), std::string::npos) << output;
+}
+
+TEST(ServerProcess, SigtermFinishesInFlightStepsAndExitsZero) {
+  service::ServerProcess server(SAM_ENV_SERVER_BINARY, {"--threads", "2", "--stats-interval", "0"});
+  client::EnvClientOptions options;
+  options.address = server.address();
+  auto client = std::make_shared<client::EnvClient>(options);
+  client->Connect();
+
+  std::atomic<int> steps_done{0};
+  std::atomic<bool> bad_error{false};
+  std::vector<std::thread> steppers;
+  for (int k = 0; k < 2; ++k) {
+    steppers.emplace_back([&, k] {
+      try {
+        const auto created = client->CreateEnv({"SmallEmpty", {}, static_cast<std::uint64_t>(k)});
+        client->Reset(created.env_id, static_cast<std::uint64_t>(k));
+        for (;;) {
+          const sim::StepResult result = client->Step(created.env_id, 4000 + k);
+          ++steps_done;
+          if (result.info.done) client->Reset(created.env_id);
+        }
+      } catch (const client::EnvClientError& error) {
+        // After SIGTERM: UNAVAILABLE (no new calls) or NOT_FOUND (instances closed) only.
+        if (error.code() != client::RpcCode::kUnavailable && error.code() != client::RpcCode::kNotFound &&
+            error.code() != client::RpcCode::kCancelled) {
+          bad_error = true;
+          ADD_FAILURE() << error.what();
+        }
+      }
+    });
+  }
+  while (steps_done < 10) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(server.Stop(20.0), 0);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10));
+  for (auto& thread : steppers) thread.join();
+  EXPECT_FALSE(bad_error);
+}
+
+}  // namespace
+}  // namespace sam::testing
