@@ -2,6 +2,7 @@
 # sam_env_server binary, the Python client against it, and the handler fuzz target.
 add_executable(sam_server_tests
   config_from_proto_test.cpp
+  env_client_test.cpp
   env_server_concurrency_test.cpp
   env_server_cycle_test.cpp
   env_server_errors_test.cpp

@@ -121,6 +121,20 @@ TEST_F(EnvServerErrors, StepBeforeResetOrAfterDoneIsFailedPrecondition) {
   ExpectStillServing();
 }
 
+TEST_F(EnvServerErrors, GarbageBytesOnTheWireAreRejectedWithoutHarm) {
+  auto channel = grpc::CreateChannel(server_->address(), grpc::InsecureChannelCredentials());
+  const std::string garbage[] = {std::string("\xff\xff\xff\xff", 4), std::string("\x0a\x05\xc3\x28\xa0\xa1\xe2", 7),
+                                 std::string(300, '\x80')};
+  for (const char* method : {"/sam.v1.Environment/Step", "/sam.v1.Environment/CreateEnv",
+                             "/sam.v1.Environment/Reset", "/sam.v1.Environment/CloseEnv"}) {
+    for (const std::string& bytes : garbage) {
+      std::string response;
+      EXPECT_FALSE(RawUnaryCall(channel, method, bytes, &response).ok()) << method;
+    }
+  }
+  ExpectStillServing();
+}
+
 TEST_F(EnvServerErrors, StreamErrorsEndTheStreamWithTheirCode) {
   client::RemoteEnvironment streamed(client_, {"SmallEmpty", {}, 6});
   streamed.Reset(6);
