@@ -4,15 +4,23 @@ if(SAM_BUILD_LEARNER)
   find_package(Torch REQUIRED)
   find_package(yaml-cpp REQUIRED)
 
-  # Config, replay, logging: no LibTorch.
+  # Config, replay, logging, pictures: no LibTorch.
   add_library(sam_learner_core STATIC
     learner_config.cpp
+    config_loading.cpp
     replay_buffer.cpp
     q_function.cpp
     network_shape.cpp
+    training_state.cpp
+    crc32c.cpp
+    tensorboard_writer.cpp
+    metrics_log.cpp
+    q_map_picture.cpp
+    episode_video.cpp
   )
   target_include_directories(sam_learner_core PUBLIC ${SAM_SOURCE_ROOT})
-  target_link_libraries(sam_learner_core PUBLIC sam_sim yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog)
+  target_link_libraries(sam_learner_core PUBLIC sam_sim yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog
+                        opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 
   # Networks, the DQN update and TorchScript: the only LibTorch translation units.
   add_library(sam_learner_torch STATIC
@@ -25,4 +33,21 @@ if(SAM_BUILD_LEARNER)
   target_include_directories(sam_learner_torch PUBLIC ${SAM_SOURCE_ROOT})
   target_include_directories(sam_learner_torch SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
   target_link_libraries(sam_learner_torch PUBLIC sam_learner_core ${TORCH_LIBRARIES})
+
+  # Environment instances: in-process threads, or remote servers through sam_env_client.
+  add_library(sam_vector_env STATIC slot_worker.cpp vector_env.cpp in_process_vector_env.cpp remote_vector_env.cpp)
+  target_include_directories(sam_vector_env PUBLIC ${SAM_SOURCE_ROOT})
+  target_link_libraries(sam_vector_env PUBLIC sam_sim sam_env_client Threads::Threads spdlog::spdlog)
+
+  # Training loop, checkpoints, evaluation.
+  add_library(sam_training STATIC checkpoint.cpp trainer.cpp evaluation.cpp)
+  target_include_directories(sam_training PUBLIC ${SAM_SOURCE_ROOT})
+  target_link_libraries(sam_training PUBLIC sam_learner_torch sam_vector_env sam_learner_core)
+
+  add_executable(sam_learner sam_learner_main.cpp)
+  target_link_libraries(sam_learner PRIVATE sam_training CLI11::CLI11)
+  add_executable(sam_eval sam_eval_main.cpp)
+  target_link_libraries(sam_eval PRIVATE sam_training CLI11::CLI11)
+  add_executable(sam_learner_benchmark learner_benchmark_main.cpp)
+  target_link_libraries(sam_learner_benchmark PRIVATE sam_learner_torch CLI11::CLI11)
 endif()

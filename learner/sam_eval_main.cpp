@@ -1,0 +1,74 @@
+// sam_eval: evaluates a TorchScript policy as the paper does (SPEC §7). Flags only.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "learner/config_loading.h"
+#include "learner/evaluation.h"
+#include "learner/torchscript_policy.h"
+#include "learner/vector_env.h"
+
+int main(int argc, char** argv) {
+  using namespace sam::learner;
+  namespace fs = std::filesystem;
+  CLI::App app{"Evaluate a spatial-action-maps policy: cubes per episode and cubes versus distance"};
+  std::string model, out_dir, servers, device = "auto";
+  ConfigSources sources;
+  EvaluationOptions options;
+  int num_envs = 1, envs_per_server = 1;
+  bool random_policy = false, video = false;
+  app.add_option("--model", model, "policy.pt (TorchScript) written by sam_learner");
+  app.add_option("--config", sources.config_path, "experiment YAML (default: config.yml beside the model)");
+  app.add_option("--env", sources.env_name, "preset environment when there is no config");
+  app.add_option("--set", sources.overrides, "key=value override (repeatable)");
+  app.add_option("--episodes", options.episodes, "episodes")->check(CLI::PositiveNumber);
+  app.add_option("--seed", options.seed, "seed of the first episode's layout; the rest follow");
+  app.add_option("--epsilon", options.epsilon, "exploration during evaluation")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--envs", num_envs, "in-process instances in parallel")->check(CLI::PositiveNumber);
+  app.add_option("--servers", servers, "comma-separated sam_env_server (or robot bridge) addresses");
+  app.add_option("--envs-per-server", envs_per_server, "instances per server")->check(CLI::PositiveNumber);
+  app.add_option("--out", out_dir, "where eval.json, the curve CSV/PNG and the video go (default <model dir>/eval)");
+  app.add_option("--device", device, "auto, cpu or cuda")->check(CLI::IsMember({"auto", "cpu", "cuda"}));
+  app.add_flag("--random", random_policy, "uniformly random actions instead of a model");
+  app.add_flag("--video", video, "record the first episode (in-process instances only)");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (model.empty() && !random_policy) throw std::invalid_argument("give --model policy.pt or --random");
+    if (sources.config_path.empty() && !model.empty()) {
+      const fs::path beside = fs::path(model).parent_path() / "config.yml";
+      if (fs::exists(beside)) sources.config_path = beside.string();
+    }
+    const LearnerConfig config = LoadConfig(sources);
+    if (out_dir.empty()) out_dir = model.empty() ? "eval-random" : (fs::path(model).parent_path() / "eval").string();
+    fs::create_directories(out_dir);
+    std::unique_ptr<VectorEnv> env;
+    if (servers.empty()) {
+      env = MakeInProcessVectorEnv(config.env, num_envs);
+    } else {
+      std::vector<std::string> list;
+      std::stringstream in(servers);
+      for (std::string item; std::getline(in, item, ',');) list.push_back(item);
+      env = MakeRemoteVectorEnv(config.env, list, envs_per_server);
+    }
+    std::unique_ptr<TorchScriptPolicy> policy;
+    if (!random_policy) {
+      const auto& spec = env->spec();
+      policy = std::make_unique<TorchScriptPolicy>(model, spec.channels, spec.height, spec.width, device);
+    }
+    if (video) options.video_path_stem = (fs::path(out_dir) / "episode_0").string();
+    const EvaluationResult result = Evaluate(policy.get(), *env, options);
+    const std::string json = EvaluationJson(result);
+    std::ofstream(fs::path(out_dir) / "eval.json") << json << "\n";
+    WriteCurveCsv(result, (fs::path(out_dir) / "cubes_vs_distance.csv").string());
+    WriteCurvePng(result, (fs::path(out_dir) / "cubes_vs_distance.png").string());
+    std::cout << json << std::endl;
+    return 0;
+  } catch (const std::exception& error) {
+    spdlog::error("{}", error.what());
+    return 1;
+  }
+}

@@ -1,0 +1,74 @@
+// sam_learner: trains a policy (SPEC §7). Flags only; the work is in trainer.h.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "learner/config_loading.h"
+#include "learner/trainer.h"
+
+int main(int argc, char** argv) {
+  using namespace sam::learner;
+  CLI::App app{"Train a spatial-action-maps policy with double DQN"};
+  ConfigSources sources;
+  TrainerOptions options;
+  std::string servers;
+  std::string resume_dir;
+  bool dry_run = false, no_progress = false;
+  app.add_option("--config", sources.config_path, "experiment YAML (the authors' format)")->check(CLI::ExistingFile);
+  app.add_option("--env", sources.env_name, "preset environment: SmallEmpty, SmallColumns, LargeColumns, LargeDivider");
+  app.add_option("--set", sources.overrides, "key=value override (repeatable)");
+  app.add_option("--out", options.out_dir, "run directory (default runs/<timestamp>-<experiment>)");
+  app.add_option("--resume", resume_dir, "continue the run in this directory from its latest checkpoint");
+  app.add_option("--envs", options.num_envs, "in-process environment instances stepped in parallel")->check(CLI::PositiveNumber);
+  app.add_option("--servers", servers, "comma-separated sam_env_server addresses (host:port)");
+  app.add_option("--envs-per-server", options.envs_per_server, "instances per server")->check(CLI::PositiveNumber);
+  app.add_option("--device", options.device, "auto, cpu or cuda")->check(CLI::IsMember({"auto", "cpu", "cuda"}));
+  app.add_option("--stop-after", options.stop_after_transitions, "stop after this many transitions (for tests)");
+  app.add_flag("--dry-run", dry_run, "validate and print the resolved config as JSON, then exit");
+  app.add_flag("--no-progress", no_progress, "no live progress line");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (!resume_dir.empty()) {
+      if (!sources.config_path.empty()) throw std::invalid_argument("--resume uses the run's own config.yml; drop --config");
+      sources.config_path = (std::filesystem::path(resume_dir) / "config.yml").string();
+      if (!std::filesystem::exists(sources.config_path)) {
+        throw std::invalid_argument("--resume " + resume_dir + ": no config.yml there");
+      }
+      options.out_dir = resume_dir;
+      options.resume = true;
+    }
+    options.config = LoadConfig(sources);
+    if (dry_run) {
+      std::cout << ToJson(options.config) << std::endl;
+      return 0;
+    }
+    if (options.out_dir.empty()) {
+      options.out_dir = options.config.log_dir ? *options.config.log_dir : DefaultRunDirectory(options.config);
+    }
+    if (!servers.empty()) {
+      size_t start = 0;
+      while (start <= servers.size()) {
+        const size_t comma = servers.find(',', start);
+        const std::string item = servers.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        if (item.empty()) throw std::invalid_argument("--servers '" + servers + "' has an empty entry");
+        options.servers.push_back(item);
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+      }
+    }
+    options.show_progress = !no_progress;
+    const TrainerResult result = Train(options);
+    std::printf("{\"transitions\": %lld, \"episodes\": %lld, \"lost_episodes\": %lld, \"wall_s\": %.1f, "
+                "\"replay_bytes_per_transition\": %.0f, \"out\": \"%s\"}\n",
+                static_cast<long long>(result.transitions), static_cast<long long>(result.episodes),
+                static_cast<long long>(result.lost_episodes), result.wall_s, result.replay_bytes_per_transition,
+                options.out_dir.c_str());
+    return 0;
+  } catch (const std::exception& error) {
+    spdlog::error("{}", error.what());
+    return 1;
+  }
+}

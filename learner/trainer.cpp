@@ -1,0 +1,413 @@
+#include "learner/trainer.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <memory>
+#include <numeric>
+#include <fstream>
+#include <stdexcept>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "learner/checkpoint.h"
+#include "learner/dqn_agent.h"
+#include "learner/epsilon_schedule.h"
+#include "learner/metrics_log.h"
+#include "learner/q_map_picture.h"
+#include "learner/replay_buffer.h"
+#include "learner/tensorboard_writer.h"
+#include "learner/training_state.h"
+#include "learner/vector_env.h"
+
+namespace sam::learner {
+namespace fs = std::filesystem;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+DqnSettings MakeDqnSettings(const LearnerConfig& config, const sim::EnvSpec& spec, const std::string& device) {
+  DqnSettings settings;
+  const bool steering = config.policy_type == PolicyType::kSteeringCommands;
+  settings.network = MakeNetworkShape(config.network, steering ? NetworkHead::kSteering : NetworkHead::kDenseActionMap,
+                                      spec.channels, steering ? spec.num_actions : 1);
+  settings.height = spec.height;
+  settings.width = spec.width;
+  settings.learning_rate = config.learning_rate;
+  settings.momentum = config.momentum;
+  settings.weight_decay = config.weight_decay;
+  settings.discount_factor = config.discount_factor;
+  settings.grad_norm_clipping = config.grad_norm_clipping;
+  settings.use_double_dqn = config.use_double_dqn;
+  settings.init_seed = config.seed;
+  settings.device = device;
+  return settings;
+}
+
+std::string FormatDuration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long s = static_cast<long>(seconds);
+  char text[32];
+  std::snprintf(text, sizeof(text), "%ldh%02ldm%02lds", s / 3600, (s / 60) % 60, s % 60);
+  return text;
+}
+
+// Running means between two log rows.
+struct Meter {
+  double sum = 0.0;
+  int count = 0;
+  void Add(double v) { sum += v; ++count; }
+  double Mean() const { return count ? sum / count : std::nan(""); }
+  void Reset() { sum = 0.0; count = 0; }
+};
+
+class TrainingRun {
+ public:
+  explicit TrainingRun(const TrainerOptions& options) : options_(options), config_(options.config) {
+    Validate(config_);
+    fs::create_directories(options.out_dir);
+    out_ = fs::path(options.out_dir);
+    env_ = options.servers.empty() ? MakeInProcessVectorEnv(config_.env, options.num_envs)
+                                   : MakeRemoteVectorEnv(config_.env, options.servers, options.envs_per_server);
+    const sim::EnvSpec& spec = env_->spec();
+    if (spec.channels != config_.num_input_channels) {
+      throw LearnerConfigError("config key 'num_input_channels' is " + std::to_string(config_.num_input_channels) +
+                               " but the environment gives " + std::to_string(spec.channels) + " channels");
+    }
+    shape_ = {spec.channels, spec.height, spec.width};
+    agent_ = std::make_unique<DqnAgent>(MakeDqnSettings(config_, spec, options.device));
+    replay_ = std::make_unique<ReplayBuffer>(config_.replay_buffer_size, shape_, env_->size());
+    config_yaml_ = ToYaml(config_);
+    state_.action_rng.seed(config_.seed * 2 + 1);
+    state_.replay_rng.seed(config_.seed * 2 + 2);
+    state_.slots.resize(env_->size());
+    if (options.resume) Resume();
+    WriteFileAtomically((out_ / "config.yml").string(), config_yaml_);
+    const std::int64_t keep = options.resume ? state_.timestep : -1;
+    episodes_csv_ = std::make_unique<CsvLog>((out_ / "episodes.csv").string(),
+                                             std::vector<std::string>{"timestep", "episode", "cubes", "reward",
+                                                                      "distance_m", "steps", "wall_s"},
+                                             keep);
+    steps_csv_ = std::make_unique<CsvLog>((out_ / "steps.csv").string(),
+                                          std::vector<std::string>{"timestep", "episodes", "epsilon", "loss",
+                                                                   "td_error", "q_min", "q_max", "grad_norm",
+                                                                   "steps_per_s", "cubes_per_episode_recent"},
+                                          keep);
+    train_tb_ = std::make_unique<TensorBoardWriter>((out_ / "tensorboard" / "train").string());
+    visual_tb_ = std::make_unique<TensorBoardWriter>((out_ / "tensorboard" / "visualization").string());
+    spdlog::info("run {}: {} on {}, network '{}' ({} parameters) on {}", out_.string(), config_.experiment_name,
+                 env_->Describe(), config_.network, agent_->parameter_count(), agent_->device_name());
+  }
+
+  TrainerResult Go() {
+    const auto start = Clock::now();
+    last_log_time_ = start;
+    last_log_timestep_ = state_.timestep;
+    const std::int64_t total = config_.total_timesteps_with_warm_up();
+    bool stop = state_.timestep >= total;
+    while (!stop) {
+      std::vector<SlotCommand> commands = ChooseCommands();
+      std::vector<SlotOutcome> outcomes = env_->Run(commands);
+      bool any_ok = false;
+      for (std::size_t k = 0; k < outcomes.size() && !stop; ++k) {
+        any_ok |= outcomes[k].ok;
+        stop = Absorb(commands[k], std::move(outcomes[k]));
+      }
+      if (!any_ok) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      ShowProgress(false);
+    }
+    ShowProgress(true);
+    if (options_.show_progress) std::fputc('\n', stderr);
+    const bool finished = state_.timestep >= total;
+    if (finished) {
+      agent_->ExportPolicy((out_ / "policy.pt").string());
+      std::ofstream(out_ / "success").put('\n');
+    }
+    train_tb_->Flush();
+    visual_tb_->Flush();
+    TrainerResult result;
+    result.transitions = state_.timestep;
+    result.episodes = state_.episodes;
+    result.lost_episodes = state_.lost_episodes;
+    result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+    result.losses = losses_;
+    result.replay_bytes_per_transition = replay_->bytes_per_transition();
+    result.replay_bytes = replay_->bytes_in_use();
+    spdlog::info("run {}: {} transitions, {} episodes in {}; replay {:.0f} bytes/transition ({:.1f} MB)",
+                 out_.string(), result.transitions, result.episodes, FormatDuration(result.wall_s),
+                 result.replay_bytes_per_transition, result.replay_bytes / 1e6);
+    return result;
+  }
+
+ private:
+  std::vector<SlotCommand> ChooseCommands() {
+    std::vector<SlotCommand> commands;
+    std::vector<int> greedy_slots;
+    const double epsilon = Epsilon();
+    const int num_actions = env_->spec().num_actions;
+    for (int s = 0; s < env_->size(); ++s) {
+      SlotState& slot = state_.slots[s];
+      SlotCommand command;
+      command.slot = s;
+      if (slot.needs_reset) {
+        command.kind = SlotCommand::Kind::kReset;
+        slot.episode_seed = EpisodeSeed(config_.seed, s, slot.episodes_started);
+        command.seed = slot.episode_seed;
+      } else {
+        command.kind = SlotCommand::Kind::kStep;
+        if (std::uniform_real_distribution<double>(0.0, 1.0)(state_.action_rng) < epsilon) {
+          command.action = std::uniform_int_distribution<int>(0, num_actions - 1)(state_.action_rng);
+        } else {
+          greedy_slots.push_back(static_cast<int>(commands.size()));
+        }
+      }
+      commands.push_back(command);
+    }
+    if (!greedy_slots.empty()) {
+      std::vector<float> states(greedy_slots.size() * shape_.floats());
+      for (std::size_t g = 0; g < greedy_slots.size(); ++g) {
+        replay_->DecodeFrame(state_.slots[commands[greedy_slots[g]].slot].current_frame, states.data() + g * shape_.floats());
+      }
+      const std::vector<float> q = agent_->QValues(states.data(), static_cast<int>(greedy_slots.size()));
+      for (std::size_t g = 0; g < greedy_slots.size(); ++g) {
+        commands[greedy_slots[g]].action = Argmax(q.data() + g * num_actions, num_actions);
+      }
+    }
+    return commands;
+  }
+
+  double Epsilon() const {
+    return ExplorationEpsilon(state_.timestep, config_.learning_starts, config_.exploration_timesteps,
+                              config_.final_exploration);
+  }
+
+  // Returns true when the run should stop.
+  bool Absorb(const SlotCommand& command, SlotOutcome outcome) {
+    SlotState& slot = state_.slots[command.slot];
+    if (!outcome.ok) {
+      if (command.kind == SlotCommand::Kind::kStep) {
+        ++state_.lost_episodes;
+        spdlog::warn("slot {}: episode lost after {} steps ({})", command.slot, slot.episode_steps, outcome.error);
+        ++slot.episodes_started;
+      }
+      replay_->ReleaseFrame(slot.current_frame);
+      slot.current_frame = kNoFrame;
+      slot.needs_reset = true;
+      return false;
+    }
+    if (command.kind == SlotCommand::Kind::kReset) {
+      replay_->ReleaseFrame(slot.current_frame);
+      slot.current_frame = replay_->AddFrame(outcome.observation);
+      slot.needs_reset = false;
+      slot.episode_actions.clear();
+      slot.episode_reward = 0.0;
+      slot.episode_cubes = 0;
+      slot.episode_distance_m = 0.0;
+      slot.episode_steps = 0;
+      return false;
+    }
+    const sim::StepInfo& info = outcome.info;
+    const FrameId next = info.done ? kNoFrame : replay_->AddFrame(outcome.observation);
+    Transition transition;
+    transition.state = slot.current_frame;
+    transition.action = command.action;
+    transition.reward = static_cast<float>(info.reward);
+    transition.ministeps = static_cast<float>(info.ministeps);
+    transition.next_state = next;
+    replay_->Push(transition);
+    replay_->ReleaseFrame(slot.current_frame);
+    slot.current_frame = next;
+    slot.episode_actions.push_back(command.action);
+    slot.episode_reward += info.reward;
+    slot.episode_cubes += info.cubes;
+    slot.episode_distance_m += info.distance_m;
+    ++slot.episode_steps;
+
+    const std::int64_t t = state_.timestep;  // index of this transition (the authors' `timestep`)
+    if (t >= config_.learning_starts && replay_->size() >= config_.batch_size) {
+      for (int u = 0; u < config_.updates_per_transition; ++u) {
+        replay_->Sample(config_.batch_size, state_.replay_rng, &batch_);
+        const TrainStepStats stats = agent_->TrainStep(batch_);
+        losses_.push_back(stats.loss);
+        loss_.Add(stats.loss);
+        td_error_.Add(stats.td_error_mean);
+        q_min_.Add(stats.q_min);
+        q_max_.Add(stats.q_max);
+        grad_norm_.Add(stats.grad_norm);
+        ++state_.train_steps;
+      }
+    }
+    state_.timestep = t + 1;
+    if (state_.timestep % config_.target_update_freq == 0) agent_->CopyOnlineToTarget();
+
+    if (info.done) {
+      ++state_.episodes;
+      ++slot.episodes_started;
+      slot.needs_reset = true;
+      EndEpisode(command.slot, slot);
+    }
+    if (state_.timestep % config_.log_freq_steps == 0) LogSteps();
+    const std::int64_t total = config_.total_timesteps_with_warm_up();
+    if (state_.timestep % config_.checkpoint_freq == 0 || state_.timestep == total) {
+      SaveCheckpoint((out_ / "checkpoints").string(), *agent_, *replay_, state_, config_yaml_);
+      agent_->ExportPolicy((out_ / "policy.pt").string());
+    }
+    return state_.timestep >= total ||
+           (options_.stop_after_transitions >= 0 && state_.timestep >= options_.stop_after_transitions);
+  }
+
+  void EndEpisode(int slot_index, const SlotState& slot) {
+    const double wall_s = std::chrono::duration<double>(Clock::now() - run_start_).count();
+    episodes_csv_->Row({static_cast<double>(state_.timestep), static_cast<double>(state_.episodes),
+                        static_cast<double>(slot.episode_cubes), slot.episode_reward, slot.episode_distance_m,
+                        static_cast<double>(slot.episode_steps), wall_s});
+    episodes_csv_->Flush();
+    state_.recent_cubes.push_back(slot.episode_cubes);
+    if (state_.recent_cubes.size() > 20) state_.recent_cubes.erase(state_.recent_cubes.begin());
+    train_tb_->AddScalar("cumulative_cubes", slot.episode_cubes, state_.timestep);
+    train_tb_->AddScalar("cumulative_distance", slot.episode_distance_m, state_.timestep);
+    train_tb_->AddScalar("cumulative_reward", slot.episode_reward, state_.timestep);
+    train_tb_->AddScalar("episodes", static_cast<double>(state_.episodes), state_.timestep);
+    train_tb_->Flush();
+    (void)slot_index;
+    if (config_.policy_type == PolicyType::kDenseActionSpace && state_.episodes % config_.visualization_freq_episodes == 0 &&
+        replay_->size() > 0) {
+      // The most recent stored state, its Q map and the greedy pixel.
+      const Transition& latest = replay_->transition((replay_->total_pushed() - 1) % replay_->capacity());
+      const sim::Observation state = replay_->FrameObservation(latest.state);
+      const std::vector<float> q = agent_->QValues(state.data.data(), 1);
+      const Picture picture =
+          StateAndQMapPicture(state, q, Argmax(q.data(), static_cast<int>(q.size())));
+      visual_tb_->AddPngImage("output", picture.png, picture.height, picture.width, picture.channels, state_.timestep);
+      visual_tb_->Flush();
+      WritePicture(picture, (out_ / "q_map_latest.png").string());
+    }
+  }
+
+  double RecentCubes() const {
+    if (state_.recent_cubes.empty()) return std::nan("");
+    return std::accumulate(state_.recent_cubes.begin(), state_.recent_cubes.end(), 0.0) / state_.recent_cubes.size();
+  }
+
+  void LogSteps() {
+    const auto now = Clock::now();
+    const double dt = std::chrono::duration<double>(now - last_log_time_).count();
+    const double steps_per_s = dt > 0 ? (state_.timestep - last_log_timestep_) / dt : 0.0;
+    last_log_time_ = now;
+    last_log_timestep_ = state_.timestep;
+    steps_per_s_ = steps_per_s;
+    steps_csv_->Row({static_cast<double>(state_.timestep), static_cast<double>(state_.episodes), Epsilon(),
+                     loss_.Mean(), td_error_.Mean(), q_min_.Mean(), q_max_.Mean(), grad_norm_.Mean(), steps_per_s,
+                     RecentCubes()});
+    steps_csv_->Flush();
+    const std::int64_t t = state_.timestep;
+    if (loss_.count) {
+      train_tb_->AddScalar("loss", loss_.Mean(), t);
+      train_tb_->AddScalar("td_error", td_error_.Mean(), t);
+      train_tb_->AddScalar("q_value_min", q_min_.Mean(), t);
+      train_tb_->AddScalar("q_value_max", q_max_.Mean(), t);
+      train_tb_->AddScalar("grad_norm", grad_norm_.Mean(), t);
+    }
+    train_tb_->AddScalar("epsilon", Epsilon(), t);
+    train_tb_->AddScalar("steps_per_s", steps_per_s, t);
+    last_loss_ = loss_.count ? loss_.Mean() : last_loss_;
+    loss_.Reset();
+    td_error_.Reset();
+    q_min_.Reset();
+    q_max_.Reset();
+    grad_norm_.Reset();
+  }
+
+  void ShowProgress(bool force) {
+    if (!options_.show_progress) return;
+    const auto now = Clock::now();
+    if (!force && now - last_progress_ < std::chrono::seconds(1)) return;
+    last_progress_ = now;
+    const std::int64_t total = config_.total_timesteps_with_warm_up();
+    const double elapsed = std::chrono::duration<double>(now - run_start_).count();
+    const double rate = elapsed > 0 ? (state_.timestep - start_timestep_) / elapsed : 0.0;
+    const double eta = rate > 0 ? (total - state_.timestep) / rate : std::nan("");
+    std::fprintf(stderr, "%s[%lld/%lld] %.2f steps/s ETA %s eps %.3f loss %.4g episodes %lld cubes/ep %.2f   ",
+                 isatty(2) ? "\r" : "", static_cast<long long>(state_.timestep), static_cast<long long>(total), rate,
+                 FormatDuration(eta).c_str(), Epsilon(), last_loss_, static_cast<long long>(state_.episodes),
+                 RecentCubes());
+    if (!isatty(2)) std::fputc('\n', stderr);
+    std::fflush(stderr);
+  }
+
+  // Restores the checkpoint, then replays each slot's episode in progress into its fresh instance.
+  void Resume() {
+    const auto latest = LatestCheckpoint((out_ / "checkpoints").string());
+    if (!latest) throw std::runtime_error("--resume " + out_.string() + ": no checkpoint in " + (out_ / "checkpoints").string());
+    state_ = LoadCheckpoint(*latest, *agent_, *replay_);
+    if (static_cast<int>(state_.slots.size()) != env_->size()) {
+      throw std::runtime_error("checkpoint " + *latest + " was written with " + std::to_string(state_.slots.size()) +
+                               " environment instances; resume with the same number (got " +
+                               std::to_string(env_->size()) + ")");
+    }
+    start_timestep_ = state_.timestep;
+    std::int64_t replayed = 0;
+    for (int s = 0; s < env_->size(); ++s) {
+      SlotState& slot = state_.slots[s];
+      if (slot.needs_reset) continue;
+      std::vector<SlotOutcome> outcome = env_->Run({{s, SlotCommand::Kind::kReset, 0, slot.episode_seed}});
+      for (std::size_t i = 0; outcome[0].ok && i < slot.episode_actions.size(); ++i) {
+        outcome = env_->Run({{s, SlotCommand::Kind::kStep, slot.episode_actions[i], 0}});
+        ++replayed;
+      }
+      if (!outcome[0].ok) {
+        replay_->ReleaseFrame(slot.current_frame);
+        slot.current_frame = kNoFrame;
+        slot.needs_reset = true;
+        continue;
+      }
+      if (outcome[0].observation.data != replay_->FrameObservation(slot.current_frame).data) {
+        spdlog::warn("slot {}: replaying {} actions did not reproduce the checkpointed observation; "
+                     "continuing from the replayed state", s, slot.episode_actions.size());
+        replay_->ReleaseFrame(slot.current_frame);
+        slot.current_frame = replay_->AddFrame(outcome[0].observation);
+      }
+    }
+    spdlog::info("resumed {} at transition {} (episode {}), replayed {} actions", *latest, state_.timestep,
+                 state_.episodes, replayed);
+  }
+
+  TrainerOptions options_;
+  LearnerConfig config_;
+  fs::path out_;
+  std::unique_ptr<VectorEnv> env_;
+  ObservationShape shape_;
+  std::unique_ptr<DqnAgent> agent_;
+  std::unique_ptr<ReplayBuffer> replay_;
+  std::string config_yaml_;
+  TrainingState state_;
+  TransitionBatch batch_;
+  std::unique_ptr<CsvLog> episodes_csv_, steps_csv_;
+  std::unique_ptr<TensorBoardWriter> train_tb_, visual_tb_;
+  std::vector<double> losses_;
+  Meter loss_, td_error_, q_min_, q_max_, grad_norm_;
+  double last_loss_ = std::nan("");
+  double steps_per_s_ = 0.0;
+  Clock::time_point run_start_ = Clock::now();
+  Clock::time_point last_log_time_, last_progress_;
+  std::int64_t last_log_timestep_ = 0;
+  std::int64_t start_timestep_ = 0;
+};
+
+}  // namespace
+
+TrainerResult Train(const TrainerOptions& options) { return TrainingRun(options).Go(); }
+
+std::string DefaultRunDirectory(const LearnerConfig& config) {
+  const std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof(stamp), "%Y%m%dT%H%M%S", std::localtime(&now));
+  return (fs::path("runs") / (std::string(stamp) + "-" + config.experiment_name)).string();
+}
+
+}  // namespace sam::learner

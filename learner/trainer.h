@@ -1,0 +1,41 @@
+// One training run (SPEC §7): actors on a VectorEnv, one batched forward pass per round for the
+// greedy actions, transitions into the replay buffer, double-DQN updates, target copies,
+// checkpoints, CSV / TensorBoard / progress output, and policy.pt at the end.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "learner/learner_config.h"
+
+namespace sam::learner {
+
+struct TrainerOptions {
+  LearnerConfig config;
+  std::string out_dir;                   // run directory (created)
+  std::string device = "auto";
+  int num_envs = 1;                      // in-process instances (when servers is empty)
+  std::vector<std::string> servers;      // remote sam_env_servers
+  int envs_per_server = 1;
+  bool resume = false;                   // continue from out_dir/checkpoints/latest
+  bool show_progress = true;             // live progress line on stderr
+  std::int64_t stop_after_transitions = -1;  // stop early (after that transition's checkpoint)
+};
+
+struct TrainerResult {
+  std::int64_t transitions = 0;
+  std::int64_t episodes = 0;
+  std::int64_t lost_episodes = 0;
+  double wall_s = 0.0;
+  std::vector<double> losses;  // every gradient step of this process, in order
+  double replay_bytes_per_transition = 0.0;
+  std::size_t replay_bytes = 0;
+};
+
+TrainerResult Train(const TrainerOptions& options);
+
+// The default run directory: runs/<YYYYmmddTHHMMSS>-<experiment_name>.
+std::string DefaultRunDirectory(const LearnerConfig& config);
+
+}  // namespace sam::learner

@@ -1,0 +1,52 @@
+#include "learner/vector_env.h"
+
+#include <arpa/inet.h>
+#include <netdb.h>
+#include <sys/socket.h>
+
+#include <set>
+#include <stdexcept>
+
+namespace sam::learner {
+
+std::vector<std::string> ExpandServerAddresses(const std::vector<std::string>& servers) {
+  std::vector<std::string> expanded;
+  for (const auto& server : servers) {
+    const auto colon = server.rfind(':');
+    if (colon == std::string::npos || colon == 0 || colon + 1 == server.size() || server.front() == '[') {
+      expanded.push_back(server);  // no port, or an IPv6 literal: leave it to gRPC
+      continue;
+    }
+    const std::string host = server.substr(0, colon);
+    const std::string port = server.substr(colon + 1);
+    addrinfo hints{};
+    hints.ai_socktype = SOCK_STREAM;
+    hints.ai_family = AF_UNSPEC;
+    addrinfo* results = nullptr;
+    if (getaddrinfo(host.c_str(), port.c_str(), &hints, &results) != 0 || results == nullptr) {
+      throw std::runtime_error("server '" + server + "': cannot resolve host '" + host + "'");
+    }
+    std::set<std::string> ipv4, ipv6;
+    for (addrinfo* a = results; a != nullptr; a = a->ai_next) {
+      char text[INET6_ADDRSTRLEN] = {};
+      if (a->ai_family == AF_INET) {
+        inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(a->ai_addr)->sin_addr, text, sizeof(text));
+        ipv4.insert(text);
+      } else if (a->ai_family == AF_INET6) {
+        inet_ntop(AF_INET6, &reinterpret_cast<sockaddr_in6*>(a->ai_addr)->sin6_addr, text, sizeof(text));
+        ipv6.insert(text);
+      }
+    }
+    freeaddrinfo(results);
+    // One server per address; a host with IPv4 addresses is taken by those alone (so "localhost"
+    // is one server, not 127.0.0.1 and ::1).
+    if (!ipv4.empty()) {
+      for (const auto& ip : ipv4) expanded.push_back(ip + ":" + port);
+    } else {
+      for (const auto& ip : ipv6) expanded.push_back("[" + ip + "]:" + port);
+    }
+  }
+  return expanded;
+}
+
+}  // namespace sam::learner

@@ -1,0 +1,59 @@
+// A fixed set of environment instances ("slots") stepped in parallel: in-process
+// sam::sim::Environments on worker threads, or instances on remote sam_env_servers.
+// The learner and the evaluator drive either through this interface.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "server/sim/config.h"
+#include "server/sim/environment.h"
+
+namespace sam::learner {
+
+struct SlotCommand {
+  enum class Kind { kReset, kStep };
+  int slot = 0;
+  Kind kind = Kind::kStep;
+  int action = 0;          // kStep
+  std::uint64_t seed = 0;  // kReset: the episode's seed
+};
+
+struct SlotOutcome {
+  int slot = 0;
+  SlotCommand::Kind kind = SlotCommand::Kind::kStep;
+  bool ok = false;  // false: the instance was lost (server died); the slot must be reset again
+  sim::Observation observation;
+  sim::StepInfo info;  // kStep only
+  std::string error;   // why not ok
+};
+
+class VectorEnv {
+ public:
+  virtual ~VectorEnv() = default;
+  virtual int size() const = 0;
+  virtual const sim::EnvSpec& spec() const = 0;
+  // Runs every command (at most one per slot) in parallel; outcomes come back in command order.
+  // A lost instance gives ok = false; the next kReset on that slot reconnects (with backoff)
+  // and recreates it.
+  virtual std::vector<SlotOutcome> Run(const std::vector<SlotCommand>& commands) = 0;
+  // The true scene of a slot, for pictures; nullopt where the instance is remote.
+  virtual std::optional<sim::SceneSnapshot> Scene(int slot) = 0;
+  virtual std::string Describe() const = 0;  // "4 in-process instances", "2 servers x 2"
+};
+
+// `count` in-process instances of `config`.
+std::unique_ptr<VectorEnv> MakeInProcessVectorEnv(const sim::EnvConfig& config, int count);
+
+// `envs_per_server` instances on each server. A host name that resolves to several addresses
+// counts as one server per address. Throws std::runtime_error if no server can be reached.
+std::unique_ptr<VectorEnv> MakeRemoteVectorEnv(const sim::EnvConfig& config, const std::vector<std::string>& servers,
+                                               int envs_per_server);
+
+// "host:port" -> one "address:port" per resolved address (IPv4 preferred); literals unchanged.
+std::vector<std::string> ExpandServerAddresses(const std::vector<std::string>& servers);
+
+}  // namespace sam::learner
