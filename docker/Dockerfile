@@ -22,8 +22,8 @@ COPY --from=build /opt/sam/bin/ /usr/local/bin/
 COPY --from=build /src/build/generated/python /opt/sam/python
 COPY scripts/python /opt/sam/scripts/python
 ENV SAM_PYTHON_STUBS=/opt/sam/python
-# Headless EGL rendering through Mesa (no GPU needed).
-ENV EGL_PLATFORM=surfaceless
+# The simulation renders headless through Mesa's surfaceless EGL (no GPU, no X server);
+# SAM_EGL_PLATFORM=device prefers a GPU when the container has one.
 EXPOSE 50051
 # Inside a container the server must listen on every interface to be reachable at all; add
 # --token (and --tls-cert/--tls-key) whenever the container network is not private.
