@@ -96,8 +96,11 @@ void EnvServer::Shutdown(std::chrono::milliseconds grace) {
 void EnvServer::Housekeeping() {
   using Clock = std::chrono::steady_clock;
   const auto idle_timeout = options_.idle_timeout;
+  // Wake often enough for both duties: a quarter of the idle timeout, the stats period.
   auto tick = std::chrono::milliseconds(1000);
-  if (idle_timeout.count() > 0) tick = std::min(tick, std::max(std::chrono::milliseconds(10), idle_timeout / 4));
+  if (idle_timeout.count() > 0) tick = std::min(tick, idle_timeout / 4);
+  if (options_.stats_interval.count() > 0) tick = std::min(tick, options_.stats_interval);
+  tick = std::max(tick, std::chrono::milliseconds(10));
   Clock::time_point last_stats = Clock::now();
   std::uint64_t last_steps = service_->steps_total();
   std::unique_lock lock(mutex_);
