@@ -24,19 +24,17 @@ protobuf_generate(TARGET sam_proto LANGUAGE grpc
   PROTOC_OUT_DIR ${SAM_GENERATED_ROOT})
 
 # Python messages and stubs for scripts/python (protoc + grpc_python_plugin, Debian packages).
-find_program(SAM_GRPC_PYTHON_PLUGIN grpc_python_plugin)
+find_program(SAM_GRPC_PYTHON_PLUGIN grpc_python_plugin REQUIRED)  # Debian: protobuf-compiler-grpc
 set(SAM_PYTHON_GENERATED_DIR ${SAM_GENERATED_ROOT}/python CACHE INTERNAL "Generated Python stubs")
-if(SAM_GRPC_PYTHON_PLUGIN)
-  set(_py_out ${SAM_PYTHON_GENERATED_DIR}/sam/v1/environment_pb2.py
-              ${SAM_PYTHON_GENERATED_DIR}/sam/v1/environment_pb2_grpc.py)
-  add_custom_command(OUTPUT ${_py_out}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${SAM_PYTHON_GENERATED_DIR}
-    COMMAND protobuf::protoc -I ${CMAKE_CURRENT_SOURCE_DIR}
-            --python_out=${SAM_PYTHON_GENERATED_DIR}
-            --grpc_python_out=${SAM_PYTHON_GENERATED_DIR}
-            --plugin=protoc-gen-grpc_python=${SAM_GRPC_PYTHON_PLUGIN}
-            ${SAM_PROTO_FILES}
-    DEPENDS ${SAM_PROTO_FILES}
-    COMMENT "Generating Python stubs for sam.v1")
-  add_custom_target(sam_proto_python ALL DEPENDS ${_py_out})
-endif()
+set(_py_out ${SAM_PYTHON_GENERATED_DIR}/sam/v1/environment_pb2.py
+            ${SAM_PYTHON_GENERATED_DIR}/sam/v1/environment_pb2_grpc.py)
+add_custom_command(OUTPUT ${_py_out}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${SAM_PYTHON_GENERATED_DIR}
+  COMMAND protobuf::protoc -I ${CMAKE_CURRENT_SOURCE_DIR}
+          --python_out=${SAM_PYTHON_GENERATED_DIR}
+          --grpc_python_out=${SAM_PYTHON_GENERATED_DIR}
+          --plugin=protoc-gen-grpc_python=${SAM_GRPC_PYTHON_PLUGIN}
+          ${SAM_PROTO_FILES}
+  DEPENDS ${SAM_PROTO_FILES}
+  COMMENT "Generating Python stubs for sam.v1")
+add_custom_target(sam_proto_python ALL DEPENDS ${_py_out})

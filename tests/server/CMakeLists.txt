@@ -36,10 +36,8 @@ endif()
 set_tests_properties(server.fuzz_handlers PROPERTIES TIMEOUT 120 LABELS server)
 
 # The Python client: a random episode against a real server process.
-if(TARGET sam_proto_python)
-  add_dependencies(sam_server_tests sam_proto_python)
-  add_test(NAME server.python_client
-    COMMAND /usr/bin/python3 ${SAM_SOURCE_ROOT}/scripts/python/test_env_client.py
-            --server-binary $<TARGET_FILE:sam_env_server> --stubs ${SAM_PYTHON_GENERATED_DIR})
-  set_tests_properties(server.python_client PROPERTIES TIMEOUT 120 LABELS server)
-endif()
+add_dependencies(sam_server_tests sam_proto_python)
+add_test(NAME server.python_client
+  COMMAND /usr/bin/python3 ${SAM_SOURCE_ROOT}/scripts/python/test_env_client.py
+          --server-binary $<TARGET_FILE:sam_env_server> --stubs ${SAM_PYTHON_GENERATED_DIR})
+set_tests_properties(server.python_client PROPERTIES TIMEOUT 120 LABELS server)
