@@ -38,8 +38,7 @@ services:
       env-c: {condition: service_healthy}
     entrypoint: ["sam_learner"]
     command: ["--env", "LargeColumns", "--servers", "env-a:50051,env-b:50051,env-c:50051",
-              "--envs-per-server", "2"]
-    working_dir: /runs
+              "--envs-per-server", "2", "--out", "/runs/large-columns"]
     volumes:
       - ./runs:/runs
     restart: "no"

@@ -28,8 +28,7 @@ spec:
           command: ["/bin/sh", "-c"]
           args:
             - exec sam_learner --env LargeColumns --servers "$(cat /shared/servers)"
-              --envs-per-server 2
-          workingDir: /runs
+              --envs-per-server 2 --out /runs/large-columns
           volumeMounts:
             - {name: shared, mountPath: /shared}
             - {name: runs, mountPath: /runs}
