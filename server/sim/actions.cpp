@@ -90,7 +90,11 @@ Waypoints PlanWaypoints(const EnvConfig& config, const Pose2& robot, Vec2 blade_
   plan.headings_rad.assign(w.size(), 0.0);
   plan.headings_rad[0] = robot.heading_rad;
   for (std::size_t k = 1; k < w.size(); ++k) {
-    plan.headings_rad[k] = WrapHeading(std::atan2(w[k].y_m - w[k - 1].y_m, w[k].x_m - w[k - 1].x_m));
+    // A zero-length segment (the robot's own pixel) keeps the heading; the authors' code turns
+    // such an action to face +x (atan2(0, 0)), which no policy can mean.
+    plan.headings_rad[k] = Distance(w[k - 1], w[k]) < 1e-9
+                               ? plan.headings_rad[k - 1]
+                               : WrapHeading(std::atan2(w[k].y_m - w[k - 1].y_m, w[k].x_m - w[k - 1].x_m));
   }
 
   // Pull the last waypoint back by the robot radius along the last segment (backing up if the

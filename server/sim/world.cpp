@@ -44,10 +44,19 @@ btTransform PlanarTransform(double x, double y, double z, double yaw) {
   return transform;
 }
 
+// Bullet's default pools (4096 manifolds and algorithms) cost ~20 ms of page faults per world;
+// a room has tens of bodies, and the pools fall back to the heap when full.
+btDefaultCollisionConstructionInfo SmallPools() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 256;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 256;
+  return info;
+}
+
 }  // namespace
 
 struct World::Bodies {
-  btDefaultCollisionConfiguration collision_configuration;
+  btDefaultCollisionConfiguration collision_configuration{SmallPools()};
   btCollisionDispatcher dispatcher{&collision_configuration};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;

@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
     sam::sim::Environment env(config);
     std::mt19937_64 action_random(seed);
     std::uniform_int_distribution<int> random_action(0, env.spec().num_actions - 1);
-    std::vector<double> step_ms, reset_ms, physics_ms, render_ms, mapping_ms, paths_ms, physics_steps, renders;
+    std::vector<double> step_ms, reset_ms, physics_ms, render_ms, mapping_ms, paths_ms, physics_steps, renders, physics_step_us;
     env.Reset(seed);
     reset_ms.push_back(env.last_timings().total_ms);
     for (int s = 0; s < steps; ++s) {
@@ -57,6 +57,7 @@ int main(int argc, char** argv) {
       paths_ms.push_back(t.paths_ms);
       physics_steps.push_back(result.info.physics_steps);
       renders.push_back(t.renders);
+      if (result.info.physics_steps > 0) physics_step_us.push_back(1000.0 * t.physics_ms / result.info.physics_steps);
       if (result.info.done) {
         env.Reset();
         reset_ms.push_back(env.last_timings().total_ms);
@@ -74,6 +75,7 @@ int main(int argc, char** argv) {
         {"paths_ms", Percentile(paths_ms, 0.5)},
         {"median_physics_steps", Percentile(physics_steps, 0.5)},
         {"median_renders", Percentile(renders, 0.5)},
+        {"median_physics_step_us", Percentile(physics_step_us, 0.5)},
         {"resets", reset_ms.size()},
     };
     std::cout << line.dump() << std::endl;
