@@ -71,6 +71,11 @@ int main(int argc, char** argv) {
       std::snprintf(name, sizeof(name), "/step%04d_state.png", step);
       sam::pictures::WriteImage(out_dir + name, sam::pictures::StatePicture(observation, spec.channel_names, pixel));
 
+      // The planned waypoints are the path the robot drives (up to a collision).
+      if (action >= 0 && action < spec.num_actions) {
+        const auto waypoints = env.PlanAction(action).waypoints_m;
+        path.insert(path.end(), waypoints.begin() + 1, waypoints.end() - 1);
+      }
       const sam::sim::StepResult result = env.Step(action);
       const auto& info = result.info;
       path.push_back(env.Scene().robot.position());

@@ -73,6 +73,32 @@ TEST(Environment, SpecAndObservationShape) {
   EXPECT_FLOAT_EQ(six.at(5, 0, 95), static_cast<float>(0.5 * 0.25));
 }
 
+TEST(Environment, DistanceChannelsAreMetresOverTheDiagonalTimesTheScale) {
+  EnvConfig config = PresetConfig("SmallEmpty");
+  Environment env(config);
+  Arrange(env, Pose2{-0.2, 0.01, 0.0}, {Pose2{0.4, -0.2, 0.0}});
+  const Observation& observation = env.observation();
+  // Straight ahead along a grid row: 24 px = 0.25 m from the robot.
+  const float per_metre = static_cast<float>(0.25 / std::sqrt(2.0));
+  EXPECT_NEAR(observation.at(2, 24, 48) - observation.at(2, 48, 48), 0.25f * per_metre, 1.1f / 96 * per_metre);
+  EXPECT_EQ(observation.at(2, 48, 0), 0.0f) << "outside the room is unreachable and reads 0";
+
+  EnvConfig euclidean = PresetConfig("SmallEmpty");
+  euclidean.use_shortest_path_to_receptacle_channel = false;
+  euclidean.use_distance_to_receptacle_channel = true;
+  euclidean.use_shortest_path_channel = false;
+  Environment euclidean_env(euclidean);
+  EXPECT_EQ(euclidean_env.spec().channel_names,
+            (std::vector<std::string>{"overhead_map", "robot", "distance_to_receptacle"}));
+  Arrange(euclidean_env, Pose2{-0.2, 0.175, 0.0}, {Pose2{0.4, -0.2, 0.0}});
+  const Observation& e = euclidean_env.observation();
+  // Facing +x on the receptacle's row: 0.25 m ahead is 0.25 m closer to it.
+  EXPECT_NEAR(e.at(2, 48, 48) - e.at(2, 24, 48), 0.25f * per_metre, 1.1f / 96 * per_metre);
+  float minimum = 1e9f;
+  for (float v : std::vector<float>(e.data.begin() + 2 * 96 * 96, e.data.end())) minimum = std::min(minimum, v);
+  EXPECT_EQ(minimum, 0.0f);
+}
+
 TEST(Environment, CubeAtAKnownOffsetAppearsAtTheExpectedCropPixel) {
   Environment env(PresetConfig("SmallEmpty"));
   const double forward_m = 0.2, right_m = 0.05;
