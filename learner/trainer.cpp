@@ -86,6 +86,7 @@ class TrainingRun {
     state_.action_rng.seed(config_.seed * 2 + 1);
     state_.replay_rng.seed(config_.seed * 2 + 2);
     state_.slots.resize(env_->size());
+    transitions_per_slot_.assign(env_->size(), 0);
     if (options.resume) Resume();
     WriteFileAtomically((out_ / "config.yml").string(), config_yaml_);
     const std::int64_t keep = options.resume ? state_.timestep : -1;
@@ -136,6 +137,7 @@ class TrainingRun {
     result.lost_episodes = state_.lost_episodes;
     result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
     result.losses = losses_;
+    result.transitions_per_slot = transitions_per_slot_;
     result.replay_bytes_per_transition = replay_->bytes_per_transition();
     result.replay_bytes = replay_->bytes_in_use();
     spdlog::info("run {}: {} transitions, {} episodes in {}; replay {:.0f} bytes/transition ({:.1f} MB)",
@@ -223,6 +225,7 @@ class TrainingRun {
     replay_->ReleaseFrame(slot.current_frame);
     slot.current_frame = next;
     slot.episode_actions.push_back(command.action);
+    ++transitions_per_slot_[command.slot];
     slot.episode_reward += info.reward;
     slot.episode_cubes += info.cubes;
     slot.episode_distance_m += info.distance_m;
@@ -390,6 +393,7 @@ class TrainingRun {
   std::unique_ptr<CsvLog> episodes_csv_, steps_csv_;
   std::unique_ptr<TensorBoardWriter> train_tb_, visual_tb_;
   std::vector<double> losses_;
+  std::vector<std::int64_t> transitions_per_slot_;
   Meter loss_, td_error_, q_min_, q_max_, grad_norm_;
   double last_loss_ = std::nan("");
   double steps_per_s_ = 0.0;

@@ -31,6 +31,7 @@ struct TrainerResult {
   std::vector<double> losses;  // every gradient step of this process, in order
   double replay_bytes_per_transition = 0.0;
   std::size_t replay_bytes = 0;
+  std::vector<std::int64_t> transitions_per_slot;  // stored by each instance in this process
 };
 
 TrainerResult Train(const TrainerOptions& options);

@@ -1,7 +1,27 @@
 # Learner tests: CPU, small networks, real objects.
 if(SAM_BUILD_LEARNER AND TARGET sam_learner_torch)
   find_package(Torch REQUIRED)  # imported targets are directory-scoped
+
   add_executable(sam_learner_torch_tests dqn_torch_test.cpp)
   target_link_libraries(sam_learner_torch_tests PRIVATE sam_learner_torch GTest::gtest_main)
   gtest_discover_tests(sam_learner_torch_tests DISCOVERY_TIMEOUT 60)
+
+  add_executable(sam_learner_core_tests replay_buffer_test.cpp learner_config_test.cpp logging_test.cpp)
+  target_link_libraries(sam_learner_core_tests PRIVATE sam_learner_core GTest::gtest_main)
+  target_compile_definitions(sam_learner_core_tests PRIVATE SAM_SOURCE_DIR="${SAM_SOURCE_ROOT}"
+                             SAM_LEARNER_BINARY="$<TARGET_FILE:sam_learner>")
+  add_dependencies(sam_learner_core_tests sam_learner)
+  gtest_discover_tests(sam_learner_core_tests DISCOVERY_TIMEOUT 60)
+
+  add_executable(sam_training_tests training_test.cpp)
+  target_link_libraries(sam_training_tests PRIVATE sam_training GTest::gtest_main)
+  gtest_discover_tests(sam_training_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+  if(TARGET sam_env_server AND TARGET sam_env_service)
+    add_executable(sam_remote_training_tests remote_training_test.cpp)
+    target_link_libraries(sam_remote_training_tests PRIVATE sam_training sam_env_service GTest::gtest_main)
+    target_compile_definitions(sam_remote_training_tests PRIVATE SAM_ENV_SERVER_BINARY="$<TARGET_FILE:sam_env_server>")
+    add_dependencies(sam_remote_training_tests sam_env_server)
+    gtest_discover_tests(sam_remote_training_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endif()
 endif()

@@ -1,0 +1,145 @@
+// Training against real sam_env_server processes: a 300-transition run completes and writes
+// its outputs; a server killed mid-run (and restarted on its port) is survived.
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <stdexcept>
+#include <thread>
+
+#include "learner/config_loading.h"
+#include "learner/trainer.h"
+#include "server/service/server_process.h"
+
+namespace sam::learner {
+namespace {
+
+namespace fs = std::filesystem;
+
+LearnerConfig RemoteConfig(int total_timesteps) {
+  ConfigSources sources;
+  sources.env_name = "SmallEmpty";
+  sources.overrides = {"network=small", "learning_starts=100", "total_timesteps=" + std::to_string(total_timesteps),
+                       "batch_size=4", "replay_buffer_size=500", "checkpoint_freq=100", "log_freq_steps=10",
+                       "exploration_timesteps=100", "inactivity_cutoff=25"};
+  return LoadConfig(sources);
+}
+
+int CountLines(const fs::path& path) {
+  std::ifstream in(path);
+  int lines = 0;
+  for (std::string line; std::getline(in, line);) ++lines;
+  return lines;
+}
+
+TEST(RemoteTraining, ThreeHundredTransitionsAgainstARealServer) {
+  service::ServerProcess server(SAM_ENV_SERVER_BINARY, {"--max-envs", "4"});
+  TrainerOptions options;
+  options.config = RemoteConfig(200);
+  options.out_dir = (fs::temp_directory_path() / "sam_remote_training").string();
+  fs::remove_all(options.out_dir);
+  options.device = "cpu";
+  options.show_progress = false;
+  options.servers = {server.address()};
+  options.envs_per_server = 2;
+  const TrainerResult result = Train(options);
+  EXPECT_EQ(result.transitions, 300);
+  EXPECT_EQ(result.lost_episodes, 0);
+  EXPECT_GT(result.transitions_per_slot[0], 0);
+  EXPECT_GT(result.transitions_per_slot[1], 0);
+  const fs::path out(options.out_dir);
+  EXPECT_TRUE(fs::exists(out / "policy.pt"));
+  EXPECT_TRUE(fs::exists(out / "success"));
+  EXPECT_EQ(CountLines(out / "steps.csv"), 1 + 30);
+}
+
+// A free loopback port (bound once, then released for the server to take).
+int FreePort() {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof(address));
+  socklen_t length = sizeof(address);
+  getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length);
+  close(fd);
+  return ntohs(address.sin_port);
+}
+
+// A sam_env_server on a fixed loopback port, so that a restarted one has the same address.
+class FixedPortServer {
+ public:
+  explicit FixedPortServer(int port) : port_(port) {
+    pid_ = fork();
+    if (pid_ == 0) {
+      const std::string port_text = std::to_string(port);
+      execl(SAM_ENV_SERVER_BINARY, SAM_ENV_SERVER_BINARY, "--host", "127.0.0.1", "--port", port_text.c_str(),
+            "--log-level", "warn", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!Accepting()) {
+      if (std::chrono::steady_clock::now() > deadline) throw std::runtime_error("server did not start");
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+  ~FixedPortServer() { Kill(); }
+  void Kill() {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+  }
+  std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
+
+ private:
+  bool Accepting() const {
+    const int fd = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_port = htons(static_cast<uint16_t>(port_));
+    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    const bool ok = connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof(address)) == 0;
+    close(fd);
+    return ok;
+  }
+  int port_;
+  pid_t pid_ = -1;
+};
+
+TEST(RemoteTraining, AServerThatDiesAndRestartsIsSurvived) {
+  const int port = FreePort();
+  auto doomed = std::make_unique<FixedPortServer>(port);
+  service::ServerProcess steady(SAM_ENV_SERVER_BINARY, {});
+  TrainerOptions options;
+  options.config = RemoteConfig(200);
+  options.out_dir = (fs::temp_directory_path() / "sam_remote_kill").string();
+  fs::remove_all(options.out_dir);
+  options.device = "cpu";
+  options.show_progress = false;
+  options.servers = {doomed->address(), steady.address()};
+  auto training = std::async(std::launch::async, [&] { return Train(options); });
+  // Kill the first server (SIGKILL: no goodbye) once some transitions are stored.
+  const fs::path steps = fs::path(options.out_dir) / "steps.csv";
+  while (CountLines(steps) < 1 + 6) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const std::int64_t before_kill_lines = CountLines(steps);
+  doomed->Kill();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  doomed = std::make_unique<FixedPortServer>(port);  // same address: the lost slot reconnects
+  const TrainerResult result = training.get();
+  EXPECT_EQ(result.transitions, 300);  // every transition stored; the run went on
+  EXPECT_GE(result.lost_episodes, 1);
+  EXPECT_GT(result.transitions_per_slot[1], 0);
+  EXPECT_GT(before_kill_lines, 1);
+  EXPECT_TRUE(fs::exists(fs::path(options.out_dir) / "success"));
+}
+
+}  // namespace
+}  // namespace sam::learner

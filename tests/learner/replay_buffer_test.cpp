@@ -1,0 +1,142 @@
+// Replay buffer: compact exact storage, wrap-around, uniform sampling, save/load.
+#include "learner/replay_buffer.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <sstream>
+
+namespace sam::learner {
+namespace {
+
+constexpr ObservationShape kShape{3, 4, 5};  // overhead (k/8), robot (constant), distance (float)
+
+sim::Observation MakeObservation(int tag) {
+  sim::Observation o;
+  o.channels = kShape.channels;
+  o.height = kShape.height;
+  o.width = kShape.width;
+  o.data.resize(kShape.floats());
+  const int plane = kShape.height * kShape.width;
+  for (int i = 0; i < plane; ++i) {
+    o.data[i] = static_cast<float>((i + tag) % 6) / 8.0f;          // six classes
+    o.data[plane + i] = (i % 3 == 0) ? 1.0f : 0.0f;                // the same every time
+    o.data[2 * plane + i] = 0.013f * i + 0.37f * static_cast<float>(tag);  // arbitrary floats
+  }
+  return o;
+}
+
+TEST(ReplayBuffer, StoresObservationsExactlyAndCompactly) {
+  ReplayBuffer replay(10, kShape, 1);
+  const FrameId a = replay.AddFrame(MakeObservation(1));
+  const FrameId b = replay.AddFrame(MakeObservation(2));
+  replay.Push({a, 3, 0.5f, 1.25f, b});
+  EXPECT_EQ(replay.FrameObservation(a).data, MakeObservation(1).data);
+  EXPECT_EQ(replay.FrameObservation(b).data, MakeObservation(2).data);
+  // Frame a is the first seen (the template): 3 encoding tags only. Frame b: overhead 1 byte per
+  // pixel, robot free (equal to the template), distance 4 bytes per pixel, 3 tags. Plus the record.
+  const int plane = kShape.height * kShape.width;
+  EXPECT_DOUBLE_EQ(replay.bytes_per_transition(), 3.0 + (plane * 5 + 3) + sizeof(Transition));
+}
+
+TEST(ReplayBuffer, NonEighthValuesFallBackToFloat) {
+  ReplayBuffer replay(4, kShape, 1);
+  sim::Observation o = MakeObservation(0);
+  replay.ReleaseFrame(replay.AddFrame(o));  // template: the first frame
+  o.data[3] = 0.3f;            // not k/8
+  o.data[kShape.height * kShape.width + 2] = 0.5f;  // robot channel differs from the template
+  const FrameId f = replay.AddFrame(o);
+  EXPECT_EQ(replay.FrameObservation(f).data, o.data);
+}
+
+TEST(ReplayBuffer, WrapsAroundAndFreesEvictedFrames) {
+  const int capacity = 5;
+  ReplayBuffer replay(capacity, kShape, 1);
+  FrameId current = replay.AddFrame(MakeObservation(0));
+  for (int t = 0; t < 23; ++t) {
+    const bool done = t % 7 == 6;
+    const FrameId next = done ? kNoFrame : replay.AddFrame(MakeObservation(t + 1));
+    replay.Push({current, t, static_cast<float>(t), 1.0f, next});
+    replay.ReleaseFrame(current);
+    current = done ? replay.AddFrame(MakeObservation(1000 + t)) : next;
+    EXPECT_LE(replay.size(), capacity);
+    EXPECT_LE(replay.frames_in_use(), capacity + 1 + 1);
+  }
+  EXPECT_EQ(replay.size(), capacity);
+  EXPECT_EQ(replay.total_pushed(), 23);
+  // The last five transitions (18..22) are kept, the oldest evicted.
+  std::vector<int> actions;
+  for (int i = 0; i < replay.size(); ++i) actions.push_back(replay.transition(i).action);
+  std::sort(actions.begin(), actions.end());
+  EXPECT_EQ(actions, (std::vector<int>{18, 19, 20, 21, 22}));
+  // Transition 20 ended its episode (20 % 7 == 6): no next state.
+  for (int i = 0; i < replay.size(); ++i) {
+    const Transition& t = replay.transition(i);
+    EXPECT_EQ(t.next_state == kNoFrame, t.action % 7 == 6);
+    if (t.next_state != kNoFrame) {
+      EXPECT_EQ(replay.FrameObservation(t.next_state).data, MakeObservation(t.action + 1).data);
+    }
+  }
+}
+
+TEST(ReplayBuffer, SamplesUniformlyWithoutRepeats) {
+  const int capacity = 8;
+  ReplayBuffer replay(capacity, kShape, 1);
+  FrameId current = replay.AddFrame(MakeObservation(0));
+  for (int t = 0; t < capacity; ++t) {
+    const FrameId next = replay.AddFrame(MakeObservation(t + 1));
+    replay.Push({current, t, static_cast<float>(t), 1.0f, next});
+    replay.ReleaseFrame(current);
+    current = next;
+  }
+  std::mt19937_64 rng(42);
+  TransitionBatch batch;
+  std::map<int, int> counts;
+  const int draws = 4000;
+  for (int d = 0; d < draws; ++d) {
+    replay.Sample(3, rng, &batch);
+    std::set<std::int64_t> distinct(batch.actions.begin(), batch.actions.end());
+    ASSERT_EQ(distinct.size(), 3u);
+    for (auto a : batch.actions) ++counts[static_cast<int>(a)];
+    // Decoded states line up with their actions.
+    EXPECT_FLOAT_EQ(batch.rewards[0], static_cast<float>(batch.actions[0]));
+  }
+  // Each transition expected 3/8 of draws = 1500; allow 5 standard deviations (~155).
+  for (int a = 0; a < capacity; ++a) EXPECT_NEAR(counts[a], 1500, 160) << "transition " << a;
+}
+
+TEST(ReplayBuffer, SaveLoadRoundTrip) {
+  ReplayBuffer replay(4, kShape, 1);
+  FrameId current = replay.AddFrame(MakeObservation(0));
+  for (int t = 0; t < 6; ++t) {
+    const FrameId next = replay.AddFrame(MakeObservation(t + 1));
+    replay.Push({current, t, 0.25f * t, 1.0f, next});
+    replay.ReleaseFrame(current);
+    current = next;
+  }
+  std::stringstream bytes;
+  replay.Save(bytes);
+  ReplayBuffer copy(4, kShape, 1);
+  copy.Load(bytes);
+  ASSERT_EQ(copy.size(), replay.size());
+  EXPECT_EQ(copy.total_pushed(), 6);
+  for (int i = 0; i < replay.size(); ++i) {
+    EXPECT_EQ(copy.transition(i).action, replay.transition(i).action);
+    EXPECT_EQ(copy.FrameObservation(copy.transition(i).state).data,
+              replay.FrameObservation(replay.transition(i).state).data);
+  }
+  EXPECT_EQ(copy.FrameObservation(current).data, MakeObservation(6).data);  // the held frame survives
+  std::mt19937_64 r1(3), r2(3);
+  TransitionBatch b1, b2;
+  replay.Sample(2, r1, &b1);
+  copy.Sample(2, r2, &b2);
+  EXPECT_EQ(b1.states, b2.states);
+
+  ReplayBuffer other_shape(4, {2, 4, 5}, 1);
+  std::stringstream again;
+  replay.Save(again);
+  EXPECT_THROW(other_shape.Load(again), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace sam::learner
