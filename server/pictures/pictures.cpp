@@ -113,11 +113,12 @@ cv::Mat ScenePicture(const sim::SceneSnapshot& scene, const std::vector<sim::Vec
   auto robot_point = [&](double forward, double left) {
     return sim::Vec2{robot.x_m + forward * c - left * s, robot.y_m + forward * s + left * c};
   };
-  cv::circle(image, to_px(robot_point(-0.0135, 0)), static_cast<int>(0.03 * pixels_per_meter), cv::Scalar(90, 90, 90), -1,
-             cv::LINE_AA);
+  const cv::Scalar body(70, 70, 70);
+  cv::circle(image, to_px(robot_point(-0.0135, 0)), static_cast<int>(0.03 * pixels_per_meter), body, -1, cv::LINE_AA);
   fill_polygon({robot_point(-0.0135, -0.03), robot_point(0.0565, -0.03), robot_point(0.0565, 0.03), robot_point(-0.0135, 0.03)},
-               cv::Scalar(90, 90, 90));
-  cv::line(image, to_px(robot.position()), to_px(robot_point(0.0565, 0)), cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
+               body);
+  cv::line(image, to_px(robot_point(0.0565, -0.03)), to_px(robot_point(0.0565, 0.03)), cv::Scalar(40, 40, 220), 3,
+           cv::LINE_AA);  // the blade
   return image;
 }
 
