@@ -189,8 +189,9 @@ void WriteCurvePng(const EvaluationResult& result, const std::string& path) {
   const auto font = cv::FONT_HERSHEY_SIMPLEX;
   cv::putText(image, "distance travelled (m), max " + std::to_string(max_distance).substr(0, 5), {left, height - 15},
               font, 0.5, cv::Scalar(0, 0, 0));
-  cv::putText(image, "cubes", {5, top + 10}, font, 0.5, cv::Scalar(0, 0, 0));
-  cv::putText(image, std::to_string(max_cubes), {30, top + 15}, font, 0.45, cv::Scalar(0, 0, 0));
+  cv::putText(image, "cubes", {5, height / 2}, font, 0.5, cv::Scalar(0, 0, 0));
+  cv::putText(image, std::to_string(max_cubes), {left - 25, top + 5}, font, 0.45, cv::Scalar(0, 0, 0));
+  cv::putText(image, "0", {left - 15, height - bottom}, font, 0.45, cv::Scalar(0, 0, 0));
   char title[96];
   std::snprintf(title, sizeof(title), "cubes vs distance, %zu episodes, mean %.2f +- %.2f", result.episodes.size(),
                 result.mean_cubes, result.std_cubes);

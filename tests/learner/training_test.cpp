@@ -150,3 +150,26 @@ TEST(Evaluation, SameSeedsSameEpisodesAndTheJsonSummary) {
 
 }  // namespace
 }  // namespace sam::learner
+
+namespace sam::learner {
+namespace {
+
+TEST(Training, ParallelInProcessInstancesAllContribute) {
+  TrainerOptions options = Options("sam_training_two_envs");
+  options.num_envs = 2;
+  const TrainerResult result = Train(options);
+  EXPECT_EQ(result.transitions, 40);
+  ASSERT_EQ(result.transitions_per_slot.size(), 2u);
+  EXPECT_EQ(result.transitions_per_slot[0] + result.transitions_per_slot[1], 40);
+  EXPECT_GT(result.transitions_per_slot[0], 10);
+  EXPECT_GT(result.transitions_per_slot[1], 10);
+}
+
+TEST(ServerAddresses, NamesExpandToOneServerPerAddress) {
+  EXPECT_EQ(ExpandServerAddresses({"localhost:50051"}), (std::vector<std::string>{"127.0.0.1:50051"}));
+  EXPECT_EQ(ExpandServerAddresses({"10.1.2.3:7", "[::1]:9"}), (std::vector<std::string>{"10.1.2.3:7", "[::1]:9"}));
+  EXPECT_THROW(ExpandServerAddresses({"no-such-host.invalid:1"}), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace sam::learner
