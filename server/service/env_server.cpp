@@ -85,9 +85,14 @@ void EnvServer::Shutdown(std::chrono::milliseconds grace) {
     wake_.notify_all();
   }
   if (housekeeping_.joinable()) housekeeping_.join();
-  spdlog::info("shutting down: no new calls, finishing in-flight ones");
+  spdlog::info("shutting down: no new work, finishing the steps in flight");
   server_->GetHealthCheckService()->SetServingStatus(false);
-  server_->Shutdown(std::chrono::system_clock::now() + grace);
+  if (!service_->DrainWork(grace)) {
+    spdlog::warn("work still running after the {} ms grace period; cancelling it", grace.count());
+  }
+  // Everything has finished: a short deadline lets the last responses go out, then idle
+  // connections and open streams are closed instead of waiting for their clients.
+  server_->Shutdown(std::chrono::system_clock::now() + std::chrono::milliseconds(250));
   server_->Wait();
   const int closed = service_->CloseAll();
   spdlog::info("shut down after {} steps; closed {} instances", service_->steps_total(), closed);

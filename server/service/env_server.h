@@ -39,8 +39,9 @@ class EnvServer {
   std::string address() const;  // host:port as clients dial it
   EnvironmentService& service() { return *service_; }
 
-  // Stops accepting calls, lets in-flight calls finish (cancelling those still running after
-  // `grace`), then closes every instance. Idempotent and thread-safe.
+  // Refuses new work (UNAVAILABLE), lets the work in flight finish (at most `grace`), stops
+  // the gRPC server (closing idle connections and open streams), then closes every instance.
+  // Idempotent and thread-safe.
   void Shutdown(std::chrono::milliseconds grace = std::chrono::milliseconds(5000));
 
  private:

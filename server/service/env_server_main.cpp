@@ -5,14 +5,48 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <csignal>
 #include <cstdlib>
-#include <pthread.h>
+#include <stdexcept>
 
 #include "server/service/env_server.h"
 #include "server/sim/config.h"
 
 namespace {
+
+// SIGINT/SIGTERM write their number to this pipe; main waits on it. A handler (rather than a
+// blocked mask and sigwait) works whichever thread the signal lands on, including threads
+// that libraries start with their own signal masks.
+int g_stop_pipe[2] = {-1, -1};
+
+extern "C" void OnStopSignal(int signal_number) {
+  const unsigned char byte = static_cast<unsigned char>(signal_number);
+  const int saved_errno = errno;
+  [[maybe_unused]] const ssize_t written = write(g_stop_pipe[1], &byte, 1);
+  errno = saved_errno;
+}
+
+void InstallStopHandlers() {
+  if (pipe2(g_stop_pipe, O_CLOEXEC) != 0) throw std::runtime_error("cannot create the stop-signal pipe");
+  struct sigaction action {};
+  action.sa_handler = OnStopSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+int WaitForStopSignal() {
+  unsigned char byte = 0;
+  while (read(g_stop_pipe[0], &byte, 1) != 1) {
+    if (errno != EINTR) return 0;
+  }
+  return byte;
+}
 
 std::string JoinNames(const std::vector<std::string>& names) {
   std::string joined;
@@ -66,12 +100,7 @@ int main(int argc, char** argv) {
   options.idle_timeout = std::chrono::milliseconds(static_cast<long long>(idle_timeout_s * 1000.0));
   options.stats_interval = std::chrono::milliseconds(static_cast<long long>(stats_interval_s * 1000.0));
 
-  // Block the stop signals in every thread (gRPC's and ours inherit this mask); main waits for them.
-  sigset_t stop_signals;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGINT);
-  sigaddset(&stop_signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  InstallStopHandlers();
 
   std::unique_ptr<sam::service::EnvServer> server;
   try {
@@ -84,9 +113,8 @@ int main(int argc, char** argv) {
   std::printf("sam_env_server ready on %s\n", server->address().c_str());
   std::fflush(stdout);
 
-  int signal_number = 0;
-  sigwait(&stop_signals, &signal_number);
-  spdlog::info("received {}", signal_number == SIGTERM ? "SIGTERM" : "SIGINT");
+  const int signal_number = WaitForStopSignal();
+  spdlog::info("received {}", signal_number == SIGTERM ? "SIGTERM" : signal_number == SIGINT ? "SIGINT" : "stop");
   server->Shutdown();
   server.reset();
   return EXIT_SUCCESS;

@@ -46,6 +46,7 @@ const char* CodeName(grpc::StatusCode code) {
     case grpc::StatusCode::FAILED_PRECONDITION: return "FAILED_PRECONDITION";
     case grpc::StatusCode::RESOURCE_EXHAUSTED: return "RESOURCE_EXHAUSTED";
     case grpc::StatusCode::UNAUTHENTICATED: return "UNAUTHENTICATED";
+    case grpc::StatusCode::UNAVAILABLE: return "UNAVAILABLE";
     case grpc::StatusCode::INTERNAL: return "INTERNAL";
     default: return "status";
   }
@@ -120,22 +121,53 @@ grpc::Status EnvironmentService::GetServerInfo(grpc::ServerContext* context, con
 
 grpc::Status EnvironmentService::CreateEnv(grpc::ServerContext* context, const v1::CreateEnvRequest* request,
                                            v1::CreateEnvResponse* response) {
-  return Handle("CreateEnv", context, [&] { DoCreate(*request, response); });
+  return Handle("CreateEnv", context, [&] {
+    WorkGuard work(*this);
+    DoCreate(*request, response);
+  });
 }
 
 grpc::Status EnvironmentService::Reset(grpc::ServerContext* context, const v1::ResetRequest* request,
                                        v1::ResetResponse* response) {
-  return Handle("Reset", context, [&] { DoReset(*request, response); });
+  return Handle("Reset", context, [&] {
+    WorkGuard work(*this);
+    DoReset(*request, response);
+  });
 }
 
 grpc::Status EnvironmentService::Step(grpc::ServerContext* context, const v1::StepRequest* request,
                                       v1::StepResponse* response) {
-  return Handle("Step", context, [&] { DoStep(*request, response); });
+  return Handle("Step", context, [&] {
+    WorkGuard work(*this);
+    DoStep(*request, response);
+  });
 }
 
 grpc::Status EnvironmentService::CloseEnv(grpc::ServerContext* context, const v1::CloseEnvRequest* request,
                                           v1::CloseEnvResponse*) {
-  return Handle("CloseEnv", context, [&] { DoClose(*request); });
+  return Handle("CloseEnv", context, [&] {
+    WorkGuard work(*this);
+    DoClose(*request);
+  });
+}
+
+EnvironmentService::WorkGuard::WorkGuard(EnvironmentService& service) : service_(service) {
+  std::lock_guard lock(service_.work_mutex_);
+  if (service_.draining_) {
+    throw ShuttingDownError("the server is shutting down and takes no new work; use another server");
+  }
+  ++service_.work_running_;
+}
+
+EnvironmentService::WorkGuard::~WorkGuard() {
+  std::lock_guard lock(service_.work_mutex_);
+  if (--service_.work_running_ == 0) service_.work_done_.notify_all();
+}
+
+bool EnvironmentService::DrainWork(std::chrono::milliseconds grace) {
+  std::unique_lock lock(work_mutex_);
+  draining_ = true;
+  return work_done_.wait_for(lock, grace, [&] { return work_running_ == 0; });
 }
 
 grpc::Status EnvironmentService::StepStream(
@@ -153,7 +185,10 @@ grpc::Status EnvironmentService::StepStream(
                               bound_env_id + "' but a request names '" + request.env_id() + "'");
       }
       response.Clear();
-      DoStep(request, &response);
+      {
+        WorkGuard work(*this);  // a draining server ends the stream here with UNAVAILABLE
+        DoStep(request, &response);
+      }
       if (!stream->Write(response)) return;  // client went away
     }
   });

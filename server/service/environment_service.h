@@ -5,6 +5,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <cstdint>
 #include <string>
 
@@ -48,6 +50,11 @@ class EnvironmentService final : public v1::Environment::Service {
   int CloseIdle(std::chrono::steady_clock::duration idle_timeout);
   int CloseAll();
 
+  // Shutdown, first half: from now on new work is refused with UNAVAILABLE; waits until the
+  // work already running (creating, resetting, stepping, closing) has finished or `grace`
+  // has passed. Returns whether everything finished.
+  bool DrainWork(std::chrono::milliseconds grace);
+
   int instances_in_use() const { return registry_.size(); }
   std::uint64_t steps_total() const { return steps_total_.load(std::memory_order_relaxed); }
   int num_workers() const { return pool_.num_workers(); }
@@ -63,10 +70,27 @@ class EnvironmentService final : public v1::Environment::Service {
   void DoClose(const v1::CloseEnvRequest& request);
   void DestroyOnWorker(const std::shared_ptr<EnvInstance>& instance);
 
+  // Counts one piece of running work; refuses it (ShuttingDownError) once draining.
+  class WorkGuard {
+   public:
+    explicit WorkGuard(EnvironmentService& service);
+    ~WorkGuard();
+    WorkGuard(const WorkGuard&) = delete;
+    WorkGuard& operator=(const WorkGuard&) = delete;
+
+   private:
+    EnvironmentService& service_;
+  };
+
   EnvServiceOptions options_;
   PinnedWorkerPool pool_;
   InstanceRegistry registry_;
   std::atomic<std::uint64_t> steps_total_{0};
+
+  std::mutex work_mutex_;
+  std::condition_variable work_done_;
+  int work_running_ = 0;  // guarded by work_mutex_
+  bool draining_ = false;  // guarded by work_mutex_
 };
 
 }  // namespace sam::service

@@ -20,9 +20,9 @@ class ServerProcess {
 
   const std::string& address() const { return address_; }
   pid_t pid() const { return pid_; }
-  // Sends SIGTERM and waits up to `timeout_s`; returns the exit status (or 128+signal; -1 if it
-  // had to be killed).
-  int Stop(double timeout_s = 30.0);
+  // Sends `signal_number` (SIGTERM = 15 by default) and waits up to `timeout_s`; returns the
+  // exit status (or 128+signal; -1 if it had to be killed).
+  int Stop(double timeout_s = 30.0, int signal_number = 15);
 
  private:
   pid_t pid_ = -1;

@@ -24,4 +24,10 @@ class BadRequestError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+// The server is shutting down and takes no new work.
+class ShuttingDownError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace sam::service

@@ -23,6 +23,8 @@ grpc::Status StatusFromException(const std::exception_ptr& error) {
     return {grpc::StatusCode::FAILED_PRECONDITION, e.what()};
   } catch (const CapacityError& e) {
     return {grpc::StatusCode::RESOURCE_EXHAUSTED, e.what()};
+  } catch (const ShuttingDownError& e) {
+    return {grpc::StatusCode::UNAVAILABLE, e.what()};
   } catch (const std::exception& e) {
     return {grpc::StatusCode::INTERNAL, std::string("internal error: ") + e.what()};
   } catch (...) {

@@ -13,6 +13,7 @@ namespace sam::service {
 //   BadRequestError                            -> INVALID_ARGUMENT
 //   sim::EpisodeStateError                     -> FAILED_PRECONDITION
 //   CapacityError                              -> RESOURCE_EXHAUSTED
+//   ShuttingDownError                          -> UNAVAILABLE
 //   anything else                              -> INTERNAL
 // Call from inside a catch block.
 grpc::Status StatusFromCurrentException();

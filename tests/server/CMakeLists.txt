@@ -9,6 +9,7 @@ add_executable(sam_server_tests
   env_server_limits_test.cpp
   env_server_logging_test.cpp
   env_server_security_test.cpp
+  env_server_shutdown_test.cpp
   env_server_standard_services_test.cpp
   instance_registry_test.cpp
   pinned_worker_pool_test.cpp

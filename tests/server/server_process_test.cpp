@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <thread>
 
@@ -65,7 +66,9 @@ TEST(ServerProcess, SigtermFinishesInFlightStepsAndExitsZero) {
           if (result.info.done) client->Reset(created.env_id);
         }
       } catch (const client::EnvClientError& error) {
-        // After SIGTERM: UNAVAILABLE (no new calls) or NOT_FOUND (instances closed) only.
+        // After SIGTERM: UNAVAILABLE (no new work), NOT_FOUND (instances closed) or CANCELLED
+        // (a call that reached the server as it closed). env_server_shutdown_test.cpp checks
+        // that no step that ran was lost.
         if (error.code() != client::RpcCode::kUnavailable && error.code() != client::RpcCode::kNotFound &&
             error.code() != client::RpcCode::kCancelled) {
           bad_error = true;
@@ -80,6 +83,20 @@ TEST(ServerProcess, SigtermFinishesInFlightStepsAndExitsZero) {
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10));
   for (auto& thread : steppers) thread.join();
   EXPECT_FALSE(bad_error);
+}
+
+TEST(ServerProcess, SigintClosesInstancesAndExitsZero) {
+  service::ServerProcess server(SAM_ENV_SERVER_BINARY, {"--stats-interval", "0"});
+  client::EnvClientOptions options;
+  options.address = server.address();
+  client::EnvClient client(options);
+  const auto created = client.CreateEnv({"SmallEmpty", {}, 1});
+  client.Reset(created.env_id, 1);
+  client.Step(created.env_id, 4000);
+  // The client's connection stays open and idle: shutdown must not wait for it to go away.
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(server.Stop(20.0, SIGINT), 0);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
 }
 
 }  // namespace
