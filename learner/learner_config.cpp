@@ -21,10 +21,9 @@ std::string Join(const std::vector<std::string>& names) {
 }
 
 std::string FormatDouble(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
+  char text[32];
+  const auto result = std::to_chars(text, text + sizeof(text), value);
+  return std::string(text, result.ptr);
 }
 
 bool IsNullText(std::string_view text) { return text == "null" || text == "~" || text == "None" || text.empty(); }
@@ -313,7 +312,7 @@ nlohmann::json TypedValue(std::string_view key, const std::string& text) {
     auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), number);
     if (ec == std::errc() && ptr == text.data() + text.size()) {
       if (text.find_first_of(".eE") == std::string::npos) return std::stoll(text);
-      return number;
+      return number;  // nlohmann::json prints the shortest text that reads back as this double
     }
     return text;
   }
@@ -331,17 +330,21 @@ nlohmann::json TypedValue(std::string_view key, const std::string& text) {
 }  // namespace
 
 std::string ToYaml(const LearnerConfig& config) {
-  YAML::Emitter out;
-  out << YAML::BeginMap;
+  // One "key: value" line per key, sorted, as the authors' files are written.
+  std::string yaml;
   for (const auto& [key, text] : ToKeyValues(config)) {
     const nlohmann::json typed = TypedValue(key, text);
-    out << YAML::Key << key << YAML::Value;
-    if (typed.is_null()) out << YAML::Null;
-    else if (typed.is_string()) out << text;
-    else out << text;
+    std::string value;
+    if (typed.is_string()) {
+      YAML::Emitter scalar;
+      scalar << text;
+      value = scalar.c_str();
+    } else {
+      value = typed.dump();
+    }
+    yaml += key + ": " + value + "\n";
   }
-  out << YAML::EndMap;
-  return std::string(out.c_str()) + "\n";
+  return yaml;
 }
 
 std::string ToJson(const LearnerConfig& config) {
