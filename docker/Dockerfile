@@ -1,6 +1,7 @@
 # sam_env_server (and sam_learner) image. Installs exactly what CI installs, through the same
 # scripts/setup.sh, so the image cannot drift from what the tests run on.
-#   docker build -f docker/Dockerfile -t sam:latest .
+#   docker build -f docker/Dockerfile -t sam:latest .     (from the repository root; BuildKit
+#   applies docker/Dockerfile.dockerignore, which keeps local build trees out of the context)
 FROM debian:12 AS build
 WORKDIR /src
 COPY scripts/setup.sh scripts/setup.sh
