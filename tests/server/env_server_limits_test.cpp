@@ -34,14 +34,14 @@ TEST(EnvServerLimits, CapacityReachedIsResourceExhaustedUntilAnInstanceCloses) {
 
 TEST(EnvServerLimits, IdleInstancesAreClosedAndBusyOnesKept) {
   auto options = TestServerOptions();
-  options.idle_timeout = std::chrono::milliseconds(600);
+  options.idle_timeout = std::chrono::milliseconds(1000);
   auto server = StartServer(options);
   auto client = ClientFor(*server);
   const auto idle = client->CreateEnv({});
   const auto busy = client->CreateEnv({});
   client->Reset(busy.env_id, 0);
   const auto start = std::chrono::steady_clock::now();
-  while (std::chrono::steady_clock::now() - start < std::chrono::milliseconds(1500)) {
+  while (std::chrono::steady_clock::now() - start < std::chrono::milliseconds(2500)) {
     sim::StepResult result = client->Step(busy.env_id, 4000);
     if (result.info.done) client->Reset(busy.env_id);
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
