@@ -9,10 +9,12 @@
 #include <string>
 #include <unordered_set>
 
+#include <zlib.h>
+
 namespace sam::learner {
 namespace {
 
-constexpr std::uint64_t kMagic = 0x53414d5245504c31ULL;  // "SAMREPL1"
+constexpr std::uint64_t kMagic = 0x53414d5245504c32ULL;  // "SAMREPL2"
 
 template <typename T>
 void WritePod(std::ostream& out, const T& value) {
@@ -90,6 +92,18 @@ FrameId ReplayBuffer::AddFrame(const sim::Observation& observation) {
       std::memcpy(frame.bytes.data() + offset, values, plane * sizeof(float));
     }
   }
+  frame.raw_size = frame.bytes.size();
+  frame.deflated = false;
+  if (!frame.bytes.empty()) {
+    uLongf packed_size = compressBound(frame.bytes.size());
+    std::vector<std::uint8_t> packed(packed_size);
+    if (compress2(packed.data(), &packed_size, frame.bytes.data(), frame.bytes.size(), 1) == Z_OK &&
+        packed_size < frame.bytes.size()) {
+      packed.resize(packed_size);
+      frame.bytes = std::move(packed);
+      frame.deflated = true;
+    }
+  }
   frame.bytes.shrink_to_fit();
   return id;
 }
@@ -129,6 +143,18 @@ void ReplayBuffer::DecodeFrame(FrameId id, float* out) const {
   assert(id >= 0 && id < static_cast<FrameId>(frames_.size()) && frames_[id].references > 0);
   const Frame& frame = frames_[id];
   const std::size_t plane = static_cast<std::size_t>(shape_.height) * shape_.width;
+  const std::uint8_t* raw = frame.bytes.data();
+  thread_local std::vector<std::uint8_t> inflated;
+  if (frame.deflated) {
+    inflated.resize(frame.raw_size);
+    uLongf size = frame.raw_size;
+    const int status = uncompress(inflated.data(), &size, frame.bytes.data(), frame.bytes.size());
+    if (status != Z_OK || size != frame.raw_size) {
+      throw std::runtime_error("replay frame " + std::to_string(id) + " does not inflate (zlib status " +
+                               std::to_string(status) + ")");
+    }
+    raw = inflated.data();
+  }
   std::size_t offset = 0;
   for (int c = 0; c < shape_.channels; ++c) {
     float* channel = out + c * plane;
@@ -137,11 +163,11 @@ void ReplayBuffer::DecodeFrame(FrameId id, float* out) const {
         std::memcpy(channel, template_.data() + c * plane, plane * sizeof(float));
         break;
       case Encoding::kEighths:
-        for (std::size_t i = 0; i < plane; ++i) channel[i] = static_cast<float>(frame.bytes[offset + i]) / 8.0f;
+        for (std::size_t i = 0; i < plane; ++i) channel[i] = static_cast<float>(raw[offset + i]) / 8.0f;
         offset += plane;
         break;
       case Encoding::kFloat:
-        std::memcpy(channel, frame.bytes.data() + offset, plane * sizeof(float));
+        std::memcpy(channel, raw + offset, plane * sizeof(float));
         offset += plane * sizeof(float);
         break;
     }
@@ -221,6 +247,8 @@ void ReplayBuffer::Save(std::ostream& out) const {
     WritePod<std::int32_t>(out, frame.references);
     if (frame.references == 0) continue;
     out.write(reinterpret_cast<const char*>(frame.encodings.data()), frame.encodings.size());
+    WritePod<std::uint64_t>(out, frame.raw_size);
+    WritePod<std::uint8_t>(out, frame.deflated ? 1 : 0);
     WritePod<std::uint64_t>(out, frame.bytes.size());
     out.write(reinterpret_cast<const char*>(frame.bytes.data()), frame.bytes.size());
   }
@@ -259,6 +287,8 @@ void ReplayBuffer::Load(std::istream& in) {
     if (frame.references == 0) continue;
     frame.encodings.resize(shape_.channels);
     in.read(reinterpret_cast<char*>(frame.encodings.data()), frame.encodings.size());
+    frame.raw_size = ReadPod<std::uint64_t>(in);
+    frame.deflated = ReadPod<std::uint8_t>(in) != 0;
     frame.bytes.resize(ReadPod<std::uint64_t>(in));
     in.read(reinterpret_cast<char*>(frame.bytes.data()), frame.bytes.size());
   }

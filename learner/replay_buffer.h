@@ -1,7 +1,8 @@
 // Uniform experience replay that stores each observation once and each channel as compactly as
 // is exact: a channel identical to the one first seen (the robot disk, the position channels)
 // takes no bytes, a channel whose values are all k/8 (the overhead map's six classes) takes one
-// byte per pixel, anything else is float32.
+// byte per pixel, anything else is float32; then each frame's bytes are deflated (zlib, level 1,
+// lossless), which shrinks the smooth distance channels about six-fold.
 //
 // Observations live in reference-counted frame slots. An actor adds its current observation
 // once (AddFrame), and a transition refers to its state frame and to its next-state frame, which
@@ -86,7 +87,9 @@ class ReplayBuffer {
   struct Frame {
     int references = 0;
     std::vector<Encoding> encodings;  // per channel
-    std::vector<std::uint8_t> bytes;  // concatenated non-template channels
+    std::uint64_t raw_size = 0;       // bytes of the concatenated non-template channels
+    bool deflated = false;            // `bytes` holds them deflated (else raw)
+    std::vector<std::uint8_t> bytes;
   };
 
   void AddReference(FrameId frame);

@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace sam::learner {
@@ -33,10 +36,40 @@ TEST(ReplayBuffer, StoresObservationsExactlyAndCompactly) {
   replay.Push({a, 3, 0.5f, 1.25f, b});
   EXPECT_EQ(replay.FrameObservation(a).data, MakeObservation(1).data);
   EXPECT_EQ(replay.FrameObservation(b).data, MakeObservation(2).data);
-  // Frame a is the first seen (the template): 3 encoding tags only. Frame b: overhead 1 byte per
-  // pixel, robot free (equal to the template), distance 4 bytes per pixel, 3 tags. Plus the record.
+  // Frame a is the first seen (the template): 3 encoding tags only. Frame b at most: overhead 1
+  // byte per pixel, robot free (equal to the template), distance 4 bytes per pixel, 3 tags (less
+  // where deflate shrinks them). Plus the record.
   const int plane = kShape.height * kShape.width;
-  EXPECT_DOUBLE_EQ(replay.bytes_per_transition(), 3.0 + (plane * 5 + 3) + sizeof(Transition));
+  EXPECT_LE(replay.bytes_per_transition(), 3.0 + (plane * 5 + 3) + sizeof(Transition));
+  EXPECT_GT(replay.bytes_per_transition(), 3.0 + 3 + sizeof(Transition));
+}
+
+TEST(ReplayBuffer, SmoothDistanceChannelsDeflateLosslessly) {
+  // A 96x96 frame like the simulation's: overhead classes in blocks, a constant robot disk and
+  // two distance fields (smooth, float).
+  const ObservationShape shape{4, 96, 96};
+  ReplayBuffer replay(4, shape, 1);
+  auto make = [&](float shift) {
+    sim::Observation o;
+    o.channels = 4;
+    o.height = o.width = 96;
+    o.data.resize(shape.floats());
+    for (int r = 0; r < 96; ++r) {
+      for (int c = 0; c < 96; ++c) {
+        const int i = r * 96 + c;
+        o.data[i] = static_cast<float>(((r / 12 + c / 16) % 4) + 1) / 8.0f;
+        o.data[9216 + i] = (r - 48) * (r - 48) + (c - 48) * (c - 48) < 36 ? 1.0f : 0.0f;
+        o.data[2 * 9216 + i] = 0.25f * (std::abs(r - 48) + std::abs(c - 48)) / 96.0f + shift;
+        o.data[3 * 9216 + i] = 0.25f * (std::max(r, 95 - c)) / 96.0f;
+      }
+    }
+    return o;
+  };
+  const FrameId a = replay.AddFrame(make(0.0f));
+  const FrameId b = replay.AddFrame(make(0.01f));
+  replay.Push({a, 0, 0.0f, 1.0f, b});
+  EXPECT_EQ(replay.FrameObservation(b).data, make(0.01f).data);
+  EXPECT_LT(replay.bytes_per_transition(), (9216 + 2 * 9216 * 4) / 3.0);
 }
 
 TEST(ReplayBuffer, NonEighthValuesFallBackToFloat) {
