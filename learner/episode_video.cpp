@@ -75,13 +75,13 @@ class EpisodeVideo::Impl {
   int frame_count = 0;
 };
 
-EpisodeVideo::EpisodeVideo(std::string path_stem, int pixels_per_metre, double frames_per_s) : impl_(new Impl) {
+EpisodeVideo::EpisodeVideo(std::string path_stem, int pixels_per_metre, double frames_per_s) : impl_(std::make_unique<Impl>()) {
   impl_->stem = std::move(path_stem);
   impl_->ppm = pixels_per_metre;
   impl_->fps = frames_per_s;
 }
 
-EpisodeVideo::~EpisodeVideo() { delete impl_; }
+EpisodeVideo::~EpisodeVideo() = default;
 
 void EpisodeVideo::AddFrame(const sim::SceneSnapshot& scene) {
   impl_->trajectory.push_back(scene.robot.position());

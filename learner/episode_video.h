@@ -2,6 +2,7 @@
 // trajectory), like the paper's Fig. 10: an MP4 when OpenCV can encode one, else PNG frames.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -20,7 +21,7 @@ class EpisodeVideo {
 
  private:
   class Impl;
-  Impl* impl_;
+  std::unique_ptr<Impl> impl_;
 };
 
 // One top-down picture of a scene with a trajectory drawn in (BGR, 8-bit), encoded as PNG.

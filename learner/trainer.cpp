@@ -252,7 +252,7 @@ class TrainingRun {
       ++state_.episodes;
       ++slot.episodes_started;
       slot.needs_reset = true;
-      EndEpisode(command.slot, slot);
+      EndEpisode(slot);
     }
     if (state_.timestep % config_.log_freq_steps == 0) LogSteps();
     const std::int64_t total = config_.total_timesteps_with_warm_up();
@@ -264,7 +264,7 @@ class TrainingRun {
            (options_.stop_after_transitions >= 0 && state_.timestep >= options_.stop_after_transitions);
   }
 
-  void EndEpisode(int slot_index, const SlotState& slot) {
+  void EndEpisode(const SlotState& slot) {
     const double wall_s = std::chrono::duration<double>(Clock::now() - run_start_).count();
     episodes_csv_->Row({static_cast<double>(state_.timestep), static_cast<double>(state_.episodes),
                         static_cast<double>(slot.episode_cubes), slot.episode_reward, slot.episode_distance_m,
@@ -277,7 +277,6 @@ class TrainingRun {
     train_tb_->AddScalar("cumulative_reward", slot.episode_reward, state_.timestep);
     train_tb_->AddScalar("episodes", static_cast<double>(state_.episodes), state_.timestep);
     train_tb_->Flush();
-    (void)slot_index;
     if (config_.policy_type == PolicyType::kDenseActionSpace && state_.episodes % config_.visualization_freq_episodes == 0 &&
         replay_->size() > 0) {
       // The most recent stored state, its Q map and the greedy pixel.
