@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <random>
@@ -14,6 +16,7 @@
 #include <spdlog/spdlog.h>
 
 #include "learner/episode_video.h"
+#include "learner/q_map_picture.h"
 
 namespace sam::learner {
 
@@ -32,7 +35,7 @@ EvaluationResult Evaluate(QFunction* policy, VectorEnv& env, const EvaluationOpt
     sim::Observation observation;
   };
   std::vector<Slot> slots(env.size());
-  int next_episode = 0, finished = 0;
+  int next_episode = 0, finished = 0, pictures_written = 0;
   std::unique_ptr<EpisodeVideo> video;
   const std::size_t floats = static_cast<std::size_t>(spec.channels) * spec.height * spec.width;
   while (finished < options.episodes) {
@@ -68,7 +71,19 @@ EvaluationResult Evaluate(QFunction* policy, VectorEnv& env, const EvaluationOpt
       }
       const std::vector<float> q = policy->QValues(states.data(), static_cast<int>(greedy.size()));
       for (std::size_t g = 0; g < greedy.size(); ++g) {
-        commands[greedy[g]].action = Argmax(q.data() + g * spec.num_actions, spec.num_actions);
+        SlotCommand& command = commands[greedy[g]];
+        command.action = Argmax(q.data() + g * spec.num_actions, spec.num_actions);
+        const Slot& slot = slots[command.slot];
+        if (!options.pictures_dir.empty() && slot.episode == 0 && pictures_written < options.max_pictures &&
+            spec.num_actions == spec.height * spec.width) {
+          const std::vector<float> q_map(q.begin() + g * spec.num_actions, q.begin() + (g + 1) * spec.num_actions);
+          char name[48];
+          std::snprintf(name, sizeof(name), "q_map_step_%04d.png", result.episodes[0].steps);
+          std::filesystem::create_directories(options.pictures_dir);
+          WritePicture(StateAndQMapPicture(slot.observation, q_map, command.action),
+                       (std::filesystem::path(options.pictures_dir) / name).string());
+          ++pictures_written;
+        }
       }
     }
     std::vector<SlotOutcome> outcomes = env.Run(commands);

@@ -17,6 +17,8 @@ struct EvaluationOptions {
   std::uint64_t seed = 0;
   double epsilon = 0.01;
   std::string video_path_stem;  // non-empty: video of the first episode (in-process instances only)
+  std::string pictures_dir;     // non-empty: state + Q-map picture of the first episode's greedy steps
+  int max_pictures = 50;
   int max_steps_per_episode = 100000;  // safety net; the environment's inactivity cutoff ends episodes
 };
 

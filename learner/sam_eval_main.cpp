@@ -35,6 +35,8 @@ int main(int argc, char** argv) {
   app.add_option("--device", device, "auto, cpu or cuda")->check(CLI::IsMember({"auto", "cpu", "cuda"}));
   app.add_flag("--random", random_policy, "uniformly random actions instead of a model");
   app.add_flag("--video", video, "record the first episode (in-process instances only)");
+  int pictures = 0;
+  app.add_option("--pictures", pictures, "write state + Q-map pictures of the first episode's first N greedy steps");
   CLI11_PARSE(app, argc, argv);
   try {
     if (model.empty() && !random_policy) throw std::invalid_argument("give --model policy.pt or --random");
@@ -60,6 +62,10 @@ int main(int argc, char** argv) {
       policy = std::make_unique<TorchScriptPolicy>(model, spec.channels, spec.height, spec.width, device);
     }
     if (video) options.video_path_stem = (fs::path(out_dir) / "episode_0").string();
+    if (pictures > 0) {
+      options.pictures_dir = (fs::path(out_dir) / "q_maps").string();
+      options.max_pictures = pictures;
+    }
     const EvaluationResult result = Evaluate(policy.get(), *env, options);
     const std::string json = EvaluationJson(result);
     std::ofstream(fs::path(out_dir) / "eval.json") << json << "\n";

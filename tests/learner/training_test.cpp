@@ -114,7 +114,13 @@ TEST(Evaluation, SameSeedsSameEpisodesAndTheJsonSummary) {
   EvaluationOptions eval;
   eval.episodes = 3;
   eval.video_path_stem = (fs::path(options.out_dir) / "episode_0").string();
+  eval.pictures_dir = (fs::path(options.out_dir) / "q_maps").string();
+  eval.max_pictures = 2;
   const EvaluationResult a = Evaluate(&policy, *env, eval);
+  int pictures = 0;
+  for (const auto& entry : fs::directory_iterator(eval.pictures_dir)) pictures += entry.path().extension() == ".png";
+  EXPECT_EQ(pictures, 2);
+  eval.pictures_dir.clear();
   ASSERT_EQ(a.episodes.size(), 3u);
   EXPECT_EQ(a.episodes[0].seed, 0u);
   EXPECT_EQ(a.episodes[2].seed, 2u);
