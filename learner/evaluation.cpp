@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <memory>
 #include <random>
 #include <stdexcept>
+#include <thread>
 
 #include <spdlog/spdlog.h>
 
@@ -87,6 +89,9 @@ EvaluationResult Evaluate(QFunction* policy, VectorEnv& env, const EvaluationOpt
       }
     }
     std::vector<SlotOutcome> outcomes = env.Run(commands);
+    if (std::none_of(outcomes.begin(), outcomes.end(), [](const SlotOutcome& o) { return o.ok; })) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));  // every instance is reconnecting
+    }
     for (std::size_t k = 0; k < outcomes.size(); ++k) {
       Slot& slot = slots[commands[k].slot];
       EpisodeEvaluation& episode = result.episodes[slot.episode];
