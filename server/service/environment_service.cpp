@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <chrono>
 #include <thread>
 
 #include "server/client/proto_convert.h"
@@ -253,7 +254,10 @@ void EnvironmentService::DoStep(const v1::StepRequest& request, v1::StepResponse
   }
   pool_.Submit(instance.worker_index, [&instance, action, response] {
          if (!instance.environment) throw UnknownEnvError("env_id '" + instance.env_id + "' was closed");
+         const auto start = std::chrono::steady_clock::now();
          const sim::StepResult result = instance.environment->Step(static_cast<int>(action));
+         response->set_server_step_ms(
+             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
          wire::StepResultToProto(result, response);
        }).get();
   steps_total_.fetch_add(1, std::memory_order_relaxed);
