@@ -1,68 +1,42 @@
 #include "server/sim/config.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <functional>
-#include <sstream>
 
 #include "server/sim/constants.h"
+#include "server/sim/text_values.h"
 
 namespace sam::sim {
 namespace {
 
-std::string Join(const std::vector<std::string>& names) {
-  std::string joined;
-  for (const auto& name : names) joined += (joined.empty() ? "" : ", ") + name;
-  return joined;
-}
+std::string Join(const std::vector<std::string>& names) { return JoinNames(names); }
 
-std::string FormatDouble(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
+std::string FormatDouble(double value) { return FormatDoubleText(value); }
+
+[[noreturn]] void Fail(std::string_view key, std::string_view text, std::string_view why) {
+  throw ConfigError("config key '" + std::string(key) + "': '" + std::string(text) + "' " + std::string(why));
 }
 
 bool ParseBool(std::string_view key, std::string_view text) {
-  if (text == "true" || text == "True" || text == "1") return true;
-  if (text == "false" || text == "False" || text == "0") return false;
-  throw ConfigError("config key '" + std::string(key) + "': '" + std::string(text) +
-                    "' is not a boolean (allowed: true, false)");
+  if (text == "1") return true;
+  if (text == "0") return false;
+  if (auto value = ParseBoolText(text)) return *value;
+  Fail(key, text, "is not a boolean (allowed: true, false)");
 }
 
 double ParseDouble(std::string_view key, std::string_view text) {
-  double value = 0.0;
-  const auto* end = text.data() + text.size();
-  auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end || !std::isfinite(value)) {
-    throw ConfigError("config key '" + std::string(key) + "': '" + std::string(text) +
-                      "' is not a finite number");
-  }
-  return value;
+  if (auto value = ParseFiniteText(text)) return *value;
+  Fail(key, text, "is not a finite number");
 }
 
 template <typename Int>
 Int ParseInteger(std::string_view key, std::string_view text) {
-  Int value = 0;
-  const auto* end = text.data() + text.size();
-  auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end) {
-    // Accept integral floats such as "10.0", as YAML writers sometimes produce them.
-    double as_double = 0.0;
-    auto [dptr, dec] = std::from_chars(text.data(), end, as_double);
-    if (dec == std::errc() && dptr == end && std::floor(as_double) == as_double &&
-        as_double >= static_cast<double>(std::numeric_limits<Int>::min()) &&
-        as_double <= static_cast<double>(std::numeric_limits<Int>::max())) {
-      return static_cast<Int>(as_double);
-    }
-    throw ConfigError("config key '" + std::string(key) + "': '" + std::string(text) +
-                      "' is not an integer");
-  }
-  return value;
+  if (auto value = ParseIntegerText<Int>(text)) return *value;
+  Fail(key, text, "is not an integer");
 }
 
-bool IsNull(std::string_view text) { return text == "null" || text == "~" || text == "None" || text.empty(); }
+bool IsNull(std::string_view text) { return IsNullText(text); }
 
 struct KeyAccess {
   std::string name;
