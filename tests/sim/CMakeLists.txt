@@ -8,3 +8,6 @@ foreach(test_source ${SAM_SIM_TESTS})
   target_link_libraries(${target} PRIVATE sam_sim sam_pictures GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${target} TEST_PREFIX "sim." DISCOVERY_TIMEOUT 60)
 endforeach()
+
+add_test(NAME sim.tools COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_test.sh
+         $<TARGET_FILE:sam_env_tool> $<TARGET_FILE:sam_bench_env>)

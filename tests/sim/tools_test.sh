@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# sam_env_tool writes both pictures per step and one line per step; sam_bench_env prints one
+# JSON line per environment with every field; bad flags fail with a message.
+set -euo pipefail
+tool=$1 bench=$2
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+
+"$tool" --env SmallColumns --seed 1 --steps 3 --out "$out/random" > "$out/random.txt"
+[ "$(grep -c '^step ' "$out/random.txt")" -eq 3 ]
+for k in 0000 0001 0002; do
+  [ -s "$out/random/step${k}_state.png" ] && [ -s "$out/random/step${k}_scene.png" ]
+done
+"$tool" --env SmallEmpty --steps 5 --actions 2352,2400,100 --out "$out/scripted" > "$out/scripted.txt"
+grep -q '^step   0 action  2352' "$out/scripted.txt"
+grep -q '^step   2 action   100' "$out/scripted.txt"
+"$tool" --forward --steps 2 --out "$out/forward" | grep -q 'action  2352'
+if "$tool" --actions 1,x --out "$out/bad" 2> "$out/bad.txt"; then exit 1; fi
+grep -q "'x' is not an integer" "$out/bad.txt"
+if "$tool" --actions 99999 --out "$out/bad" 2> "$out/bad2.txt"; then exit 1; fi
+grep -q "outside \[0, 9216)" "$out/bad2.txt"
+
+"$bench" --env SmallEmpty --env LargeDivider --steps 5 > "$out/bench.txt"
+[ "$(wc -l < "$out/bench.txt")" -eq 2 ]
+for key in env steps median_step_ms p90_step_ms median_reset_ms physics_ms render_ms mapping_ms paths_ms; do
+  grep -q "\"$key\":" "$out/bench.txt"
+done
+echo "tools test passed"
