@@ -20,7 +20,7 @@ if(SAM_BUILD_LEARNER)
     episode_video.cpp
   )
   target_include_directories(sam_learner_core PUBLIC ${SAM_SOURCE_ROOT})
-  target_link_libraries(sam_learner_core PUBLIC sam_sim yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog ZLIB::ZLIB
+  target_link_libraries(sam_learner_core PUBLIC sam_sim sam_pictures yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog ZLIB::ZLIB
                         opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 
   # Networks, the DQN update and TorchScript: the only LibTorch translation units.

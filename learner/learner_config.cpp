@@ -1,5 +1,7 @@
 #include "learner/learner_config.h"
 
+#include "server/sim/text_values.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -14,19 +16,11 @@
 namespace sam::learner {
 namespace {
 
-std::string Join(const std::vector<std::string>& names) {
-  std::string joined;
-  for (const auto& name : names) joined += (joined.empty() ? "" : ", ") + name;
-  return joined;
-}
+using sim::FormatDoubleText;
+using sim::IsNullText;
 
-std::string FormatDouble(double value) {
-  char text[32];
-  const auto result = std::to_chars(text, text + sizeof(text), value);
-  return std::string(text, result.ptr);
-}
-
-bool IsNullText(std::string_view text) { return text == "null" || text == "~" || text == "None" || text.empty(); }
+std::string Join(const std::vector<std::string>& names) { return sim::JoinNames(names); }
+std::string FormatDouble(double value) { return FormatDoubleText(value); }
 
 [[noreturn]] void Fail(std::string_view key, std::string_view value, std::string_view origin, std::string_view why) {
   throw LearnerConfigError("config key '" + std::string(key) + "' (" + std::string(origin) + "): '" +
@@ -34,32 +28,18 @@ bool IsNullText(std::string_view text) { return text == "null" || text == "~" ||
 }
 
 bool ParseBool(std::string_view key, std::string_view text, std::string_view origin) {
-  if (text == "true" || text == "True") return true;
-  if (text == "false" || text == "False") return false;
+  if (auto value = sim::ParseBoolText(text)) return *value;
   Fail(key, text, origin, "is not a boolean (expected true or false)");
 }
 
 double ParseDouble(std::string_view key, std::string_view text, std::string_view origin) {
-  double value = 0.0;
-  const char* end = text.data() + text.size();
-  auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end || !std::isfinite(value)) Fail(key, text, origin, "is not a finite number");
-  return value;
+  if (auto value = sim::ParseFiniteText(text)) return *value;
+  Fail(key, text, origin, "is not a finite number");
 }
 
 template <typename Int>
 Int ParseInteger(std::string_view key, std::string_view text, std::string_view origin) {
-  Int value = 0;
-  const char* end = text.data() + text.size();
-  auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec == std::errc() && ptr == end) return value;
-  double as_double = 0.0;
-  auto [dptr, dec] = std::from_chars(text.data(), end, as_double);
-  if (dec == std::errc() && dptr == end && std::floor(as_double) == as_double &&
-      as_double >= static_cast<double>(std::numeric_limits<Int>::min()) &&
-      as_double <= static_cast<double>(std::numeric_limits<Int>::max())) {
-    return static_cast<Int>(as_double);
-  }
+  if (auto value = sim::ParseIntegerText<Int>(text)) return *value;
   Fail(key, text, origin, "is not an integer");
 }
 

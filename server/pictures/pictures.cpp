@@ -73,10 +73,42 @@ cv::Mat QValuePicture(const sim::Observation& observation, const std::vector<flo
   return picture;
 }
 
+cv::Mat StateBesideQValuePicture(const sim::Observation& observation, const std::vector<float>& q_values,
+                                 std::optional<ActionPixel> action, int scale) {
+  auto bytes = [](const cv::Mat& plane) {
+    double low = 0, high = 0;
+    cv::minMaxLoc(plane, &low, &high);
+    cv::Mat result;
+    plane.convertTo(result, CV_8U, 255.0 / std::max(high - low, 1e-9), -low * 255.0 / std::max(high - low, 1e-9));
+    return result;
+  };
+  cv::Mat overhead;
+  ChannelMat(observation, 0).convertTo(overhead, CV_8U, 255.0);
+  cv::Mat robot = observation.channels > 1 ? bytes(ChannelMat(observation, 1)) : overhead;
+  cv::Mat distance = bytes(ChannelMat(observation, observation.channels - 1));
+  cv::Mat state;
+  cv::merge(std::vector<cv::Mat>{distance, overhead, robot}, state);
+  cv::resize(state, state, cv::Size(observation.width * scale, observation.height * scale), 0, 0, cv::INTER_NEAREST);
+  MarkAction(state, action, scale);
+  cv::Mat picture;
+  cv::hconcat(state, QValuePicture(observation, q_values, action, scale), picture);
+  return picture;
+}
+
+std::vector<unsigned char> EncodePng(const cv::Mat& image) {
+  std::vector<unsigned char> png;
+  if (!cv::imencode(".png", image, png)) {
+    throw std::runtime_error("EncodePng: could not encode a " + std::to_string(image.cols) + "x" +
+                             std::to_string(image.rows) + " image");
+  }
+  return png;
+}
+
 cv::Mat ScenePicture(const sim::SceneSnapshot& scene, const std::vector<sim::Vec2>& path, double pixels_per_meter) {
   const double margin_m = 0.05;
-  const int width = static_cast<int>(std::ceil((scene.room_length_m + 2 * margin_m) * pixels_per_meter));
-  const int height = static_cast<int>(std::ceil((scene.room_width_m + 2 * margin_m) * pixels_per_meter));
+  auto even = [](double size) { return 2 * static_cast<int>(std::ceil(size / 2)); };
+  const int width = even((scene.room_length_m + 2 * margin_m) * pixels_per_meter);
+  const int height = even((scene.room_width_m + 2 * margin_m) * pixels_per_meter);
   cv::Mat image(height, width, CV_8UC3, cv::Scalar(200, 200, 200));
   auto to_px = [&](sim::Vec2 p) {
     return cv::Point(static_cast<int>(std::lround((p.x_m + scene.room_length_m / 2 + margin_m) * pixels_per_meter)),

@@ -26,8 +26,17 @@ cv::Mat StatePicture(const sim::Observation& observation, const std::vector<std:
 cv::Mat QValuePicture(const sim::Observation& observation, const std::vector<float>& q_values,
                       std::optional<ActionPixel> action = std::nullopt, int scale = 4);
 
-// The room from above: floor, receptacle, obstacles, cubes, robot, and `path` (robot origins).
+// The state as the authors draw it (blue = last distance channel, green = overhead map, red =
+// robot) beside its Q-value map (QValuePicture), the chosen pixel marked on both.
+cv::Mat StateBesideQValuePicture(const sim::Observation& observation, const std::vector<float>& q_values,
+                                 std::optional<ActionPixel> action = std::nullopt, int scale = 3);
+
+// The room from above: floor, receptacle, obstacles, cubes, robot, and `path` (robot origins);
+// even width and height, as video encoders want.
 cv::Mat ScenePicture(const sim::SceneSnapshot& scene, const std::vector<sim::Vec2>& path, double pixels_per_meter = 400);
+
+// PNG bytes of an image (for TensorBoard and files); throws std::runtime_error if encoding fails.
+std::vector<unsigned char> EncodePng(const cv::Mat& image);
 
 // Writes an image atomically (temporary file, then rename); throws std::runtime_error naming the path.
 void WriteImage(const std::string& path, const cv::Mat& image);
