@@ -28,7 +28,7 @@ fi
 # A first look at the environment: one short episode with pictures of every step.
 build/server/tools/sam_env_tool --env SmallEmpty --seed 0 --steps 10 --out "$run_dir/environment_preview"
 
-if [ -f "$run_dir/checkpoints/latest.json" ] || ls "$run_dir"/checkpoints/* >/dev/null 2>&1; then
+if [ -e "$run_dir/checkpoints/latest" ]; then
   build/learner/sam_learner --resume "$run_dir"
 else
   build/learner/sam_learner --config "$experiment" "${overrides[@]}" --out "$run_dir"
