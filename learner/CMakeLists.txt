@@ -36,9 +36,9 @@ if(SAM_BUILD_LEARNER)
   target_link_libraries(sam_learner_torch PUBLIC sam_learner_core ${TORCH_LIBRARIES})
 
   # Environment instances: in-process threads, or remote servers through sam_env_client.
-  add_library(sam_vector_env STATIC slot_worker.cpp vector_env.cpp in_process_vector_env.cpp remote_vector_env.cpp)
+  add_library(sam_vector_env STATIC vector_env.cpp in_process_vector_env.cpp remote_vector_env.cpp)
   target_include_directories(sam_vector_env PUBLIC ${SAM_SOURCE_ROOT})
-  target_link_libraries(sam_vector_env PUBLIC sam_sim sam_env_client Threads::Threads spdlog::spdlog)
+  target_link_libraries(sam_vector_env PUBLIC sam_sim sam_env_client sam_concurrency Threads::Threads spdlog::spdlog)
 
   # Training loop, checkpoints, evaluation.
   add_library(sam_training STATIC checkpoint.cpp trainer.cpp evaluation.cpp)

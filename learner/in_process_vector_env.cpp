@@ -1,7 +1,7 @@
 // In-process instances: one sim::Environment per slot, created and stepped on its own thread.
 #include <cassert>
 
-#include "learner/slot_worker.h"
+#include "server/concurrency/serial_worker.h"
 #include "learner/vector_env.h"
 
 namespace sam::learner {
@@ -15,7 +15,7 @@ class InProcessVectorEnv : public VectorEnv {
     environments_.resize(count);
     std::vector<std::future<void>> created;
     for (int i = 0; i < count; ++i) {
-      workers_[i] = std::make_unique<SlotWorker>();
+      workers_[i] = std::make_unique<concurrency::SerialWorker>();
       created.push_back(workers_[i]->Submit([this, i, config] {
         environments_[i] = std::make_unique<sim::Environment>(config);
       }));
@@ -68,7 +68,7 @@ class InProcessVectorEnv : public VectorEnv {
   std::string Describe() const override { return std::to_string(size()) + " in-process instance(s)"; }
 
  private:
-  std::vector<std::unique_ptr<SlotWorker>> workers_;
+  std::vector<std::unique_ptr<concurrency::SerialWorker>> workers_;
   std::vector<std::unique_ptr<sim::Environment>> environments_;
   sim::EnvSpec spec_;
 };

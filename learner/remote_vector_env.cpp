@@ -8,7 +8,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "learner/slot_worker.h"
+#include "server/concurrency/serial_worker.h"
 #include "learner/vector_env.h"
 #include "server/client/env_client.h"
 
@@ -24,7 +24,7 @@ struct RemoteSlot {
   std::unique_ptr<client::RemoteEnvironment> env;  // null while lost
   Clock::time_point next_attempt = Clock::now();
   std::chrono::milliseconds backoff = kFirstBackoff;
-  std::unique_ptr<SlotWorker> worker;
+  std::unique_ptr<concurrency::SerialWorker> worker;
 };
 
 class RemoteVectorEnv : public VectorEnv {
@@ -41,7 +41,7 @@ class RemoteVectorEnv : public VectorEnv {
       for (int k = 0; k < envs_per_server; ++k) {
         auto slot = std::make_unique<RemoteSlot>();
         slot->client = shared;
-        slot->worker = std::make_unique<SlotWorker>();
+        slot->worker = std::make_unique<concurrency::SerialWorker>();
         slots_.push_back(std::move(slot));
       }
     }

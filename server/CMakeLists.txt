@@ -1,5 +1,6 @@
 add_subdirectory(sim)
 add_subdirectory(pictures)
+add_subdirectory(concurrency)
 add_subdirectory(tools)
 foreach(part service client)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)

@@ -3,14 +3,11 @@
 // EGL context and Bullet world never change threads), while distinct instances run in parallel.
 #pragma once
 
-#include <condition_variable>
-#include <deque>
-#include <functional>
 #include <future>
 #include <memory>
-#include <mutex>
-#include <thread>
 #include <vector>
+
+#include "server/concurrency/serial_worker.h"
 
 namespace sam::service {
 
@@ -27,25 +24,13 @@ class PinnedWorkerPool {
   // thrown by the task reach the caller through the future.
   template <typename Task>
   auto Submit(int worker_index, Task task) -> std::future<decltype(task())> {
-    using Result = decltype(task());
-    auto packaged = std::make_shared<std::packaged_task<Result()>>(std::move(task));
-    std::future<Result> result = packaged->get_future();
-    Enqueue(worker_index, [packaged] { (*packaged)(); });
-    return result;
+    return Worker(worker_index).Submit(std::move(task));
   }
 
  private:
-  struct Worker {
-    std::mutex mutex;
-    std::condition_variable wake;
-    std::deque<std::function<void()>> queue;
-    bool stopping = false;
-    std::thread thread;
-  };
-  void Enqueue(int worker_index, std::function<void()> task);
-  static void Run(Worker& worker);
+  concurrency::SerialWorker& Worker(int worker_index);
 
-  std::vector<std::unique_ptr<Worker>> workers_;
+  std::vector<std::unique_ptr<concurrency::SerialWorker>> workers_;
 };
 
 }  // namespace sam::service

@@ -1,0 +1,4 @@
+add_library(sam_concurrency serial_worker.cpp)
+target_include_directories(sam_concurrency PUBLIC ${SAM_SOURCE_ROOT})
+target_link_libraries(sam_concurrency PUBLIC Threads::Threads)
+set_target_properties(sam_concurrency PROPERTIES POSITION_INDEPENDENT_CODE ON)
