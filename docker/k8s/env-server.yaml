@@ -1,6 +1,9 @@
 # Env servers: a Deployment with one server per node (pod anti-affinity) behind a headless
 # Service, whose DNS name resolves to every ready pod's IP. Scale with
 #   kubectl scale deployment/sam-env --replicas=N
+# The token comes from the Secret sam-token (key "token"), mounted as a file, never on a
+# command line:
+#   kubectl create secret generic sam-token --from-literal=token="$(openssl rand -hex 32)"
 apiVersion: apps/v1
 kind: Deployment
 metadata:
@@ -26,7 +29,10 @@ spec:
           image: sam:latest
           imagePullPolicy: IfNotPresent
           # The image's entrypoint is sam_env_server --host 0.0.0.0 --port 50051.
-          args: ["--env", "LargeColumns", "--threads", "0", "--max-envs", "32", "--idle-timeout", "1800"]
+          args: ["--env", "LargeColumns", "--threads", "0", "--max-envs", "32", "--idle-timeout", "1800",
+                 "--token-file", "/secrets/sam/token"]
+          volumeMounts:
+            - {name: sam-token, mountPath: /secrets/sam, readOnly: true}
           ports:
             - {name: grpc, containerPort: 50051}
           readinessProbe:
@@ -38,6 +44,9 @@ spec:
           resources:
             requests: {cpu: "2", memory: 2Gi}
             limits: {memory: 8Gi}
+      volumes:
+        - name: sam-token
+          secret: {secretName: sam-token, defaultMode: 0400}
 ---
 apiVersion: v1
 kind: Service

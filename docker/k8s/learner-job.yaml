@@ -12,6 +12,8 @@ spec:
       volumes:
         - {name: shared, emptyDir: {}}
         - {name: runs, persistentVolumeClaim: {claimName: sam-runs}}
+        - name: sam-token  # the servers' token (see env-server.yaml), as a file
+          secret: {secretName: sam-token, defaultMode: 0400}
       initContainers:
         - name: find-env-servers
           image: sam:latest
@@ -28,10 +30,11 @@ spec:
           command: ["/bin/sh", "-c"]
           args:
             - exec sam_learner --env LargeColumns --servers "$(cat /shared/servers)"
-              --envs-per-server 2 --out /runs/large-columns
+              --envs-per-server 2 --token-file /secrets/sam/token --out /runs/large-columns
           volumeMounts:
             - {name: shared, mountPath: /shared}
             - {name: runs, mountPath: /runs}
+            - {name: sam-token, mountPath: /secrets/sam, readOnly: true}
           resources:
             requests: {cpu: "4", memory: 8Gi}
 ---

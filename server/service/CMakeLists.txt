@@ -4,13 +4,16 @@ find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
 
 add_library(sam_env_service STATIC
+  access_tokens.cpp
   config_from_proto.cpp
   env_server.cpp
   environment_service.cpp
   instance_registry.cpp
+  log_rate_limiter.cpp
   pinned_worker_pool.cpp
   server_process.cpp
-  status_from_exception.cpp)
+  status_from_exception.cpp
+  step_stream_reactor.cpp)
 target_include_directories(sam_env_service PUBLIC ${SAM_SOURCE_ROOT})
 target_compile_definitions(sam_env_service PRIVATE SAM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sam_env_service

@@ -3,6 +3,7 @@
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
 #include <grpcpp/health_check_service_interface.h>
+#include <grpcpp/resource_quota.h>
 #include <spdlog/spdlog.h>
 
 #include <fstream>
@@ -47,6 +48,14 @@ EnvServer::EnvServer(const EnvServerOptions& options) : options_(options) {
   if (options.port < 0 || options.port > 65535) {
     throw std::runtime_error("port must be in [0, 65535] (0 = any free port); got " + std::to_string(options.port));
   }
+  if (options.max_threads < 4) {
+    throw std::runtime_error("max_threads must be >= 4 (gRPC needs a few to poll); got " +
+                             std::to_string(options.max_threads));
+  }
+  if (options.max_calls_per_connection < 1) {
+    throw std::runtime_error("max_calls_per_connection must be >= 1; got " +
+                             std::to_string(options.max_calls_per_connection));
+  }
   service_ = std::make_unique<EnvironmentService>(options.service);
 
   grpc::EnableDefaultHealthCheckService(true);
@@ -57,6 +66,10 @@ EnvServer::EnvServer(const EnvServerOptions& options) : options_(options) {
   builder.RegisterService(service_.get());
   builder.SetMaxReceiveMessageSize(4 * 1024 * 1024);
   builder.SetMaxSendMessageSize(64 * 1024 * 1024);
+  grpc::ResourceQuota quota("sam_env_server");
+  quota.SetMaxThreads(options.max_threads);
+  builder.SetResourceQuota(quota);
+  builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, options.max_calls_per_connection);
   server_ = builder.BuildAndStart();
   if (!server_ || port_ == 0) {
     throw std::runtime_error("cannot listen on " + listen_address + " (in use, or not an address of this machine)");
@@ -65,7 +78,10 @@ EnvServer::EnvServer(const EnvServerOptions& options) : options_(options) {
   spdlog::info("sam_env_server {} listening on {} ({}), default env {}, {} workers, at most {} instances{}{}",
                ServerVersion(), address(), options.tls_cert_path.empty() ? "plaintext" : "TLS",
                options.service.default_env_name, service_->num_workers(), options.service.max_envs,
-               options.service.token.empty() ? "" : ", token required",
+               service_->tokens().empty()
+                   ? std::string()
+                   : fmt::format(", token required ({} token{})", service_->tokens().size(),
+                                 service_->tokens().size() == 1 ? "" : "s"),
                options.idle_timeout.count() > 0
                    ? fmt::format(", idle timeout {:.1f} s", options.idle_timeout.count() / 1000.0)
                    : std::string());
@@ -88,7 +104,12 @@ void EnvServer::Shutdown(std::chrono::milliseconds grace) {
   spdlog::info("shutting down: no new work, finishing the steps in flight");
   server_->GetHealthCheckService()->SetServingStatus(false);
   if (!service_->DrainWork(grace)) {
-    spdlog::warn("work still running after the {} ms grace period; cancelling it", grace.count());
+    spdlog::warn("work still running after the {} ms grace period; abandoning it at its next physics step",
+                 grace.count());
+    service_->AbandonRunningWork();
+    if (!service_->DrainWork(options_.abandon_timeout)) {
+      spdlog::error("work still running {} ms after it was abandoned", options_.abandon_timeout.count());
+    }
   }
   // Everything has finished: a short deadline lets the last responses go out, then idle
   // connections and open streams are closed instead of waiting for their clients.

@@ -24,6 +24,12 @@ struct EnvServerOptions {
   std::chrono::milliseconds stats_interval{10000};  // throughput log period; 0 = never
   std::string tls_cert_path;  // PEM certificate chain; with tls_key_path enables TLS
   std::string tls_key_path;   // PEM private key
+  // gRPC's own limits: threads serving unary calls (past it new calls get RESOURCE_EXHAUSTED)
+  // and concurrent calls on one client connection (HTTP/2 MAX_CONCURRENT_STREAMS).
+  int max_threads = 64;
+  int max_calls_per_connection = 128;
+  // After the drain's grace, running steps are abandoned; this long is allowed for that.
+  std::chrono::milliseconds abandon_timeout{2000};
 };
 
 class EnvServer {
@@ -39,9 +45,10 @@ class EnvServer {
   std::string address() const;  // host:port as clients dial it
   EnvironmentService& service() { return *service_; }
 
-  // Refuses new work (UNAVAILABLE), lets the work in flight finish (at most `grace`), stops
-  // the gRPC server (closing idle connections and open streams), then closes every instance.
-  // Idempotent and thread-safe.
+  // Refuses new work (UNAVAILABLE), lets the work in flight finish (at most `grace`), abandons
+  // what is still running at its next physics step (its clients get UNAVAILABLE), stops the gRPC
+  // server (closing idle connections and open streams), then closes every instance. Returns
+  // within about grace + 0.5 s. Idempotent and thread-safe.
   void Shutdown(std::chrono::milliseconds grace = std::chrono::milliseconds(5000));
 
  private:

@@ -81,9 +81,25 @@ int main(int argc, char** argv) {
   app.add_option("--idle-timeout", idle_timeout_s,
                  "seconds: instances unused this long are closed (0 = never)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
-  app.add_option("--token", options.service.token,
+  std::string token_file;
+  auto* token_option = app.add_option("--token", options.service.token,
                  "require 'authorization: Bearer <token>' metadata on every Environment call "
-                 "(health and reflection stay open for probes)");
+                 "(health and reflection stay open for probes). Visible to every local user in the "
+                 "process list: prefer --token-file or SAM_TOKEN");
+  app.add_option("--token-file", token_file,
+                 "file of tokens, one 'NAME TOKEN' per line (or one bare TOKEN): each caller's "
+                 "instances can be used only with the token that created them")
+      ->check(CLI::ExistingFile)
+      ->excludes(token_option);
+  app.add_option("--max-streams", options.service.max_streams,
+                 "StepStreams open at once (more: RESOURCE_EXHAUSTED)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--max-threads", options.max_threads,
+                 "threads gRPC may use for unary calls (more calls at once: RESOURCE_EXHAUSTED)")
+      ->capture_default_str()->check(CLI::Range(4, 100000));
+  app.add_option("--max-calls-per-connection", options.max_calls_per_connection,
+                 "calls one client connection may have open at once (HTTP/2 MAX_CONCURRENT_STREAMS)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--tls-cert", options.tls_cert_path, "PEM certificate chain; with --tls-key serves TLS")
       ->check(CLI::ExistingFile);
   app.add_option("--tls-key", options.tls_key_path, "PEM private key of --tls-cert")->check(CLI::ExistingFile);
@@ -99,6 +115,19 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::from_str(log_level));
   options.idle_timeout = std::chrono::milliseconds(static_cast<long long>(idle_timeout_s * 1000.0));
   options.stats_interval = std::chrono::milliseconds(static_cast<long long>(stats_interval_s * 1000.0));
+
+  if (!token_file.empty()) {
+    try {
+      options.service.named_tokens = sam::service::ReadTokenFile(token_file);
+    } catch (const std::exception& error) {
+      spdlog::critical("cannot start: {}", error.what());
+      return 2;
+    }
+  } else if (options.service.token.empty()) {
+    if (const char* from_env = std::getenv("SAM_TOKEN"); from_env != nullptr && *from_env != '\0') {
+      options.service.token = from_env;
+    }
+  }
 
   InstallStopHandlers();
 

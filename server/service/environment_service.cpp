@@ -10,8 +10,10 @@
 #include "server/service/config_from_proto.h"
 #include "server/service/service_errors.h"
 #include "server/service/status_from_exception.h"
+#include "server/service/step_stream_reactor.h"
 #include "server/sim/config.h"
 #include "server/sim/environment.h"
+#include "server/sim/text_values.h"
 
 #ifndef SAM_VERSION
 #define SAM_VERSION "unknown"
@@ -34,6 +36,12 @@ const std::string& CheckedDefaultEnvName(const std::string& name) {
   return name;
 }
 
+AccessTokens MakeTokens(const EnvServiceOptions& options) {
+  std::vector<NamedToken> tokens = options.named_tokens;
+  if (!options.token.empty()) tokens.insert(tokens.begin(), NamedToken{"default", options.token});
+  return AccessTokens(std::move(tokens));
+}
+
 void RequireEnvId(const std::string& env_id, const char* rpc) {
   if (env_id.empty()) {
     throw BadRequestError(std::string(rpc) + ": env_id is empty; pass the env_id that CreateEnv returned");
@@ -42,9 +50,11 @@ void RequireEnvId(const std::string& env_id, const char* rpc) {
 
 const char* CodeName(grpc::StatusCode code) {
   switch (code) {
+    case grpc::StatusCode::CANCELLED: return "CANCELLED";
     case grpc::StatusCode::NOT_FOUND: return "NOT_FOUND";
     case grpc::StatusCode::INVALID_ARGUMENT: return "INVALID_ARGUMENT";
     case grpc::StatusCode::FAILED_PRECONDITION: return "FAILED_PRECONDITION";
+    case grpc::StatusCode::PERMISSION_DENIED: return "PERMISSION_DENIED";
     case grpc::StatusCode::RESOURCE_EXHAUSTED: return "RESOURCE_EXHAUSTED";
     case grpc::StatusCode::UNAUTHENTICATED: return "UNAUTHENTICATED";
     case grpc::StatusCode::UNAVAILABLE: return "UNAVAILABLE";
@@ -53,64 +63,76 @@ const char* CodeName(grpc::StatusCode code) {
   }
 }
 
+// Whether the client of a unary call has stopped waiting for its answer.
+bool ClientGaveUp(const grpc::ServerContext& context) {
+  return const_cast<grpc::ServerContext&>(context).IsCancelled() ||
+         context.deadline() <= std::chrono::system_clock::now();
+}
+
 }  // namespace
 
 EnvironmentService::EnvironmentService(const EnvServiceOptions& options)
     : options_(options),
+      tokens_(MakeTokens(options)),
       pool_(ResolveThreads(options.threads)),
-      registry_(options.max_envs, pool_.num_workers()) {
+      registry_(options.max_envs, pool_.num_workers()),
+      log_limiter_(10, std::chrono::seconds(10)) {
   CheckedDefaultEnvName(options_.default_env_name);
+  if (options.max_streams < 1) {
+    throw std::invalid_argument("max_streams must be >= 1; got " + std::to_string(options.max_streams));
+  }
 }
 
 EnvironmentService::~EnvironmentService() { CloseAll(); }
 
-grpc::Status EnvironmentService::CheckToken(const grpc::ServerContext* context) const {
-  if (options_.token.empty()) return grpc::Status::OK;
-  const auto& metadata = context->client_metadata();
+std::string EnvironmentService::Authenticate(const grpc::ServerContextBase& context) const {
+  if (tokens_.empty()) return "";
+  const auto& metadata = context.client_metadata();
   auto found = metadata.find("authorization");
   if (found == metadata.end()) {
-    return {grpc::StatusCode::UNAUTHENTICATED,
-            "missing 'authorization' metadata: this server requires 'authorization: Bearer <token>'"};
+    throw UnauthenticatedError(
+        "missing 'authorization' metadata: this server requires 'authorization: Bearer <token>'");
   }
   const std::string_view value(found->second.data(), found->second.size());
-  const std::string expected = "Bearer " + options_.token;
-  // Compare every byte so the time taken does not reveal the matching prefix length.
-  bool equal = value.size() == expected.size();
-  unsigned char difference = 0;
-  for (std::size_t i = 0; i < expected.size(); ++i) {
-    difference |= static_cast<unsigned char>(expected[i] ^ (i < value.size() ? value[i] : 0));
+  if (auto name = tokens_.Match(value)) return *name;
+  throw UnauthenticatedError("wrong 'authorization' metadata (" + std::to_string(value.size()) +
+                             " bytes): expected 'Bearer <token>' with one of the server's tokens");
+}
+
+grpc::Status EnvironmentService::Failed(const char* rpc, const std::string& peer, const grpc::Status& status) {
+  std::string message = status.error_message();
+  if (message.size() > kMaxStatusMessageChars) message = sim::ExcerptForMessage(message, kMaxStatusMessageChars);
+  const char* code = CodeName(status.error_code());
+  const LogRateLimiter::Decision decision = log_limiter_.Check(std::string(rpc) + " " + code);
+  if (decision.log) {
+    const std::string held_back =
+        decision.suppressed_before == 0
+            ? std::string()
+            : fmt::format(" ({} similar {} {} failures not logged)", decision.suppressed_before, rpc, code);
+    const auto level =
+        status.error_code() == grpc::StatusCode::INTERNAL ? spdlog::level::err : spdlog::level::warn;
+    spdlog::log(level, "{} from {}: {}: {}{}", rpc, sim::ExcerptForMessage(peer), code,
+                sim::ExcerptForMessage(message, 300), held_back);
   }
-  if (!equal || difference != 0) {
-    return {grpc::StatusCode::UNAUTHENTICATED,
-            "wrong 'authorization' metadata (" + std::to_string(value.size()) +
-                " bytes): expected 'Bearer <token>' with the server's --token"};
-  }
-  return grpc::Status::OK;
+  return {status.error_code(), message};
 }
 
 template <typename Body>
-grpc::Status EnvironmentService::Handle(const char* rpc, const grpc::ServerContext* context, Body&& body) {
-  grpc::Status status = CheckToken(context);
-  if (status.ok()) {
-    try {
-      body();
-      return grpc::Status::OK;
-    } catch (...) {
-      status = StatusFromCurrentException();
-    }
+grpc::Status EnvironmentService::Handle(const char* rpc, grpc::ServerContext* context, Body&& body) {
+  grpc::Status status;
+  try {
+    const std::string caller = Authenticate(*context);
+    body(caller);
+    return grpc::Status::OK;
+  } catch (...) {
+    status = StatusFromCurrentException();
   }
-  const std::string peer = context->peer();
-  if (status.error_code() == grpc::StatusCode::INTERNAL) {
-    spdlog::error("{} from {}: {}: {}", rpc, peer, CodeName(status.error_code()), status.error_message());
-  } else {
-    spdlog::warn("{} from {}: {}: {}", rpc, peer, CodeName(status.error_code()), status.error_message());
-  }
-  return status;
+  return Failed(rpc, context->peer(), status);
 }
 
 grpc::Status EnvironmentService::GetServerInfo(grpc::ServerContext* context, const v1::GetServerInfoRequest*,
                                                v1::GetServerInfoResponse* response) {
-  return Handle("GetServerInfo", context, [&] {
+  return Handle("GetServerInfo", context, [&](const std::string&) {
     response->set_server_version(ServerVersion());
     response->set_protocol_version(kProtocolVersion);
     for (const std::string& name : sim::PresetNames()) response->add_env_names(name);
@@ -122,34 +144,39 @@ grpc::Status EnvironmentService::GetServerInfo(grpc::ServerContext* context, con
 
 grpc::Status EnvironmentService::CreateEnv(grpc::ServerContext* context, const v1::CreateEnvRequest* request,
                                            v1::CreateEnvResponse* response) {
-  return Handle("CreateEnv", context, [&] {
+  return Handle("CreateEnv", context, [&](const std::string& caller) {
     WorkGuard work(*this);
-    DoCreate(*request, response);
+    DoCreate(*context, caller, *request, response);
   });
 }
 
 grpc::Status EnvironmentService::Reset(grpc::ServerContext* context, const v1::ResetRequest* request,
                                        v1::ResetResponse* response) {
-  return Handle("Reset", context, [&] {
+  return Handle("Reset", context, [&](const std::string& caller) {
     WorkGuard work(*this);
-    DoReset(*request, response);
+    DoReset(caller, *request, response);
   });
 }
 
 grpc::Status EnvironmentService::Step(grpc::ServerContext* context, const v1::StepRequest* request,
                                       v1::StepResponse* response) {
-  return Handle("Step", context, [&] {
+  return Handle("Step", context, [&](const std::string& caller) {
     WorkGuard work(*this);
-    DoStep(*request, response);
+    DoStep(caller, *request, response);
   });
 }
 
 grpc::Status EnvironmentService::CloseEnv(grpc::ServerContext* context, const v1::CloseEnvRequest* request,
                                           v1::CloseEnvResponse*) {
-  return Handle("CloseEnv", context, [&] {
+  return Handle("CloseEnv", context, [&](const std::string& caller) {
     WorkGuard work(*this);
-    DoClose(*request);
+    DoClose(caller, *request);
   });
+}
+
+grpc::ServerBidiReactor<grpc::ByteBuffer, grpc::ByteBuffer>* EnvironmentService::StepStream(
+    grpc::CallbackServerContext* context) {
+  return new StepStreamReactor(*this, context);
 }
 
 EnvironmentService::WorkGuard::WorkGuard(EnvironmentService& service) : service_(service) {
@@ -171,31 +198,28 @@ bool EnvironmentService::DrainWork(std::chrono::milliseconds grace) {
   return work_done_.wait_for(lock, grace, [&] { return work_running_ == 0; });
 }
 
-grpc::Status EnvironmentService::StepStream(
-    grpc::ServerContext* context, grpc::ServerReaderWriter<v1::StepResponse, v1::StepRequest>* stream) {
-  return Handle("StepStream", context, [&] {
-    v1::StepRequest request;
-    std::string bound_env_id;
-    v1::StepResponse response;
-    while (stream->Read(&request)) {
-      if (bound_env_id.empty()) {
-        RequireEnvId(request.env_id(), "StepStream");
-        bound_env_id = request.env_id();
-      } else if (request.env_id() != bound_env_id) {
-        throw BadRequestError("StepStream drives one instance: this stream is bound to env_id '" +
-                              bound_env_id + "' but a request names '" + request.env_id() + "'");
-      }
-      response.Clear();
-      {
-        WorkGuard work(*this);  // a draining server ends the stream here with UNAVAILABLE
-        DoStep(request, &response);
-      }
-      if (!stream->Write(response)) return;  // client went away
-    }
-  });
+void EnvironmentService::AbandonRunningWork() { abandon_.store(true); }
+
+int EnvironmentService::work_running() const {
+  std::lock_guard lock(work_mutex_);
+  return work_running_;
 }
 
-void EnvironmentService::DoCreate(const v1::CreateEnvRequest& request, v1::CreateEnvResponse* response) {
+void EnvironmentService::OpenStream() {
+  int open = streams_open_.load();
+  do {
+    if (open >= options_.max_streams) {
+      throw CapacityError("StepStream refused: " + std::to_string(open) + " of --max-streams " +
+                          std::to_string(options_.max_streams) +
+                          " streams are open; close one, use unary Step, or use another server");
+    }
+  } while (!streams_open_.compare_exchange_weak(open, open + 1));
+}
+
+void EnvironmentService::CloseStream() { streams_open_.fetch_sub(1); }
+
+void EnvironmentService::DoCreate(const grpc::ServerContext& context, const std::string& caller,
+                                  const v1::CreateEnvRequest& request, v1::CreateEnvResponse* response) {
   const std::optional<std::uint64_t> seed =
       request.has_seed() ? std::optional<std::uint64_t>(request.seed()) : std::nullopt;
   const sim::EnvConfig config = BuildEnvConfig(request.config(), seed, options_.default_env_name);
@@ -206,31 +230,41 @@ void EnvironmentService::DoCreate(const v1::CreateEnvRequest& request, v1::Creat
   auto instance = std::make_shared<EnvInstance>();
   instance->worker_index = worker_index;
   instance->env_name = env_name;
+  instance->owner = caller;
+  // Everything that can fail happens before the instance is registered, so a refused or
+  // abandoned create never holds capacity.
+  v1::CreateEnvResponse built;
   try {
-    pool_.Submit(worker_index, [&instance, &config] {
+    pool_.Submit(worker_index, [&] {
+           // Queued behind other work: a client that gave up meanwhile gets nothing built.
+           if (ClientGaveUp(context)) throw ClientGoneError("CreateEnv: the client gave up before the instance was built");
            instance->environment = std::make_unique<sim::Environment>(config);
+           instance->environment->SetAbandonFlag(&abandon_);
            instance->spec = instance->environment->spec();
          }).get();
+    wire::SpecToProto(instance->spec, built.mutable_spec());
+    EnvConfigToProto(config, built.mutable_config());
+    built.mutable_config()->set_env_name(env_name);
+    if (ClientGaveUp(context)) throw ClientGoneError("CreateEnv: the client gave up while the instance was built");
   } catch (...) {
     registry_.CancelReservation(worker_index);
     if (instance->environment) DestroyOnWorker(instance);
     throw;
   }
   registry_.Insert(instance);
-
-  response->set_env_id(instance->env_id);
-  wire::SpecToProto(instance->spec, response->mutable_spec());
-  EnvConfigToProto(config, response->mutable_config());
-  response->mutable_config()->set_env_name(env_name);
-  spdlog::info("created {} ({}, seed {}, {} actions) on worker {}; {} of {} instances in use",
+  built.set_env_id(instance->env_id);
+  response->Swap(&built);
+  spdlog::info("created {} ({}, seed {}, {} actions) for {} on worker {}; {} of {} instances in use",
                instance->env_id, env_name,
                config.random_seed ? std::to_string(*config.random_seed) : std::string("default"),
-               instance->spec.num_actions, worker_index, registry_.size(), registry_.max_envs());
+               instance->spec.num_actions, caller.empty() ? "anyone" : "token '" + caller + "'", worker_index,
+               registry_.size(), registry_.max_envs());
 }
 
-void EnvironmentService::DoReset(const v1::ResetRequest& request, v1::ResetResponse* response) {
+void EnvironmentService::DoReset(const std::string& caller, const v1::ResetRequest& request,
+                                 v1::ResetResponse* response) {
   RequireEnvId(request.env_id(), "Reset");
-  const auto lease = registry_.Acquire(request.env_id());
+  const auto lease = registry_.Acquire(request.env_id(), caller);
   EnvInstance& instance = **lease;
   const std::optional<std::uint64_t> seed =
       request.has_seed() ? std::optional<std::uint64_t>(request.seed()) : std::nullopt;
@@ -242,30 +276,69 @@ void EnvironmentService::DoReset(const v1::ResetRequest& request, v1::ResetRespo
        }).get();
 }
 
-void EnvironmentService::DoStep(const v1::StepRequest& request, v1::StepResponse* response) {
-  RequireEnvId(request.env_id(), "Step");
-  const auto lease = registry_.Acquire(request.env_id());
-  EnvInstance& instance = **lease;
-  const std::int64_t action = request.action();
+namespace {
+
+void CheckAction(const EnvInstance& instance, std::int64_t action) {
   if (action < 0 || action >= instance.spec.num_actions) {
     throw sim::InvalidActionError("action " + std::to_string(action) + " is outside [0, " +
                                   std::to_string(instance.spec.num_actions) + ") for env_id '" +
                                   instance.env_id + "'");
   }
-  pool_.Submit(instance.worker_index, [&instance, action, response] {
-         if (!instance.environment) throw UnknownEnvError("env_id '" + instance.env_id + "' was closed");
-         const auto start = std::chrono::steady_clock::now();
-         const sim::StepResult result = instance.environment->Step(static_cast<int>(action));
-         response->set_server_step_ms(
-             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-         wire::StepResultToProto(result, response);
+}
+
+// On the instance's worker.
+void RunStep(EnvInstance& instance, std::int64_t action, v1::StepResponse* response) {
+  if (!instance.environment) throw UnknownEnvError("env_id '" + instance.env_id + "' was closed");
+  const auto start = std::chrono::steady_clock::now();
+  const sim::StepResult result = instance.environment->Step(static_cast<int>(action));
+  response->set_server_step_ms(
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  wire::StepResultToProto(result, response);
+}
+
+}  // namespace
+
+void EnvironmentService::DoStep(const std::string& caller, const v1::StepRequest& request,
+                                v1::StepResponse* response) {
+  RequireEnvId(request.env_id(), "Step");
+  const auto lease = registry_.Acquire(request.env_id(), caller);
+  EnvInstance& instance = **lease;
+  CheckAction(instance, request.action());
+  pool_.Submit(instance.worker_index, [&instance, &request, response] {
+         RunStep(instance, request.action(), response);
        }).get();
   steps_total_.fetch_add(1, std::memory_order_relaxed);
 }
 
-void EnvironmentService::DoClose(const v1::CloseEnvRequest& request) {
+void EnvironmentService::StepAsync(const v1::StepRequest& request, const std::string& caller,
+                                   v1::StepResponse* response, std::function<void(const grpc::Status&)> done) {
+  try {
+    auto work = std::make_shared<WorkGuard>(*this);  // a draining server refuses with UNAVAILABLE
+    RequireEnvId(request.env_id(), "StepStream");
+    std::shared_ptr<InstanceRegistry::Lease> lease = registry_.Acquire(request.env_id(), caller);
+    CheckAction(**lease, request.action());
+    const int worker_index = (*lease)->worker_index;
+    const std::int64_t action = request.action();
+    pool_.Submit(worker_index, [this, work, lease, action, response, done = std::move(done)]() mutable {
+      grpc::Status status;
+      try {
+        RunStep(**lease, action, response);
+        steps_total_.fetch_add(1, std::memory_order_relaxed);
+      } catch (...) {
+        status = StatusFromCurrentException();
+      }
+      lease.reset();
+      work.reset();
+      done(status);
+    });
+  } catch (...) {
+    done(StatusFromCurrentException());
+  }
+}
+
+void EnvironmentService::DoClose(const std::string& caller, const v1::CloseEnvRequest& request) {
   RequireEnvId(request.env_id(), "CloseEnv");
-  const std::shared_ptr<EnvInstance> instance = registry_.Remove(request.env_id());
+  const std::shared_ptr<EnvInstance> instance = registry_.Remove(request.env_id(), caller);
   DestroyOnWorker(instance);
   spdlog::info("closed {} ({}); {} of {} instances in use", instance->env_id, instance->env_name,
                registry_.size(), registry_.max_envs());

@@ -5,23 +5,31 @@
 #include <random>
 
 #include "server/service/service_errors.h"
+#include "server/sim/text_values.h"
 
 namespace sam::service {
 
 namespace {
 
-std::string RandomIdPrefix() {
-  std::random_device device;
-  const std::uint32_t bits = device();
-  char text[16];
-  std::snprintf(text, sizeof(text), "%08x", bits);
-  return text;
+// 128 bits from the operating system's generator (std::random_device reads getrandom or
+// /dev/urandom here), so knowing other ids, or when they were made, does not help guess one.
+std::string RandomEnvId() {
+  static std::mutex device_mutex;
+  static std::random_device device;
+  std::string id = "env-";
+  std::lock_guard lock(device_mutex);
+  for (int word = 0; word < 4; ++word) {
+    char text[9];
+    std::snprintf(text, sizeof(text), "%08x", static_cast<unsigned>(device()));
+    id += text;
+  }
+  return id;
 }
 
 }  // namespace
 
 InstanceRegistry::InstanceRegistry(int max_envs, int num_workers)
-    : max_envs_(max_envs), id_prefix_(RandomIdPrefix()) {
+    : max_envs_(max_envs) {
   if (max_envs < 1) throw std::invalid_argument("max_envs must be >= 1; got " + std::to_string(max_envs));
   if (num_workers < 1) {
     throw std::invalid_argument("num_workers must be >= 1; got " + std::to_string(num_workers));
@@ -61,9 +69,9 @@ void InstanceRegistry::CancelReservation(int worker_index) {
 void InstanceRegistry::Insert(const std::shared_ptr<EnvInstance>& instance) {
   std::lock_guard lock(mutex_);
   --reserved_;
-  char serial[24];
-  std::snprintf(serial, sizeof(serial), "%06llu", static_cast<unsigned long long>(next_serial_++));
-  instance->env_id = "env-" + id_prefix_ + "-" + serial;
+  do {
+    instance->env_id = RandomEnvId();
+  } while (entries_.count(instance->env_id) != 0);
   entries_[instance->env_id] = Entry{instance, Clock::now(), 0};
 }
 
@@ -79,24 +87,32 @@ InstanceRegistry::Lease::~Lease() {
   }
 }
 
-std::unique_ptr<InstanceRegistry::Lease> InstanceRegistry::Acquire(const std::string& env_id) {
-  std::lock_guard lock(mutex_);
+std::map<std::string, InstanceRegistry::Entry>::iterator InstanceRegistry::FindOwned(
+    const std::string& env_id, const std::string& caller, const char* doing) {
   auto found = entries_.find(env_id);
   if (found == entries_.end()) {
-    throw UnknownEnvError("unknown env_id '" + env_id +
-                          "': never created on this server, closed, or closed after being idle");
+    throw UnknownEnvError("unknown env_id '" + sim::ExcerptForMessage(env_id) + "': " + doing +
+                          " an instance never created on this server, closed, or closed after being idle");
   }
+  if (found->second.instance->owner != caller) {
+    throw PermissionError("env_id '" + env_id + "' was created with another token; only the token that created an "
+                          "instance may use or close it (this call's token: '" + caller + "')");
+  }
+  return found;
+}
+
+std::unique_ptr<InstanceRegistry::Lease> InstanceRegistry::Acquire(const std::string& env_id,
+                                                                   const std::string& caller) {
+  std::lock_guard lock(mutex_);
+  auto found = FindOwned(env_id, caller, "cannot use");
   ++found->second.calls_in_flight;
   found->second.last_used = Clock::now();
   return std::make_unique<Lease>(*this, found->second.instance);
 }
 
-std::shared_ptr<EnvInstance> InstanceRegistry::Remove(const std::string& env_id) {
+std::shared_ptr<EnvInstance> InstanceRegistry::Remove(const std::string& env_id, const std::string& caller) {
   std::lock_guard lock(mutex_);
-  auto found = entries_.find(env_id);
-  if (found == entries_.end()) {
-    throw UnknownEnvError("unknown env_id '" + env_id + "': nothing to close");
-  }
+  auto found = FindOwned(env_id, caller, "nothing to close:");
   std::shared_ptr<EnvInstance> instance = found->second.instance;
   ReleaseWorker(instance->worker_index);
   entries_.erase(found);

@@ -16,9 +16,10 @@
 namespace sam::service {
 
 struct EnvInstance {
-  std::string env_id;
+  std::string env_id;    // "env-" and 128 random bits in hex: unguessable
   int worker_index = 0;
   std::string env_name;  // preset it was built from
+  std::string owner;     // name of the token that created it ("" on a server without tokens)
   sim::EnvSpec spec;
   // Touched only on the worker thread `worker_index`; null once the instance is closed.
   std::unique_ptr<sim::Environment> environment;
@@ -37,7 +38,7 @@ class InstanceRegistry {
   // CapacityError naming the capacity when the server is full.
   int Reserve();
   void CancelReservation(int worker_index);
-  // Turns a reservation into a hosted instance and gives it a fresh env_id.
+  // Turns a reservation into a hosted instance and gives it a fresh, unguessable env_id.
   void Insert(const std::shared_ptr<EnvInstance>& instance);
 
   // Holds an instance for one call: it is not idle while a lease is alive.
@@ -54,11 +55,12 @@ class InstanceRegistry {
     InstanceRegistry& registry_;
     std::shared_ptr<EnvInstance> instance_;
   };
-  // Throws UnknownEnvError naming the env_id.
-  std::unique_ptr<Lease> Acquire(const std::string& env_id);
+  // Throws UnknownEnvError naming the env_id, PermissionError when `caller` (a token name) is
+  // not the instance's owner.
+  std::unique_ptr<Lease> Acquire(const std::string& env_id, const std::string& caller = "");
 
-  // Forgets an instance; throws UnknownEnvError. The caller destroys its environment.
-  std::shared_ptr<EnvInstance> Remove(const std::string& env_id);
+  // Forgets an instance; throws as Acquire. The caller destroys its environment.
+  std::shared_ptr<EnvInstance> Remove(const std::string& env_id, const std::string& caller = "");
   // Forgets every instance without a call in flight and unused for at least `idle_timeout`.
   std::vector<std::shared_ptr<EnvInstance>> RemoveIdle(Clock::duration idle_timeout);
   std::vector<std::shared_ptr<EnvInstance>> RemoveAll();
@@ -70,14 +72,15 @@ class InstanceRegistry {
     int calls_in_flight = 0;
   };
   void ReleaseWorker(int worker_index);
+  // The entry of `env_id` owned by `caller`; throws UnknownEnvError or PermissionError.
+  std::map<std::string, Entry>::iterator FindOwned(const std::string& env_id, const std::string& caller,
+                                                   const char* doing);
 
   const int max_envs_;
-  const std::string id_prefix_;  // random per server run, so stale ids from a restart miss
   mutable std::mutex mutex_;
   std::map<std::string, Entry> entries_;
   std::vector<int> instances_per_worker_;
   int reserved_ = 0;
-  std::uint64_t next_serial_ = 1;
 };
 
 }  // namespace sam::service

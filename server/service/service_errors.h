@@ -12,7 +12,25 @@ class UnknownEnvError : public std::out_of_range {
   using std::out_of_range::out_of_range;
 };
 
-// The server already hosts --max-envs instances.
+// The call has no token, or one the server does not know.
+class UnauthenticatedError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The call's token is not the one that created the instance it names.
+class PermissionError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The client gave up (cancelled, or its deadline passed) before the work could be kept.
+class ClientGoneError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The server already hosts --max-envs instances, or --max-streams streams are open.
 class CapacityError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

@@ -21,6 +21,14 @@ grpc::Status StatusFromException(const std::exception_ptr& error) {
     return {grpc::StatusCode::INVALID_ARGUMENT, e.what()};
   } catch (const sim::EpisodeStateError& e) {
     return {grpc::StatusCode::FAILED_PRECONDITION, e.what()};
+  } catch (const UnauthenticatedError& e) {
+    return {grpc::StatusCode::UNAUTHENTICATED, e.what()};
+  } catch (const PermissionError& e) {
+    return {grpc::StatusCode::PERMISSION_DENIED, e.what()};
+  } catch (const ClientGoneError& e) {
+    return {grpc::StatusCode::CANCELLED, e.what()};
+  } catch (const sim::StepAbandonedError& e) {
+    return {grpc::StatusCode::UNAVAILABLE, std::string(e.what()) + "; Reset the instance, or use another server"};
   } catch (const CapacityError& e) {
     return {grpc::StatusCode::RESOURCE_EXHAUSTED, e.what()};
   } catch (const ShuttingDownError& e) {

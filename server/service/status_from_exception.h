@@ -12,8 +12,11 @@ namespace sam::service {
 //   sim::InvalidActionError, sim::ConfigError,
 //   BadRequestError                            -> INVALID_ARGUMENT
 //   sim::EpisodeStateError                     -> FAILED_PRECONDITION
+//   UnauthenticatedError                       -> UNAUTHENTICATED
+//   PermissionError                            -> PERMISSION_DENIED
+//   ClientGoneError                            -> CANCELLED
 //   CapacityError                              -> RESOURCE_EXHAUSTED
-//   ShuttingDownError                          -> UNAVAILABLE
+//   ShuttingDownError, sim::StepAbandonedError -> UNAVAILABLE
 //   anything else                              -> INTERNAL
 // Call from inside a catch block.
 grpc::Status StatusFromCurrentException();

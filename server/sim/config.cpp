@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 
 #include "server/sim/constants.h"
 #include "server/sim/text_values.h"
@@ -15,7 +16,8 @@ std::string Join(const std::vector<std::string>& names) { return JoinNames(names
 std::string FormatDouble(double value) { return FormatDoubleText(value); }
 
 [[noreturn]] void Fail(std::string_view key, std::string_view text, std::string_view why) {
-  throw ConfigError("config key '" + std::string(key) + "': '" + std::string(text) + "' " + std::string(why));
+  throw ConfigError("config key '" + ExcerptForMessage(key) + "': '" + ExcerptForMessage(text) + "' " +
+                    std::string(why));
 }
 
 bool ParseBool(std::string_view key, std::string_view text) {
@@ -27,13 +29,15 @@ bool ParseBool(std::string_view key, std::string_view text) {
 
 double ParseDouble(std::string_view key, std::string_view text) {
   if (auto value = ParseFiniteText(text)) return *value;
-  Fail(key, text, "is not a finite number");
+  Fail(key, text, "is not a finite number (magnitudes below 2.2e-308 other than 0 are refused too)");
 }
 
 template <typename Int>
 Int ParseInteger(std::string_view key, std::string_view text) {
   if (auto value = ParseIntegerText<Int>(text)) return *value;
-  Fail(key, text, "is not an integer");
+  Fail(key, text,
+       "is not an integer in [" + std::to_string(std::numeric_limits<Int>::min()) + ", " +
+           std::to_string(std::numeric_limits<Int>::max()) + "]");
 }
 
 bool IsNull(std::string_view text) { return IsNullText(text); }
@@ -112,7 +116,7 @@ const KeyAccess& FindKey(std::string_view key) {
   for (const auto& access : KeyTable()) {
     if (access.name == key) return access;
   }
-  throw ConfigError("unknown config key '" + std::string(key) + "' (allowed: " + Join(ConfigKeys()) + ")");
+  throw ConfigError("unknown config key '" + ExcerptForMessage(key) + "' (allowed: " + Join(ConfigKeys()) + ")");
 }
 
 void RequirePositive(std::string_view key, double value) {
@@ -121,9 +125,17 @@ void RequirePositive(std::string_view key, double value) {
   }
 }
 
-void RequireNonNegative(std::string_view key, double value) {
-  if (!(value >= 0)) {
-    throw ConfigError("config key '" + std::string(key) + "' must be >= 0, got " + FormatDouble(value));
+void RequireInRange(std::string_view key, double value, double min, double max) {
+  if (!(value >= min && value <= max)) {
+    throw ConfigError("config key '" + std::string(key) + "' must be in [" + FormatDouble(min) + ", " +
+                      FormatDouble(max) + "], got " + FormatDouble(value));
+  }
+}
+
+void RequireIntegerInRange(std::string_view key, long long value, long long min, long long max) {
+  if (value < min || value > max) {
+    throw ConfigError("config key '" + std::string(key) + "' must be in [" + std::to_string(min) + ", " +
+                      std::to_string(max) + "], got " + std::to_string(value));
   }
 }
 
@@ -144,7 +156,7 @@ ObstacleConfig ParseObstacleConfig(std::string_view name) {
                       ObstacleConfig::kLargeDivider}) {
     if (ObstacleConfigName(config) == name) return config;
   }
-  throw ConfigError("config key 'obstacle_config': unknown value '" + std::string(name) +
+  throw ConfigError("config key 'obstacle_config': unknown value '" + ExcerptForMessage(name) +
                     "' (allowed: small_empty, small_columns, large_columns, large_divider)");
 }
 
@@ -167,7 +179,7 @@ EnvConfig PresetConfig(std::string_view env_name) {
         env_name == "LargeColumns" ? ObstacleConfig::kLargeColumns : ObstacleConfig::kLargeDivider;
     return config;
   }
-  throw ConfigError("unknown environment '" + std::string(env_name) + "' (allowed: " + Join(PresetNames()) + ")");
+  throw ConfigError("unknown environment '" + ExcerptForMessage(env_name) + "' (allowed: " + Join(PresetNames()) + ")");
 }
 
 const std::vector<std::string>& ConfigKeys() {
@@ -196,6 +208,12 @@ std::vector<std::pair<std::string, std::string>> ConfigToKeyValues(const EnvConf
   return values;
 }
 
+int MaxCubesForRoom(double room_length_m, double room_width_m) {
+  const double floor_m2 = room_length_m * room_width_m;
+  const double by_area = kMaxCubeFloorFraction * floor_m2 / (kCubeWidth_m * kCubeWidth_m);
+  return static_cast<int>(std::clamp(std::floor(by_area), 1.0, static_cast<double>(kMaxCubes)));
+}
+
 void ValidateConfig(const EnvConfig& config) {
   RequirePositive("room_length", config.room_length);
   RequirePositive("room_width", config.room_width);
@@ -206,16 +224,22 @@ void ValidateConfig(const EnvConfig& config) {
                       " m is too small for the robot: room_length and room_width must be >= " +
                       FormatDouble(min_side_m) + " m");
   }
-  if (config.room_length > 20.0 || config.room_width > 20.0) {
+  if (config.room_length > kMaxRoomSide_m || config.room_width > kMaxRoomSide_m) {
     throw ConfigError("room " + FormatDouble(config.room_length) + " x " + FormatDouble(config.room_width) +
-                      " m is too large: room_length and room_width must be <= 20 m");
+                      " m is too large: room_length and room_width must be <= " + FormatDouble(kMaxRoomSide_m) +
+                      " m");
   }
   if (config.room_length < config.room_width) {
     throw ConfigError("room_length (" + FormatDouble(config.room_length) + ") must be >= room_width (" +
                       FormatDouble(config.room_width) + ")");
   }
-  if (config.num_cubes < 1 || config.num_cubes > 1000) {
-    throw ConfigError("config key 'num_cubes' must be in [1, 1000], got " + std::to_string(config.num_cubes));
+  const int max_cubes = MaxCubesForRoom(config.room_length, config.room_width);
+  if (config.num_cubes < 1 || config.num_cubes > max_cubes) {
+    throw ConfigError("config key 'num_cubes' must be in [1, " + std::to_string(max_cubes) + "] for a " +
+                      FormatDouble(config.room_length) + " x " + FormatDouble(config.room_width) +
+                      " m room (cubes may cover at most " + FormatDouble(kMaxCubeFloorFraction * 100) +
+                      "% of the floor, and never more than " + std::to_string(kMaxCubes) + "), got " +
+                      std::to_string(config.num_cubes));
   }
   if (config.obstacle_config == ObstacleConfig::kLargeDivider) {
     const double divider_margin_m = (2.0 + std::sqrt(2.0)) * kRoundedCornerWidth_m + kDividerThickness_m / 2;
@@ -225,22 +249,17 @@ void ValidateConfig(const EnvConfig& config) {
                         FormatDouble(config.room_length) + " x " + FormatDouble(config.room_width));
     }
   }
-  RequireNonNegative("distance_to_receptacle_channel_scale", config.distance_to_receptacle_channel_scale);
-  RequireNonNegative("shortest_path_channel_scale", config.shortest_path_channel_scale);
-  RequireNonNegative("position_channel_scale", config.position_channel_scale);
-  RequireNonNegative("partial_rewards_scale", config.partial_rewards_scale);
-  RequireNonNegative("collision_penalty", config.collision_penalty);
-  RequireNonNegative("nonmovement_penalty", config.nonmovement_penalty);
-  RequirePositive("ministep_size", config.ministep_size);
-  if (config.fixed_step_size) RequirePositive("fixed_step_size", *config.fixed_step_size);
-  if (config.inactivity_cutoff < 1) {
-    throw ConfigError("config key 'inactivity_cutoff' must be >= 1, got " + std::to_string(config.inactivity_cutoff));
-  }
+  RequireInRange("distance_to_receptacle_channel_scale", config.distance_to_receptacle_channel_scale, 0, kMaxScale);
+  RequireInRange("shortest_path_channel_scale", config.shortest_path_channel_scale, 0, kMaxScale);
+  RequireInRange("position_channel_scale", config.position_channel_scale, 0, kMaxScale);
+  RequireInRange("partial_rewards_scale", config.partial_rewards_scale, 0, kMaxScale);
+  RequireInRange("collision_penalty", config.collision_penalty, 0, kMaxScale);
+  RequireInRange("nonmovement_penalty", config.nonmovement_penalty, 0, kMaxScale);
+  RequireInRange("ministep_size", config.ministep_size, kMinLength_m, kMaxRoomSide_m);
+  if (config.fixed_step_size) RequireInRange("fixed_step_size", *config.fixed_step_size, kMinLength_m, kMaxRoomSide_m);
+  RequireIntegerInRange("inactivity_cutoff", config.inactivity_cutoff, 1, kMaxInactivityCutoff);
   if (config.use_steering_commands) {
-    if (config.steering_commands_num_turns < 1 || config.steering_commands_num_turns > 360) {
-      throw ConfigError("config key 'steering_commands_num_turns' must be in [1, 360], got " +
-                        std::to_string(config.steering_commands_num_turns));
-    }
+    RequireIntegerInRange("steering_commands_num_turns", config.steering_commands_num_turns, 1, 360);
     if (!config.fixed_step_size) {
       throw ConfigError("use_steering_commands needs fixed_step_size (the step length in metres), got null");
     }

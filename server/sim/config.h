@@ -71,6 +71,17 @@ void SetConfigValue(EnvConfig& config, std::string_view key, std::string_view va
 std::string GetConfigValue(const EnvConfig& config, std::string_view key);  // same text form
 std::vector<std::pair<std::string, std::string>> ConfigToKeyValues(const EnvConfig& config);
 
+// The bounds ValidateConfig enforces, so that every config it accepts builds and steps in
+// bounded time and memory and gives finite observations and rewards.
+inline constexpr double kMaxRoomSide_m = 20.0;         // room_length, room_width
+inline constexpr double kMaxCubeFloorFraction = 0.2;   // cubes cover at most this much floor
+inline constexpr int kMaxCubes = 200;                  // whatever the room
+inline constexpr double kMaxScale = 100.0;             // channel scales, reward scale, penalties
+inline constexpr double kMinLength_m = 0.001;          // ministep_size, fixed_step_size
+inline constexpr int kMaxInactivityCutoff = 1000000;
+// The most cubes a room of this size may hold (at least 1).
+int MaxCubesForRoom(double room_length_m, double room_width_m);
+
 // Throws ConfigError naming the first impossible value (no cubes, room too small, negative scale...).
 void ValidateConfig(const EnvConfig& config);
 

@@ -72,7 +72,9 @@ class Environment::Impl {
     layout_ = GenerateRoomLayout(config_, random_);
     {
       ScopedTimer timer(timings_.physics_ms);
+      active_ = false;
       world_ = std::make_unique<World>(layout_);
+      world_->SetAbandonFlag(abandon_);
       world_->SettleUntilStill(kActionPhysicsStepLimit);
     }
     {
@@ -129,13 +131,16 @@ class Environment::Impl {
                                                         start_cspace ? &*start_cspace : nullptr, &receptacle_field_);
     }
 
-    // Drive along the waypoints.
+    // Drive along the waypoints. An abandoned step leaves the world mid-action: the episode ends.
     double distance_m = 0.0;
     int physics_steps = 0;
-    Execute(plan, distance_m, physics_steps, info.collision);
-    {
+    try {
+      Execute(plan, distance_m, physics_steps, info.collision);
       ScopedTimer timer(timings_.physics_ms);
       physics_steps += world_->SettleUntilStill(kActionPhysicsStepLimit);
+    } catch (const StepAbandonedError&) {
+      active_ = false;
+      throw;
     }
 
     // Cubes: out of play, partial rewards, delivered.
@@ -255,6 +260,7 @@ class Environment::Impl {
   StepTimings timings_;
   bool active_ = false;
   bool reset_once_ = false;
+  const std::atomic<bool>* abandon_ = nullptr;
 
  private:
   static constexpr std::uint64_t kNoVersion = ~std::uint64_t{0};
@@ -384,6 +390,10 @@ const EnvConfig& Environment::config() const { return impl_->config_; }
 const EnvSpec& Environment::spec() const { return impl_->spec_; }
 const Observation& Environment::Reset(std::optional<std::uint64_t> seed) { return impl_->Reset(seed); }
 StepResult Environment::Step(int action) { return impl_->Step(action); }
+void Environment::SetAbandonFlag(const std::atomic<bool>* flag) {
+  impl_->abandon_ = flag;
+  if (impl_->world_) impl_->world_->SetAbandonFlag(flag);
+}
 const Observation& Environment::observation() const { return impl_->observation_; }
 bool Environment::episode_active() const { return impl_->active_; }
 const StepInfo& Environment::last_info() const { return impl_->info_; }

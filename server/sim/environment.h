@@ -6,6 +6,8 @@
 // may run in parallel threads (each owns its Bullet world and its own EGL context).
 #pragma once
 
+#include <atomic>
+
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -22,6 +24,14 @@ namespace sam::sim {
 class InvalidActionError : public std::out_of_range {
  public:
   using std::out_of_range::out_of_range;
+};
+
+// Step or Reset stopped at a safe point (between two physics steps) because the flag given to
+// Environment::SetAbandonFlag was raised, e.g. by a server that must shut down within its bound.
+// The episode is over: Reset before the next Step.
+class StepAbandonedError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 // Step before the first Reset or after the episode ended; a mirror hook with a bad cube index.
@@ -132,6 +142,10 @@ class Environment {
   // Throws InvalidActionError for an action outside [0, num_actions) and EpisodeStateError before
   // the first Reset or after the episode ended; the environment is unchanged in both cases.
   StepResult Step(int action);
+
+  // While `*flag` is true, Reset and Step throw StepAbandonedError at their next physics step.
+  // The flag may be raised from any thread; it must outlive the environment (null = none).
+  void SetAbandonFlag(const std::atomic<bool>* flag);
 
   const Observation& observation() const;
   bool episode_active() const;  // reset and not done

@@ -20,12 +20,15 @@ inline std::optional<bool> ParseBoolText(std::string_view text) {
   return std::nullopt;
 }
 
-// A finite number, the whole text.
+// A finite number, the whole text. Subnormal magnitudes (below about 2.2e-308) are refused:
+// printed back they do not read as the same double with every parser (std::stod throws on
+// them), so a value accepted here could not round-trip through a config file or the wire.
 inline std::optional<double> ParseFiniteText(std::string_view text) {
   double value = 0.0;
   const char* end = text.data() + text.size();
   auto [ptr, ec] = std::from_chars(text.data(), end, value);
   if (ec != std::errc() || ptr != end || !std::isfinite(value)) return std::nullopt;
+  if (value != 0.0 && std::fpclassify(value) != FP_NORMAL) return std::nullopt;
   return value;
 }
 
@@ -36,9 +39,12 @@ std::optional<Int> ParseIntegerText(std::string_view text) {
   const char* end = text.data() + text.size();
   auto [ptr, ec] = std::from_chars(text.data(), end, value);
   if (ec == std::errc() && ptr == end) return value;
+  if (ec == std::errc::result_out_of_range) return std::nullopt;
   const std::optional<double> as_double = ParseFiniteText(text);
-  if (as_double && std::floor(*as_double) == *as_double && *as_double >= static_cast<double>(std::numeric_limits<Int>::min()) &&
-      *as_double <= static_cast<double>(std::numeric_limits<Int>::max())) {
+  // The upper bound is exclusive: max() rounds up to 2^digits as a double, which does not fit.
+  const double upper_exclusive = std::ldexp(1.0, std::numeric_limits<Int>::digits);
+  if (as_double && std::floor(*as_double) == *as_double &&
+      *as_double >= static_cast<double>(std::numeric_limits<Int>::min()) && *as_double < upper_exclusive) {
     return static_cast<Int>(*as_double);
   }
   return std::nullopt;
@@ -49,6 +55,13 @@ inline std::string FormatDoubleText(double value) {
   char text[32];
   const auto result = std::to_chars(text, text + sizeof(text), value);
   return std::string(text, result.ptr);
+}
+
+// A client's or a file's text as quoted in an error message: at most `max_chars` characters,
+// then how long the whole was, so one oversized value cannot make an oversized message.
+inline std::string ExcerptForMessage(std::string_view text, std::size_t max_chars = 200) {
+  if (text.size() <= max_chars) return std::string(text);
+  return std::string(text.substr(0, max_chars)) + "... (" + std::to_string(text.size()) + " bytes in all)";
 }
 
 inline std::string JoinNames(const std::vector<std::string>& names) {

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "server/sim/constants.h"
+#include "server/sim/environment.h"
 
 // Bullet's global sleep delay (seconds of rest before a body may sleep).
 extern btScalar gDeactivationTime;
@@ -184,6 +185,10 @@ World::World(const RoomLayout& layout) : bodies_(std::make_unique<Bodies>()) {
 World::~World() = default;
 
 void World::Step(const Pose2& robot_target, double max_force_N) {
+  if (abandon_ != nullptr && abandon_->load(std::memory_order_relaxed)) {
+    throw StepAbandonedError("the simulation was asked to stop (server shutting down); the call was abandoned "
+                             "between two physics steps");
+  }
   Bodies& b = *bodies_;
   const Pose2 current = RobotPose();
   const double inverse_dt = 1.0 / kPhysicsTimeStep_s;

@@ -2,6 +2,7 @@
 // driven by a force-limited constraint towards a target pose, stepped at 240 Hz.
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <vector>
 
@@ -23,7 +24,9 @@ class World {
   World& operator=(const World&) = delete;
 
   // One physics step of 1/240 s, driving the robot towards `target` with at most `max_force_N`.
+  // Throws StepAbandonedError (environment.h) instead when the abandon flag is raised.
   void Step(const Pose2& robot_target, double max_force_N);
+  void SetAbandonFlag(const std::atomic<bool>* flag) { abandon_ = flag; }
 
   Pose2 RobotPose() const;
   // Teleports the robot (and its drive target) to `pose`; for resets and the robot bridge.
@@ -45,6 +48,7 @@ class World {
  private:
   struct Bodies;
   std::unique_ptr<Bodies> bodies_;
+  const std::atomic<bool>* abandon_ = nullptr;
 };
 
 }  // namespace sam::sim

@@ -1,33 +1,15 @@
 // The server's log: one line per instance created and closed, one per failed call, and a
 // periodic throughput line.
 #include <gtest/gtest.h>
-#include <spdlog/sinks/ringbuffer_sink.h>
 #include <spdlog/spdlog.h>
 
 #include <thread>
 
+#include "tests/server/captured_log.h"
 #include "tests/server/test_server.h"
 
 namespace sam::testing {
 namespace {
-
-class CapturedLog {
- public:
-  CapturedLog() : sink_(std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(1000)), previous_(spdlog::default_logger()) {
-    spdlog::set_default_logger(std::make_shared<spdlog::logger>("captured", sink_));
-    spdlog::set_level(spdlog::level::info);
-  }
-  ~CapturedLog() { spdlog::set_default_logger(previous_); }
-  int CountContaining(const std::string& text) const {
-    int count = 0;
-    for (const std::string& line : sink_->last_formatted()) count += line.find(text) != std::string::npos;
-    return count;
-  }
-
- private:
-  std::shared_ptr<spdlog::sinks::ringbuffer_sink_mt> sink_;
-  std::shared_ptr<spdlog::logger> previous_;
-};
 
 TEST(EnvServerLogging, OneLinePerInstanceAndErrorAndAPeriodicThroughputLine) {
   CapturedLog log;

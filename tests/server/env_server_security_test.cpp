@@ -5,7 +5,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
+
+#include "server/service/access_tokens.h"
+#include "server/service/server_process.h"
 
 #include "tests/server/test_server.h"
 
@@ -41,6 +45,111 @@ TEST(EnvServerSecurity, TokenIsRequiredOnEveryEnvironmentCall) {
   auto stream = wrong->OpenStepStream(env.env_id());
   EXPECT_EQ(CodeOf([&] { stream->Step(0); }), RpcCode::kUnauthenticated);
   EXPECT_EQ(env.Step(4000).info.steps, 2);  // untouched by the rejected calls
+}
+
+TEST(EnvServerSecurity, InstanceIdsAreUnguessable) {
+  auto server = StartServer();
+  auto client = ClientFor(*server);
+  std::set<std::string> ids;
+  for (int i = 0; i < 8; ++i) {
+    const std::string id = client->CreateEnv({}).env_id;
+    ASSERT_EQ(id.size(), 4u + 32u) << id << ": 'env-' and 128 bits in hex";
+    EXPECT_EQ(id.find_first_not_of("0123456789abcdef", 4), std::string::npos) << id;
+    ids.insert(id.substr(4));
+    client->CloseEnv(id);
+  }
+  EXPECT_EQ(ids.size(), 8u);
+  // No shared prefix or counter: consecutive ids differ in their first and last characters too.
+  std::set<char> first_characters;
+  for (const std::string& id : ids) first_characters.insert(id.front());
+  EXPECT_GT(first_characters.size(), 1u);
+}
+
+TEST(EnvServerSecurity, InstancesBelongToTheTokenThatCreatedThem) {
+  auto options = TestServerOptions();
+  options.service.named_tokens = {{"alice", "alice-secret-0123456789"}, {"bob", "bob-secret-9876543210"}};
+  auto server = StartServer(options);
+  auto alice = ClientFor(*server, "alice-secret-0123456789");
+  auto bob = ClientFor(*server, "bob-secret-9876543210");
+  client::RemoteEnvironment alices(alice, {"SmallEmpty", {}, 1});
+  alices.Reset(1);
+  EXPECT_EQ(CodeOf([&] { bob->Step(alices.env_id(), 4000); }), RpcCode::kPermissionDenied);
+  EXPECT_EQ(CodeOf([&] { bob->Reset(alices.env_id()); }), RpcCode::kPermissionDenied);
+  EXPECT_EQ(CodeOf([&] { bob->CloseEnv(alices.env_id()); }), RpcCode::kPermissionDenied);
+  auto stream = bob->OpenStepStream(alices.env_id());
+  EXPECT_EQ(CodeOf([&] { stream->Step(4000); }), RpcCode::kPermissionDenied);
+  EXPECT_EQ(alices.Step(4000).info.steps, 1);  // untouched by bob's attempts
+  client::RemoteEnvironment bobs(bob, {"SmallEmpty", {}, 2});
+  bobs.Reset(2);
+  EXPECT_EQ(CodeOf([&] { alice->Step(bobs.env_id(), 4000); }), RpcCode::kPermissionDenied);
+  EXPECT_EQ(bobs.Step(4000).info.steps, 1);
+  EXPECT_EQ(CodeOf([&] { ClientFor(*server, "carol")->GetServerInfo(); }), RpcCode::kUnauthenticated);
+}
+
+std::filesystem::path WriteTempFile(const std::string& name, const std::string& text) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(EnvServerSecurity, TokenFilesNameTheirTokensAndBadOnesSayWhatIsWrong) {
+  const auto good = WriteTempFile("sam_tokens_good", "# learners\nlearner-1 aaaaaaaaaaaaaaaa\n\nlearner-2 bbbbbbbbbbbbbbbb\n");
+  const auto tokens = service::ReadTokenFile(good.string());
+  ASSERT_EQ(tokens.size(), 2u);
+  EXPECT_EQ(tokens[1].name, "learner-2");
+  const service::AccessTokens access(tokens);
+  EXPECT_EQ(access.Match("Bearer bbbbbbbbbbbbbbbb").value_or(""), "learner-2");
+  EXPECT_FALSE(access.Match("Bearer bbbbbbbbbbbbbbb").has_value());
+  EXPECT_FALSE(access.Match("bbbbbbbbbbbbbbbb").has_value());
+
+  const auto bare = WriteTempFile("sam_tokens_bare", "just-one-secret\n");
+  EXPECT_EQ(service::ReadTokenFile(bare.string()).at(0).name, "default");
+
+  auto message_of = [](const std::string& text) {
+    const auto path = WriteTempFile("sam_tokens_bad", text);
+    try {
+      service::ReadTokenFile(path.string());
+    } catch (const std::runtime_error& error) {
+      std::filesystem::remove(path);
+      return std::string(error.what());
+    }
+    std::filesystem::remove(path);
+    return std::string("accepted");
+  };
+  EXPECT_NE(message_of("a b c\n").find("line 1"), std::string::npos);
+  EXPECT_NE(message_of("a same\nb same\n").find("also another name's token"), std::string::npos);
+  EXPECT_NE(message_of("a one\na two\n").find("given twice"), std::string::npos);
+  EXPECT_NE(message_of("# nothing\n").find("holds no token"), std::string::npos);
+  EXPECT_NE(message_of("bare\nnamed token\n").find("bare TOKEN"), std::string::npos);
+  std::filesystem::remove(good);
+  std::filesystem::remove(bare);
+}
+
+TEST(EnvServerSecurity, TheBinaryTakesItsTokenFromAFileOrTheEnvironment) {
+  const auto file = WriteTempFile("sam_tokens_binary", "ci-learner file-secret-123456\n");
+  {
+    service::ServerProcess server(SAM_ENV_SERVER_BINARY, {"--token-file", file.string()});
+    client::EnvClientOptions options;
+    options.address = server.address();
+    options.token = "file-secret-123456";
+    EXPECT_EQ(CodeOf([&] { client::EnvClient(options).GetServerInfo(); }), RpcCode::kOk);
+    options.token.clear();
+    EXPECT_EQ(CodeOf([&] { client::EnvClient(options).GetServerInfo(); }), RpcCode::kUnauthenticated);
+  }
+  ::setenv("SAM_TOKEN", "env-secret-654321", 1);
+  {
+    service::ServerProcess server(SAM_ENV_SERVER_BINARY, {});
+    ::unsetenv("SAM_TOKEN");
+    client::EnvClientOptions options;
+    options.address = server.address();
+    options.token = "env-secret-654321";
+    EXPECT_EQ(CodeOf([&] { client::EnvClient(options).GetServerInfo(); }), RpcCode::kOk);
+    options.token = "file-secret-123456";
+    EXPECT_EQ(CodeOf([&] { client::EnvClient(options).GetServerInfo(); }), RpcCode::kUnauthenticated);
+  }
+  ::unsetenv("SAM_TOKEN");
+  std::filesystem::remove(file);
 }
 
 std::string ReadText(const std::filesystem::path& path) {

@@ -50,6 +50,26 @@ std::vector<std::string> SeedCorpus() {
     close.set_env_id(std::string(1, static_cast<char>(id)));
     corpus.push_back(WithSelector(5, close));
   }
+  // StepStream sequences: length-prefixed messages, valid ones and garbage between them.
+  for (int id = 0; id < 3; ++id) {
+    std::string sequence(1, static_cast<char>(6));
+    for (std::int64_t action : {std::int64_t{4000}, std::int64_t{-1}, std::int64_t{9000}}) {
+      sam::v1::StepRequest step;
+      step.set_env_id(std::string(1, static_cast<char>(id)));
+      step.set_action(action);
+      const std::string bytes = step.SerializeAsString();
+      sequence += static_cast<char>(bytes.size());
+      sequence += bytes;
+    }
+    sequence += std::string("\x04\xff\xff\xff\xff", 5);
+    corpus.push_back(sequence);
+  }
+  // Override lists: (key index, value length, value) triples.
+  auto triple = [](std::uint8_t key, const std::string& value) {
+    return std::string(1, static_cast<char>(key)) + static_cast<char>(value.size()) + value;
+  };
+  corpus.push_back(std::string(1, static_cast<char>(7)) + triple(2, "5") + triple(11, "0.5") + triple(13, "1e-310"));
+  corpus.push_back(std::string(1, static_cast<char>(7)) + triple(17, "true") + triple(16, "0.25") + triple(21, "18446744073709551616"));
   return corpus;
 }
 

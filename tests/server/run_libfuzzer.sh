@@ -11,7 +11,7 @@ libs="$(grep -A8 '^build tests/server/sam_fuzz_handlers:' "$build/build.ninja" |
 [ -n "$libs" ] || { echo "no link line for sam_fuzz_handlers in $build/build.ninja; build it first" >&2; exit 1; }
 out="$build/tests/server/sam_libfuzzer_handlers"
 (cd "$build" && clang++ -std=c++20 -O1 -g -fsanitize=fuzzer -I"$root" -I"$build/generated" \
-  "$root/tests/server/fuzz_handlers.cpp" $libs -o "$out")
+  "$root/tests/server/fuzz_handlers.cpp" "$root/tests/server/test_server.cpp" $libs -o "$out")
 corpus="$build/tests/server/fuzz_corpus"
 mkdir -p "$corpus"
 "$out" -max_total_time="$seconds" -seed=1 -max_len=256 -print_final_stats=1 "$corpus" 2> >(grep -v 'libprotobuf ERROR' >&2)

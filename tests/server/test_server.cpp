@@ -50,20 +50,41 @@ grpc::Status RawUnaryCall(const std::shared_ptr<grpc::Channel>& channel, const s
 
 grpc::Status RawStreamOneMessage(const std::shared_ptr<grpc::Channel>& channel, const std::string& method,
                                  const std::string& request_bytes, std::string* response_bytes) {
+  std::vector<std::string> responses;
+  const grpc::Status status = RawStreamMessages(channel, method, {request_bytes}, &responses);
+  if (!responses.empty()) *response_bytes = responses.front();
+  return status;
+}
+
+grpc::Status RawStreamMessages(const std::shared_ptr<grpc::Channel>& channel, const std::string& method,
+                               const std::vector<std::string>& requests, std::vector<std::string>* responses,
+                               const std::string& token) {
   grpc::GenericStub stub(channel);
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+  if (!token.empty()) context.AddMetadata("authorization", "Bearer " + token);
   grpc::CompletionQueue queue;
   auto call = stub.PrepareCall(&context, method, &queue);
   int start_tag = 1, write_tag = 2, done_tag = 3, read_tag = 4, finish_tag = 5;
   grpc::Status status(grpc::StatusCode::INTERNAL, "stream failed before finishing");
   call->StartCall(&start_tag);
   if (Await(queue, &start_tag)) {
-    call->Write(ToBuffer(request_bytes), &write_tag);
-    if (Await(queue, &write_tag)) {
+    bool open = true;
+    for (const std::string& bytes : requests) {
+      call->Write(ToBuffer(bytes), &write_tag);
+      if (!Await(queue, &write_tag)) {
+        open = false;
+        break;
+      }
       grpc::ByteBuffer response;
       call->Read(&response, &read_tag);
-      if (Await(queue, &read_tag)) *response_bytes = FromBuffer(response);
+      if (!Await(queue, &read_tag)) {
+        open = false;
+        break;
+      }
+      responses->push_back(FromBuffer(response));
+    }
+    if (open) {
       call->WritesDone(&done_tag);
       Await(queue, &done_tag);
     }

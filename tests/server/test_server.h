@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "server/client/env_client.h"
 #include "server/service/env_server.h"
@@ -52,5 +53,10 @@ grpc::Status RawUnaryCall(const std::shared_ptr<grpc::Channel>& channel, const s
 // A bidirectional stream call that writes one raw message and reads one reply.
 grpc::Status RawStreamOneMessage(const std::shared_ptr<grpc::Channel>& channel, const std::string& method,
                                  const std::string& request_bytes, std::string* response_bytes);
+// The same for a sequence: writes each message and reads its reply, stopping at the first that
+// fails; returns the stream's final status and appends the replies read to `responses`.
+grpc::Status RawStreamMessages(const std::shared_ptr<grpc::Channel>& channel, const std::string& method,
+                               const std::vector<std::string>& requests, std::vector<std::string>* responses,
+                               const std::string& token = "");
 
 }  // namespace sam::testing

@@ -119,5 +119,88 @@ TEST(Config, ImpossibleValuesAreRejectedWithTheirValue) {
   EXPECT_THROW(Environment{no_cubes}, ConfigError);
 }
 
+TEST(Config, EveryNumericKnobHasAFiniteRangeAndTheMessageSaysIt) {
+  struct Case {
+    const char* key;
+    const char* too_big;
+    const char* allowed;
+  };
+  for (const Case& c : {Case{"distance_to_receptacle_channel_scale", "1e308", "[0, 100]"},
+                        Case{"shortest_path_channel_scale", "101", "[0, 100]"},
+                        Case{"position_channel_scale", "1e10", "[0, 100]"},
+                        Case{"partial_rewards_scale", "1e300", "[0, 100]"},
+                        Case{"collision_penalty", "1000", "[0, 100]"},
+                        Case{"nonmovement_penalty", "1e200", "[0, 100]"},
+                        Case{"ministep_size", "1e300", "[0.001, 20]"},
+                        Case{"fixed_step_size", "30", "[0.001, 20]"},
+                        Case{"inactivity_cutoff", "2000000", "[1, 1000000]"}}) {
+    EnvConfig config;
+    SetConfigValue(config, c.key, c.too_big);
+    const std::string message = ErrorOf(config);
+    EXPECT_NE(message.find(c.key), std::string::npos) << message;
+    EXPECT_NE(message.find(c.allowed), std::string::npos) << message;
+  }
+  EnvConfig tiny_ministep;
+  tiny_ministep.ministep_size = 1e-300;  // would make ministeps per step infinite
+  EXPECT_NE(ErrorOf(tiny_ministep).find("ministep_size"), std::string::npos);
+}
+
+TEST(Config, CubesAreBoundedByTheRoomTheyAreIn) {
+  EXPECT_EQ(MaxCubesForRoom(1.0, 0.5), 51);   // 20% of 0.5 m2 in 4.4 cm cubes
+  EXPECT_EQ(MaxCubesForRoom(1.0, 1.0), 103);
+  EXPECT_EQ(MaxCubesForRoom(20.0, 20.0), kMaxCubes);
+  EnvConfig crowded;
+  crowded.num_cubes = 1000;
+  const std::string message = ErrorOf(crowded);
+  EXPECT_NE(message.find("[1, 51]"), std::string::npos) << message;
+  EXPECT_NE(message.find("1 x 0.5 m room"), std::string::npos) << message;
+  crowded.num_cubes = 51;
+  EXPECT_EQ(ErrorOf(crowded), "");
+}
+
+TEST(Config, EveryValueTheParserAcceptsPrintsBackAsItself) {
+  EnvConfig config;
+  // Subnormal magnitudes: accepted, they could not be written back by every reader (stod).
+  for (const char* text : {"1e-310", "-4.9e-324", "2e-308"}) {
+    EXPECT_THROW(SetConfigValue(config, "collision_penalty", text), ConfigError) << text;
+  }
+  EXPECT_NO_THROW(SetConfigValue(config, "collision_penalty", "0"));
+  EXPECT_NO_THROW(SetConfigValue(config, "collision_penalty", "2.3e-308"));
+  EXPECT_EQ(std::stod(GetConfigValue(config, "collision_penalty")), config.collision_penalty);
+  // Integers out of their type's range are refused, never wrapped (2^64 used to become 0).
+  EXPECT_THROW(SetConfigValue(config, "random_seed", "18446744073709551616"), ConfigError);
+  EXPECT_THROW(SetConfigValue(config, "random_seed", "1.8446744073709552e19"), ConfigError);
+  EXPECT_THROW(SetConfigValue(config, "random_seed", "-1"), ConfigError);
+  SetConfigValue(config, "random_seed", "18446744073709551615");
+  EXPECT_EQ(*config.random_seed, 18446744073709551615ull);
+  EXPECT_THROW(SetConfigValue(config, "num_cubes", "2147483648"), ConfigError);
+  EXPECT_THROW(SetConfigValue(config, "num_cubes", "2147483648.0"), ConfigError);
+  SetConfigValue(config, "num_cubes", "2147483647");
+  // Every accepted value reads back through the text form.
+  for (const auto& [key, text] : ConfigToKeyValues(config)) {
+    EnvConfig copy;
+    EXPECT_NO_THROW(SetConfigValue(copy, key, text)) << key << " = " << text;
+  }
+}
+
+TEST(Config, HugeTextsAreQuotedShortInMessages) {
+  EnvConfig config;
+  const std::string huge(20000, '7');
+  try {
+    SetConfigValue(config, std::string(20000, 'k'), "1");
+    FAIL();
+  } catch (const ConfigError& error) {
+    EXPECT_LT(std::string(error.what()).size(), 2000u);
+    EXPECT_NE(std::string(error.what()).find("20000 bytes"), std::string::npos);
+  }
+  try {
+    SetConfigValue(config, "num_cubes", huge);
+    FAIL();
+  } catch (const ConfigError& error) {
+    EXPECT_LT(std::string(error.what()).size(), 1000u);
+  }
+  EXPECT_THROW(PresetConfig(huge), ConfigError);
+}
+
 }  // namespace
 }  // namespace sam::sim
