@@ -1,17 +1,24 @@
 #!/usr/bin/env bash
-# Builds tests/server/fuzz_handlers.cpp as a real libFuzzer binary with clang against the
-# libraries of a GCC build (same libstdc++), then fuzzes the handlers for SECONDS.
-#   tests/server/run_libfuzzer.sh [BUILD_DIR=build] [SECONDS=60]
-# The build dir must have built sam_fuzz_handlers (for its link line and generated headers).
+# Coverage-guided fuzzing of the Environment handlers (tests/server/fuzz_handlers.cpp) with
+# clang's libFuzzer. Every library the handlers reach (service, simulation, wire, proto) is
+# built with clang under -fsanitize=fuzzer-no-link,address,undefined in BUILD_DIR, so coverage
+# guides the fuzzer through the server's code, not only through the target file.
+#   tests/server/run_libfuzzer.sh [SECONDS=60] [BUILD_DIR=build-libfuzzer]
+# Needs clang-14 and libclang-rt-14-dev (Debian). Prints libFuzzer's final statistics; the
+# corpus it grows is kept in BUILD_DIR/fuzz_corpus for the next run.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
-build="$(cd "${1:-$root/build}" && pwd)"
-seconds="${2:-60}"
-libs="$(grep -A8 '^build tests/server/sam_fuzz_handlers:' "$build/build.ninja" | sed -n 's/^ *LINK_LIBRARIES = //p')"
-[ -n "$libs" ] || { echo "no link line for sam_fuzz_handlers in $build/build.ninja; build it first" >&2; exit 1; }
-out="$build/tests/server/sam_libfuzzer_handlers"
-(cd "$build" && clang++ -std=c++20 -O1 -g -fsanitize=fuzzer -I"$root" -I"$build/generated" \
-  "$root/tests/server/fuzz_handlers.cpp" "$root/tests/server/test_server.cpp" $libs -o "$out")
-corpus="$build/tests/server/fuzz_corpus"
+seconds="${1:-60}"
+build="${2:-$root/build-libfuzzer}"
+sanitizers="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined"
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+  -DCMAKE_C_FLAGS="$sanitizers" -DCMAKE_CXX_FLAGS="$sanitizers" \
+  -DSAM_LIBFUZZER=ON -DSAM_BUILD_LEARNER=OFF >/dev/null
+cmake --build "$build" -j "${SAM_BUILD_JOBS:-2}" --target sam_fuzz_handlers
+corpus="$build/fuzz_corpus"
 mkdir -p "$corpus"
-"$out" -max_total_time="$seconds" -seed=1 -max_len=256 -print_final_stats=1 "$corpus" 2> >(grep -v 'libprotobuf ERROR' >&2)
+# Leaks at exit belong to Mesa's and gRPC's process-wide singletons, not to a request.
+ASAN_OPTIONS="detect_leaks=0:${ASAN_OPTIONS:-}" \
+  "$build/tests/server/sam_fuzz_handlers" -max_total_time="$seconds" -seed=1 -max_len=512 \
+  -print_final_stats=1 -timeout=30 "$corpus" 2> >(grep -v 'libprotobuf ERROR' >&2)

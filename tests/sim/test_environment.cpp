@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -211,6 +212,40 @@ TEST(Environment, BadCallsThrowAndLeaveItUsable) {
   EXPECT_THROW(env.Step(-1), InvalidActionError);
   EXPECT_THROW(env.SetCubePose(10, Pose2{}), EpisodeStateError);
   EXPECT_NO_THROW(env.Step(kAhead));
+}
+
+TEST(Environment, ARaisedAbandonFlagStopsAStepBetweenPhysicsStepsAndEndsTheEpisode) {
+  std::atomic<bool> abandon{false};
+  Environment env(PresetConfig("SmallEmpty"));
+  env.SetAbandonFlag(&abandon);
+  env.Reset(5);
+  EXPECT_EQ(env.Step(4000).info.steps, 1);
+  abandon = true;
+  EXPECT_THROW(env.Step(4000), StepAbandonedError);
+  EXPECT_FALSE(env.episode_active());
+  EXPECT_THROW(env.Step(4000), EpisodeStateError) << "an abandoned episode must be Reset";
+  EXPECT_THROW(env.Reset(5), StepAbandonedError) << "Reset settles with physics steps too";
+  abandon = false;
+  env.Reset(5);
+  EXPECT_EQ(env.Step(4000).info.steps, 1);
+
+  // Raised from another thread while a step runs.
+  std::thread raiser([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    abandon = true;
+  });
+  bool abandoned = false;
+  for (int i = 0; i < 2000 && !abandoned; ++i) {
+    try {
+      if (env.Step(i % 2 == 0 ? 0 : 9215).info.done) env.Reset();
+    } catch (const StepAbandonedError&) {
+      abandoned = true;
+    } catch (const EpisodeStateError&) {
+      abandoned = true;  // the flag came up during a Reset
+    }
+  }
+  raiser.join();
+  EXPECT_TRUE(abandoned);
 }
 
 TEST(Environment, PlanActionMovesNothing) {
