@@ -70,6 +70,9 @@ EnvServer::EnvServer(const EnvServerOptions& options) : options_(options) {
   quota.SetMaxThreads(options.max_threads);
   builder.SetResourceQuota(quota);
   builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, options.max_calls_per_connection);
+  // gRPC sets SO_REUSEPORT by default, which lets a second server bind a port already in use
+  // and split the clients between the two; a port in use must be an error instead.
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   server_ = builder.BuildAndStart();
   if (!server_ || port_ == 0) {
     throw std::runtime_error("cannot listen on " + listen_address + " (in use, or not an address of this machine)");

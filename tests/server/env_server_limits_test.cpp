@@ -51,5 +51,18 @@ TEST(EnvServerLimits, IdleInstancesAreClosedAndBusyOnesKept) {
   EXPECT_EQ(client->GetServerInfo().envs_in_use, 1);
 }
 
+TEST(EnvServerLimits, APortInUseIsRefusedNotShared) {
+  auto first = StartServer();
+  auto options = TestServerOptions();
+  options.port = first->port();
+  try {
+    StartServer(options);
+    FAIL() << "a second server started on port " << first->port() << ", which the first one uses";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find(std::to_string(first->port())), std::string::npos) << error.what();
+  }
+  EXPECT_EQ(CodeOf([&] { ClientFor(*first)->GetServerInfo(); }), RpcCode::kOk);
+}
+
 }  // namespace
 }  // namespace sam::testing
