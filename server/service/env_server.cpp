@@ -48,10 +48,11 @@ EnvServer::EnvServer(const EnvServerOptions& options) : options_(options) {
   if (options.port < 0 || options.port > 65535) {
     throw std::runtime_error("port must be in [0, 65535] (0 = any free port); got " + std::to_string(options.port));
   }
-  if (options.max_threads < 4) {
-    throw std::runtime_error("max_threads must be >= 4 (gRPC needs a few to poll); got " +
+  if (options.max_threads != 0 && options.max_threads < 4) {
+    throw std::runtime_error("max_threads must be 0 (automatic) or >= 4 (gRPC needs a few to poll); got " +
                              std::to_string(options.max_threads));
   }
+  const int max_threads = options.max_threads != 0 ? options.max_threads : 2 * options.service.max_envs + 16;
   if (options.max_calls_per_connection < 1) {
     throw std::runtime_error("max_calls_per_connection must be >= 1; got " +
                              std::to_string(options.max_calls_per_connection));
@@ -67,7 +68,7 @@ EnvServer::EnvServer(const EnvServerOptions& options) : options_(options) {
   builder.SetMaxReceiveMessageSize(4 * 1024 * 1024);
   builder.SetMaxSendMessageSize(64 * 1024 * 1024);
   grpc::ResourceQuota quota("sam_env_server");
-  quota.SetMaxThreads(options.max_threads);
+  quota.SetMaxThreads(max_threads);
   builder.SetResourceQuota(quota);
   builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, options.max_calls_per_connection);
   // gRPC sets SO_REUSEPORT by default, which lets a second server bind a port already in use

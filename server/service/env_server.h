@@ -24,9 +24,10 @@ struct EnvServerOptions {
   std::chrono::milliseconds stats_interval{10000};  // throughput log period; 0 = never
   std::string tls_cert_path;  // PEM certificate chain; with tls_key_path enables TLS
   std::string tls_key_path;   // PEM private key
-  // gRPC's own limits: threads serving unary calls (past it new calls get RESOURCE_EXHAUSTED)
-  // and concurrent calls on one client connection (HTTP/2 MAX_CONCURRENT_STREAMS).
-  int max_threads = 64;
+  // gRPC's own limits: threads serving unary calls (past it new calls get RESOURCE_EXHAUSTED;
+  // 0 = 2 x max_envs + 16, so every instance can have a call in flight and a few spare) and
+  // concurrent calls on one client connection (HTTP/2 MAX_CONCURRENT_STREAMS).
+  int max_threads = 0;
   int max_calls_per_connection = 128;
   // After the drain's grace, running steps are abandoned; this long is allowed for that.
   std::chrono::milliseconds abandon_timeout{2000};

@@ -95,8 +95,9 @@ int main(int argc, char** argv) {
                  "StepStreams open at once (more: RESOURCE_EXHAUSTED)")
       ->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--max-threads", options.max_threads,
-                 "threads gRPC may use for unary calls (more calls at once: RESOURCE_EXHAUSTED)")
-      ->capture_default_str()->check(CLI::Range(4, 100000));
+                 "threads gRPC may use for unary calls, more calls at once get RESOURCE_EXHAUSTED "
+                 "(0 = 2 x --max-envs + 16)")
+      ->capture_default_str()->check(CLI::Range(0, 100000));
   app.add_option("--max-calls-per-connection", options.max_calls_per_connection,
                  "calls one client connection may have open at once (HTTP/2 MAX_CONCURRENT_STREAMS)")
       ->capture_default_str()->check(CLI::PositiveNumber);

@@ -263,6 +263,33 @@ TEST(EnvServerHostileClients, SilentStreamsHoldNoThreadsAndAreCapped) {
   EXPECT_EQ(server->service().streams_open(), 0) << "closed streams give their slots back";
 }
 
+TEST(EnvServerHostileClients, UnaryCallsPastTheThreadQuotaAreResourceExhausted) {
+  auto options = TestServerOptions();
+  options.max_threads = 4;
+  auto server = StartServer(options);
+  auto client = ClientFor(*server);
+  // Slow steps (the largest room) keep the threads that serve them busy.
+  client::RemoteEnvironment slow(client, {"LargeColumns", {{"room_length", "10"}, {"room_width", "10"}}, 1});
+  slow.Reset(1);
+  const int threads_before = ThreadsOfThisProcess();
+  std::atomic<int> exhausted{0};
+  std::atomic<int> served{0};
+  std::vector<std::thread> callers;
+  for (int k = 0; k < 10; ++k) {
+    callers.emplace_back([&, k] {
+      const RpcCode code = CodeOf([&] { client->Step(slow.env_id(), 100 * k); });
+      if (code == RpcCode::kResourceExhausted) ++exhausted;
+      if (code == RpcCode::kOk || code == RpcCode::kFailedPrecondition) ++served;
+    });
+  }
+  for (auto& thread : callers) thread.join();
+  EXPECT_GE(exhausted, 1) << "10 concurrent calls on a server with --max-threads 4";
+  EXPECT_GE(served, 1);
+  EXPECT_EQ(exhausted + served, 10);
+  EXPECT_LT(ThreadsOfThisProcess() - threads_before, 10);
+  EXPECT_EQ(CodeOf([&] { client->GetServerInfo(); }), RpcCode::kOk);  // still serving
+}
+
 TEST(EnvServerHostileClients, StreamsPastTheCapAreResourceExhausted) {
   auto options = TestServerOptions();
   options.service.max_streams = 3;
