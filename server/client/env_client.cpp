@@ -179,6 +179,14 @@ void EnvClient::CloseEnv(const std::string& env_id) {
                                                          &v1::Environment::Stub::CloseEnv, wire);
 }
 
+sim::SceneSnapshot EnvClient::GetScene(const std::string& env_id) {
+  v1::GetSceneRequest wire;
+  wire.set_env_id(env_id);
+  auto response = impl_->Call<v1::GetSceneRequest, v1::GetSceneResponse>(
+      "GetScene", &v1::Environment::Stub::GetScene, wire);
+  return wire::SceneFromProto(response);
+}
+
 // --- StepStream ------------------------------------------------------------------------------
 
 class EnvClient::StepStream::Impl {

@@ -119,6 +119,8 @@ class EnvClient {
   sim::Observation Reset(const std::string& env_id, std::optional<std::uint64_t> seed = std::nullopt);
   sim::StepResult Step(const std::string& env_id, int action);
   void CloseEnv(const std::string& env_id);
+  // The scene from above (FAILED_PRECONDITION before the instance's first Reset).
+  sim::SceneSnapshot GetScene(const std::string& env_id);
 
   // Opens the bidirectional StepStream for one instance: one request, one response, in order.
   class StepStream {

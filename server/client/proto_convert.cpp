@@ -113,4 +113,57 @@ sim::StepResult StepResultFromProto(const v1::StepResponse& proto) {
   return result;
 }
 
+namespace {
+
+void PoseToProto(const sim::Pose2& pose, v1::Pose2D* out) {
+  out->set_x(pose.x_m);
+  out->set_y(pose.y_m);
+  out->set_heading(pose.heading_rad);
+}
+
+sim::Pose2 PoseFromProto(const v1::Pose2D& proto) { return sim::Pose2{proto.x(), proto.y(), proto.heading()}; }
+
+}  // namespace
+
+void SceneToProto(const sim::SceneSnapshot& scene, v1::GetSceneResponse* out) {
+  out->set_room_length(scene.room_length_m);
+  out->set_room_width(scene.room_width_m);
+  out->mutable_receptacle_center()->set_x(scene.receptacle_center_m.x_m);
+  out->mutable_receptacle_center()->set_y(scene.receptacle_center_m.y_m);
+  out->set_receptacle_width(scene.receptacle_width_m);
+  PoseToProto(scene.robot, out->mutable_robot());
+  for (const sim::CubeState& cube : scene.cubes) {
+    v1::SceneCube* proto = out->add_cubes();
+    PoseToProto(cube.pose, proto->mutable_pose());
+    proto->set_z(cube.z_m);
+    proto->set_removed(cube.removed);
+  }
+  for (const sim::ObstacleFootprint& obstacle : scene.obstacles) {
+    v1::SceneObstacle* proto = out->add_obstacles();
+    for (const sim::Vec2& point : obstacle.polygon_m) {
+      v1::Point2D* corner = proto->add_outline();
+      corner->set_x(point.x_m);
+      corner->set_y(point.y_m);
+    }
+  }
+}
+
+sim::SceneSnapshot SceneFromProto(const v1::GetSceneResponse& proto) {
+  sim::SceneSnapshot scene;
+  scene.room_length_m = proto.room_length();
+  scene.room_width_m = proto.room_width();
+  scene.receptacle_center_m = sim::Vec2{proto.receptacle_center().x(), proto.receptacle_center().y()};
+  scene.receptacle_width_m = proto.receptacle_width();
+  scene.robot = PoseFromProto(proto.robot());
+  for (const v1::SceneCube& cube : proto.cubes()) {
+    scene.cubes.push_back(sim::CubeState{PoseFromProto(cube.pose()), cube.z(), cube.removed()});
+  }
+  for (const v1::SceneObstacle& obstacle : proto.obstacles()) {
+    sim::ObstacleFootprint footprint;
+    for (const v1::Point2D& point : obstacle.outline()) footprint.polygon_m.push_back(sim::Vec2{point.x(), point.y()});
+    scene.obstacles.push_back(std::move(footprint));
+  }
+  return scene;
+}
+
 }  // namespace sam::wire

@@ -23,4 +23,7 @@ void StepInfoToProto(const sim::StepInfo& info, v1::StepInfo* out);
 void StepResultToProto(const sim::StepResult& result, v1::StepResponse* out);
 sim::StepResult StepResultFromProto(const v1::StepResponse& proto);
 
+void SceneToProto(const sim::SceneSnapshot& scene, v1::GetSceneResponse* out);
+sim::SceneSnapshot SceneFromProto(const v1::GetSceneResponse& proto);
+
 }  // namespace sam::wire

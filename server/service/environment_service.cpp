@@ -174,6 +174,24 @@ grpc::Status EnvironmentService::CloseEnv(grpc::ServerContext* context, const v1
   });
 }
 
+grpc::Status EnvironmentService::GetScene(grpc::ServerContext* context, const v1::GetSceneRequest* request,
+                                          v1::GetSceneResponse* response) {
+  return Handle("GetScene", context, [&](const std::string& caller) {
+    WorkGuard work(*this);
+    RequireEnvId(request->env_id(), "GetScene");
+    const auto lease = registry_.Acquire(request->env_id(), caller);
+    EnvInstance& instance = **lease;
+    pool_.Submit(instance.worker_index, [&instance, response] {
+           if (!instance.environment) throw UnknownEnvError("env_id '" + instance.env_id + "' was closed");
+           if (!instance.environment->episode_started()) {
+             throw sim::EpisodeStateError("GetScene: env_id '" + instance.env_id +
+                                          "' has not been Reset yet, so it has no scene");
+           }
+           wire::SceneToProto(instance.environment->Scene(), response);
+         }).get();
+  });
+}
+
 grpc::ServerBidiReactor<grpc::ByteBuffer, grpc::ByteBuffer>* EnvironmentService::StepStream(
     grpc::CallbackServerContext* context) {
   return new StepStreamReactor(*this, context);

@@ -60,6 +60,8 @@ class EnvironmentService final
                         v1::CloseEnvResponse* response) override;
   grpc::ServerBidiReactor<grpc::ByteBuffer, grpc::ByteBuffer>* StepStream(
       grpc::CallbackServerContext* context) override;
+  grpc::Status GetScene(grpc::ServerContext* context, const v1::GetSceneRequest* request,
+                        v1::GetSceneResponse* response) override;
 
   // Closes the instances unused for at least `idle_timeout`; returns how many.
   int CloseIdle(std::chrono::steady_clock::duration idle_timeout);

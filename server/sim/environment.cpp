@@ -396,6 +396,7 @@ void Environment::SetAbandonFlag(const std::atomic<bool>* flag) {
 }
 const Observation& Environment::observation() const { return impl_->observation_; }
 bool Environment::episode_active() const { return impl_->active_; }
+bool Environment::episode_started() const { return impl_->reset_once_; }
 const StepInfo& Environment::last_info() const { return impl_->info_; }
 const StepTimings& Environment::last_timings() const { return impl_->timings_; }
 SceneSnapshot Environment::Scene() const { return impl_->Scene(); }

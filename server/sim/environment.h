@@ -148,7 +148,8 @@ class Environment {
   void SetAbandonFlag(const std::atomic<bool>* flag);
 
   const Observation& observation() const;
-  bool episode_active() const;  // reset and not done
+  bool episode_active() const;   // reset and not done
+  bool episode_started() const;  // reset at least once (a scene exists)
   const StepInfo& last_info() const;
   const StepTimings& last_timings() const;
   SceneSnapshot Scene() const;

@@ -109,6 +109,36 @@ TEST(EnvServerCycle, StepStreamAnswersInOrderAndMatchesUnarySteps) {
   stream->Finish();
 }
 
+TEST(EnvServerCycle, GetSceneIsTheSimulationsOwnScene) {
+  auto server = StartServer();
+  auto client = ClientFor(*server);
+  sim::EnvConfig config = sim::PresetConfig("LargeColumns");
+  config.random_seed = 5;
+  sim::Environment local(config);
+  client::RemoteEnvironment remote(client, {"LargeColumns", {}, 5});
+  EXPECT_EQ(CodeOf([&] { client->GetScene(remote.env_id()); }), client::RpcCode::kFailedPrecondition);
+  local.Reset(5);
+  remote.Reset(5);
+  local.Step(4000);
+  remote.Step(4000);
+  const sim::SceneSnapshot expected = local.Scene();
+  const sim::SceneSnapshot got = client->GetScene(remote.env_id());
+  EXPECT_EQ(got.room_length_m, expected.room_length_m);
+  EXPECT_EQ(got.room_width_m, expected.room_width_m);
+  EXPECT_EQ(got.receptacle_center_m, expected.receptacle_center_m);
+  EXPECT_EQ(got.robot.x_m, expected.robot.x_m);
+  EXPECT_EQ(got.robot.heading_rad, expected.robot.heading_rad);
+  ASSERT_EQ(got.cubes.size(), expected.cubes.size());
+  for (std::size_t c = 0; c < got.cubes.size(); ++c) {
+    EXPECT_EQ(got.cubes[c].pose.y_m, expected.cubes[c].pose.y_m);
+    EXPECT_EQ(got.cubes[c].removed, expected.cubes[c].removed);
+  }
+  ASSERT_EQ(got.obstacles.size(), expected.obstacles.size());
+  EXPECT_GT(got.obstacles.size(), 4u);  // walls, fillets, columns
+  EXPECT_EQ(got.obstacles[3].polygon_m, expected.obstacles[3].polygon_m);
+  EXPECT_EQ(CodeOf([&] { client->GetScene("env-missing"); }), client::RpcCode::kNotFound);
+}
+
 TEST(EnvServerCycle, ConfigOverridesReachTheSimulation) {
   auto server = StartServer();
   auto client = ClientFor(*server);
