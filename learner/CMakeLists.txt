@@ -14,6 +14,7 @@ if(SAM_BUILD_LEARNER)
     network_shape.cpp
     training_state.cpp
     crc32c.cpp
+    durable_files.cpp
     tensorboard_writer.cpp
     metrics_log.cpp
     q_map_picture.cpp

@@ -17,13 +17,15 @@ std::array<std::uint32_t, 256> MakeTable() {
 
 }  // namespace
 
-std::uint32_t Crc32c(const void* data, std::size_t size) {
+std::uint32_t Crc32cExtend(std::uint32_t crc, const void* data, std::size_t size) {
   static const std::array<std::uint32_t, 256> table = MakeTable();
   const auto* bytes = static_cast<const std::uint8_t*>(data);
-  std::uint32_t crc = 0xFFFFFFFFu;
+  crc ^= 0xFFFFFFFFu;
   for (std::size_t i = 0; i < size; ++i) crc = table[(crc ^ bytes[i]) & 0xFF] ^ (crc >> 8);
   return crc ^ 0xFFFFFFFFu;
 }
+
+std::uint32_t Crc32c(const void* data, std::size_t size) { return Crc32cExtend(0, data, size); }
 
 std::uint32_t MaskedCrc32c(const void* data, std::size_t size) {
   const std::uint32_t crc = Crc32c(data, size);

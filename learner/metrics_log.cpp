@@ -5,22 +5,31 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "learner/durable_files.h"
+
 namespace sam::learner {
 
-CsvLog::CsvLog(const std::string& path, const std::vector<std::string>& columns, std::int64_t keep_rows_up_to)
+CsvLog::CsvLog(const std::string& path, const std::vector<std::string>& columns, std::int64_t keep_rows_up_to,
+               std::int64_t keep_at_most_rows)
     : columns_(columns.size()) {
   const bool exists = std::filesystem::exists(path);
   if (exists && keep_rows_up_to >= 0) {
     std::ifstream in(path);
     std::string line, kept;
     bool header = true;
+    std::int64_t rows = 0;
     while (std::getline(in, line)) {
-      if (header || line.empty() || std::stod(line.substr(0, line.find(','))) <= keep_rows_up_to) kept += line + "\n";
-      header = false;
+      if (header) {
+        kept += line + "\n";
+        header = false;
+        continue;
+      }
+      if (line.empty() || std::stod(line.substr(0, line.find(','))) > keep_rows_up_to) continue;
+      if (keep_at_most_rows >= 0 && rows >= keep_at_most_rows) continue;
+      kept += line + "\n";
+      ++rows;
     }
-    const std::string temp = path + ".tmp";
-    std::ofstream(temp) << kept;
-    std::filesystem::rename(temp, path);
+    WriteFileAtomically(path, kept);
   }
   out_.open(path, std::ios::app);
   if (!out_) throw std::runtime_error("cannot write '" + path + "'");

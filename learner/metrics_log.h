@@ -12,8 +12,10 @@ namespace sam::learner {
 class CsvLog {
  public:
   // Opens `path` for appending; writes `columns` as the header when the file is new. With
-  // `keep_rows_up_to` set, first drops rows whose first column is larger.
-  CsvLog(const std::string& path, const std::vector<std::string>& columns, std::int64_t keep_rows_up_to = -1);
+  // `keep_rows_up_to` set, first drops rows whose first column is larger, and with
+  // `keep_at_most_rows` set, every row after that many.
+  CsvLog(const std::string& path, const std::vector<std::string>& columns, std::int64_t keep_rows_up_to = -1,
+         std::int64_t keep_at_most_rows = -1);
   void Row(const std::vector<double>& values);  // one value per column
   void Flush() { out_.flush(); }
 

@@ -1,9 +1,14 @@
 // Remote instances on sam_env_servers through sam_env_client. An instance lives on the server
 // that created it, so a lost server loses its instances: the slot reports ok = false, and the
-// next reset of that slot reconnects with exponential backoff and creates a new instance.
+// next reset of that slot reconnects, after a delay that doubles up to about a second (with
+// jitter), and creates a new instance. Each attempt uses a fresh channel, so that gRPC's own
+// connection backoff (which grows to minutes) never holds back a server that is back.
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
+#include <random>
+#include <sstream>
 #include <stdexcept>
 
 #include <spdlog/spdlog.h>
@@ -16,31 +21,52 @@ namespace sam::learner {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr std::chrono::milliseconds kFirstBackoff{250};
-constexpr std::chrono::milliseconds kMaxBackoff{8000};
 
 struct RemoteSlot {
   std::shared_ptr<client::EnvClient> client;
   std::unique_ptr<client::RemoteEnvironment> env;  // null while lost
   Clock::time_point next_attempt = Clock::now();
-  std::chrono::milliseconds backoff = kFirstBackoff;
+  std::chrono::milliseconds delay = kFirstRetryDelay;
+  std::mt19937_64 jitter;
   std::unique_ptr<concurrency::SerialWorker> worker;
 };
 
+std::string ReadPem(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("--tls-root-cert '" + path + "' cannot be read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (text.str().find("-----BEGIN") == std::string::npos) {
+    throw std::runtime_error("--tls-root-cert '" + path + "' holds no PEM certificate");
+  }
+  return text.str();
+}
+
 class RemoteVectorEnv : public VectorEnv {
  public:
-  RemoteVectorEnv(const sim::EnvConfig& config, const std::vector<std::string>& addresses, int envs_per_server)
-      : addresses_(addresses), envs_per_server_(envs_per_server) {
+  RemoteVectorEnv(const sim::EnvConfig& config, const std::vector<std::string>& addresses, int envs_per_server,
+                  const ServerConnection& connection)
+      : addresses_(addresses), envs_per_server_(envs_per_server), secured_(connection.use_tls || !connection.token.empty()) {
     request_.overrides = sim::ConfigToKeyValues(config);
+    const std::string pem = connection.use_tls && !connection.tls_root_cert_path.empty()
+                                ? ReadPem(connection.tls_root_cert_path)
+                                : std::string();
     for (const auto& address : addresses) {
       client::EnvClientOptions options;
       options.address = address;
       options.call_timeout = std::chrono::milliseconds(20000);
       options.connect_timeout = std::chrono::milliseconds(10000);
+      options.token = connection.token;
+      options.use_tls = connection.use_tls;
+      options.tls_root_certs_pem = pem;
+      options.tls_server_name_override = connection.tls_server_name;
       auto shared = std::make_shared<client::EnvClient>(options);
       for (int k = 0; k < envs_per_server; ++k) {
         auto slot = std::make_unique<RemoteSlot>();
         slot->client = shared;
+        std::seed_seq seed{static_cast<std::uint32_t>(connection.retry_seed), static_cast<std::uint32_t>(connection.retry_seed >> 32),
+                           static_cast<std::uint32_t>(slots_.size())};
+        slot->jitter.seed(seed);
         slot->worker = std::make_unique<concurrency::SerialWorker>();
         slots_.push_back(std::move(slot));
       }
@@ -91,12 +117,13 @@ class RemoteVectorEnv : public VectorEnv {
   std::optional<sim::SceneSnapshot> Scene(int) override { return std::nullopt; }
 
   std::string Describe() const override {
-    return std::to_string(addresses_.size()) + " server(s) x " + std::to_string(envs_per_server_) + " instance(s)";
+    return std::to_string(addresses_.size()) + " server(s) x " + std::to_string(envs_per_server_) + " instance(s)" +
+           (secured_ ? " (secured)" : "");
   }
 
  private:
   void RunOne(const SlotCommand& command, RemoteSlot& slot, SlotOutcome& outcome) {
-    const std::string& address = slot.client->options().address;
+    const std::string address = slot.client->options().address;
     try {
       if (command.kind == SlotCommand::Kind::kReset) {
         if (!slot.env) {
@@ -104,6 +131,7 @@ class RemoteVectorEnv : public VectorEnv {
             outcome.error = "waiting to reconnect to " + address;
             return;
           }
+          slot.client = std::make_shared<client::EnvClient>(slot.client->options());  // a fresh channel
           slot.env = std::make_unique<client::RemoteEnvironment>(slot.client, request_);
           spdlog::info("slot {}: reconnected to {} (instance {})", command.slot, address, slot.env->env_id());
         }
@@ -118,19 +146,25 @@ class RemoteVectorEnv : public VectorEnv {
         outcome.info = result.info;
       }
       outcome.ok = true;
-      slot.backoff = kFirstBackoff;
+      slot.delay = kFirstRetryDelay;
     } catch (const client::EnvClientError& error) {
       if (error.code() == client::RpcCode::kInvalidArgument) throw;  // a bad action is our bug
+      if (error.code() == client::RpcCode::kUnauthenticated || error.code() == client::RpcCode::kPermissionDenied) {
+        throw;  // a wrong token does not get better by retrying
+      }
       outcome.error = error.what();
-      spdlog::warn("slot {}: {}; retrying in {} ms", command.slot, error.what(), slot.backoff.count());
+      const auto wait = std::chrono::milliseconds(
+          std::uniform_int_distribution<std::int64_t>(slot.delay.count() / 2, slot.delay.count())(slot.jitter));
+      spdlog::warn("slot {}: {}; retrying in {} ms", command.slot, error.what(), wait.count());
       slot.env.reset();
-      slot.next_attempt = Clock::now() + slot.backoff;
-      slot.backoff = std::min(slot.backoff * 2, kMaxBackoff);
+      slot.next_attempt = Clock::now() + wait;
+      slot.delay = std::min(slot.delay * 2, kMaxRetryDelay);
     }
   }
 
   std::vector<std::string> addresses_;
   int envs_per_server_;
+  bool secured_;
   client::EnvRequest request_;
   std::vector<std::unique_ptr<RemoteSlot>> slots_;
   sim::EnvSpec spec_;
@@ -139,11 +173,11 @@ class RemoteVectorEnv : public VectorEnv {
 }  // namespace
 
 std::unique_ptr<VectorEnv> MakeRemoteVectorEnv(const sim::EnvConfig& config, const std::vector<std::string>& servers,
-                                               int envs_per_server) {
+                                               int envs_per_server, const ServerConnection& connection) {
   if (servers.empty() || envs_per_server <= 0) {
     throw std::invalid_argument("--servers needs at least one server and --envs-per-server >= 1");
   }
-  return std::make_unique<RemoteVectorEnv>(config, ExpandServerAddresses(servers), envs_per_server);
+  return std::make_unique<RemoteVectorEnv>(config, ExpandServerAddresses(servers), envs_per_server, connection);
 }
 
 }  // namespace sam::learner

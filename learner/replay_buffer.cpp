@@ -1,5 +1,6 @@
 #include "learner/replay_buffer.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <cstring>
@@ -262,6 +263,9 @@ void ReplayBuffer::Save(std::ostream& out) const {
 }
 
 void ReplayBuffer::Load(std::istream& in) {
+  // Everything read is checked before it is used, and the buffer is replaced only once the whole
+  // file has passed: a failed load leaves it as it was.
+  auto fail = [](const std::string& what) -> void { throw std::runtime_error("replay buffer file: " + what); };
   if (ReadPod<std::uint64_t>(in) != kMagic) throw std::runtime_error("not a sam replay buffer file (bad magic)");
   const int capacity = ReadPod<std::int32_t>(in);
   ObservationShape shape;
@@ -277,28 +281,151 @@ void ReplayBuffer::Load(std::istream& in) {
                              std::to_string(shape_.channels) + "x" + std::to_string(shape_.height) + "x" +
                              std::to_string(shape_.width) + ", " + std::to_string(frames_.size()) + " slots");
   }
-  have_template_ = ReadPod<std::uint8_t>(in) != 0;
-  template_.assign(have_template_ ? shape_.floats() : 0, 0.0f);
-  in.read(reinterpret_cast<char*>(template_.data()), template_.size() * sizeof(float));
-  for (Frame& frame : frames_) {
+  const std::uint8_t have_template_byte = ReadPod<std::uint8_t>(in);
+  if (have_template_byte > 1) fail("template flag is " + std::to_string(have_template_byte) + ", not 0 or 1");
+  const bool have_template = have_template_byte == 1;
+  std::vector<float> templ(have_template ? shape_.floats() : 0, 0.0f);
+  in.read(reinterpret_cast<char*>(templ.data()), templ.size() * sizeof(float));
+  if (!in) throw std::runtime_error("replay buffer file is truncated");
+
+  const std::size_t plane = static_cast<std::size_t>(shape_.height) * shape_.width;
+  // A frame is referenced at most once as a state, once as a next state, and once by an actor.
+  const std::int32_t max_references = 3;
+  std::vector<Frame> frames(frames_.size());
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    Frame& frame = frames[f];
     frame.references = ReadPod<std::int32_t>(in);
-    frame.encodings.clear();
-    frame.bytes.clear();
+    const std::string name = "frame " + std::to_string(f);
+    if (frame.references < 0 || frame.references > max_references) {
+      fail(name + " has " + std::to_string(frame.references) + " references, not in [0, " +
+           std::to_string(max_references) + "]");
+    }
     if (frame.references == 0) continue;
+    if (!have_template) fail(name + " is in use but the file has no template observation");
     frame.encodings.resize(shape_.channels);
     in.read(reinterpret_cast<char*>(frame.encodings.data()), frame.encodings.size());
+    if (!in) throw std::runtime_error("replay buffer file is truncated");
+    std::uint64_t expected_raw = 0;
+    for (int c = 0; c < shape_.channels; ++c) {
+      const auto code = static_cast<std::uint8_t>(frame.encodings[c]);
+      if (code > static_cast<std::uint8_t>(Encoding::kFloat)) {
+        fail(name + " channel " + std::to_string(c) + " has encoding " + std::to_string(code) + ", not in [0, 2]");
+      }
+      expected_raw += frame.encodings[c] == Encoding::kEighths ? plane
+                      : frame.encodings[c] == Encoding::kFloat ? plane * sizeof(float)
+                                                                : 0;
+    }
     frame.raw_size = ReadPod<std::uint64_t>(in);
-    frame.deflated = ReadPod<std::uint8_t>(in) != 0;
-    frame.bytes.resize(ReadPod<std::uint64_t>(in));
+    if (frame.raw_size != expected_raw) {
+      fail(name + " says " + std::to_string(frame.raw_size) + " raw bytes; its channel encodings make " +
+           std::to_string(expected_raw));
+    }
+    const std::uint8_t deflated = ReadPod<std::uint8_t>(in);
+    if (deflated > 1) fail(name + " deflate flag is " + std::to_string(deflated) + ", not 0 or 1");
+    frame.deflated = deflated == 1;
+    const std::uint64_t stored = ReadPod<std::uint64_t>(in);
+    const std::uint64_t max_stored = frame.deflated ? compressBound(frame.raw_size) : frame.raw_size;
+    if ((frame.deflated && (stored == 0 || stored > max_stored)) || (!frame.deflated && stored != frame.raw_size)) {
+      fail(name + " holds " + std::to_string(stored) + " bytes; with " + std::to_string(frame.raw_size) +
+           " raw bytes, " + (frame.deflated ? "deflated" : "not deflated") + ", it must be " +
+           (frame.deflated ? "in [1, " + std::to_string(max_stored) + "]" : std::to_string(frame.raw_size)));
+    }
+    frame.bytes.resize(stored);
     in.read(reinterpret_cast<char*>(frame.bytes.data()), frame.bytes.size());
+    if (!in) throw std::runtime_error("replay buffer file is truncated");
   }
-  free_frames_.resize(ReadPod<std::int32_t>(in));
-  in.read(reinterpret_cast<char*>(free_frames_.data()), free_frames_.size() * sizeof(FrameId));
-  transitions_.resize(ReadPod<std::int32_t>(in));
-  in.read(reinterpret_cast<char*>(transitions_.data()), transitions_.size() * sizeof(Transition));
-  next_index_ = ReadPod<std::int32_t>(in);
-  total_pushed_ = ReadPod<std::int64_t>(in);
+
+  const std::int32_t free_count = ReadPod<std::int32_t>(in);
+  const auto unused = static_cast<std::int32_t>(
+      std::count_if(frames.begin(), frames.end(), [](const Frame& frame) { return frame.references == 0; }));
+  if (free_count != unused) {
+    fail("free list has " + std::to_string(free_count) + " entries but " + std::to_string(unused) +
+         " frames are unreferenced");
+  }
+  std::vector<FrameId> free_frames(free_count);
+  in.read(reinterpret_cast<char*>(free_frames.data()), free_frames.size() * sizeof(FrameId));
   if (!in) throw std::runtime_error("replay buffer file is truncated");
+  std::vector<bool> listed(frames.size(), false);
+  for (std::size_t i = 0; i < free_frames.size(); ++i) {
+    const FrameId id = free_frames[i];
+    if (id < 0 || id >= slots || frames[id].references != 0 || listed[id]) {
+      fail("free list entry " + std::to_string(i) + " is frame " + std::to_string(id) +
+           ", not an unreferenced frame in [0, " + std::to_string(slots) + ") listed once");
+    }
+    listed[id] = true;
+  }
+
+  const std::int32_t count = ReadPod<std::int32_t>(in);
+  if (count < 0 || count > capacity_) {
+    fail("holds " + std::to_string(count) + " transitions, not in [0, " + std::to_string(capacity_) + "]");
+  }
+  std::vector<Transition> transitions(count);
+  in.read(reinterpret_cast<char*>(transitions.data()), transitions.size() * sizeof(Transition));
+  if (!in) throw std::runtime_error("replay buffer file is truncated");
+  auto valid = [&](FrameId id) { return id >= 0 && id < slots && frames[id].references > 0; };
+  for (std::size_t i = 0; i < transitions.size(); ++i) {
+    const Transition& t = transitions[i];
+    if (!valid(t.state) || (t.next_state != kNoFrame && !valid(t.next_state))) {
+      fail("transition " + std::to_string(i) + " refers to frames " + std::to_string(t.state) + " -> " +
+           std::to_string(t.next_state) + "; each must be a referenced frame in [0, " + std::to_string(slots) +
+           ")" + " (the next state may also be " + std::to_string(kNoFrame) + ")");
+    }
+    if (t.action < 0 || !std::isfinite(t.reward) || !std::isfinite(t.ministeps) || t.ministeps < 0) {
+      fail("transition " + std::to_string(i) + " has action " + std::to_string(t.action) + ", reward " +
+           std::to_string(t.reward) + ", ministeps " + std::to_string(t.ministeps) +
+           " (action >= 0, finite reward and ministeps >= 0 expected)");
+    }
+  }
+  const std::int32_t next_index = ReadPod<std::int32_t>(in);
+  const std::int64_t total_pushed = ReadPod<std::int64_t>(in);
+  const bool full = count == capacity_;
+  if (next_index < 0 || next_index >= capacity_ || (!full && next_index != 0)) {
+    fail("next ring index is " + std::to_string(next_index) + " with " + std::to_string(count) + " of " +
+         std::to_string(capacity_) + " transitions stored (expected " +
+         (full ? "[0, " + std::to_string(capacity_) + ")" : std::string("0")) + ")");
+  }
+  if (full ? total_pushed < count : total_pushed != count) {
+    fail("says " + std::to_string(total_pushed) + " transitions were pushed but it holds " + std::to_string(count) +
+         " of " + std::to_string(capacity_));
+  }
+  if (in.peek() != std::char_traits<char>::eof()) fail("has bytes after its end");
+
+  // Every reference a frame counts comes from a transition, or from an actor (at most one each).
+  std::vector<int> from_transitions(frames.size(), 0);
+  for (const Transition& t : transitions) {
+    ++from_transitions[t.state];
+    if (t.next_state != kNoFrame) ++from_transitions[t.next_state];
+  }
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const int held = frames[f].references - from_transitions[f];
+    if (held < 0 || held > 1) {
+      fail("frame " + std::to_string(f) + " counts " + std::to_string(frames[f].references) +
+           " references but transitions refer to it " + std::to_string(from_transitions[f]) + " times");
+    }
+  }
+
+  have_template_ = have_template;
+  template_ = std::move(templ);
+  frames_ = std::move(frames);
+  free_frames_ = std::move(free_frames);
+  free_frames_.reserve(frames_.size());
+  transitions_ = std::move(transitions);
+  transitions_.reserve(capacity_);
+  next_index_ = next_index;
+  total_pushed_ = total_pushed;
+}
+
+std::vector<FrameId> ReplayBuffer::FramesHeldOutside() const {
+  std::vector<int> from_transitions(frames_.size(), 0);
+  for (const Transition& t : transitions_) {
+    ++from_transitions[t.state];
+    if (t.next_state != kNoFrame) ++from_transitions[t.next_state];
+  }
+  std::vector<FrameId> held;
+  for (std::size_t f = 0; f < frames_.size(); ++f) {
+    for (int k = from_transitions[f]; k < frames_[f].references; ++k) held.push_back(static_cast<FrameId>(f));
+  }
+  return held;
 }
 
 }  // namespace sam::learner

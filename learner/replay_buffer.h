@@ -79,8 +79,13 @@ class ReplayBuffer {
   int frames_in_use() const;
 
   void Save(std::ostream& out) const;
-  // Replaces this buffer's contents; throws std::runtime_error on a malformed or mismatched file.
+  // Replaces this buffer's contents; throws std::runtime_error naming the offending value on a
+  // malformed or mismatched file (every count and index is checked before use), leaving the
+  // buffer as it was.
   void Load(std::istream& in);
+  // Frames referenced by no transition's count, i.e. held by actors, in increasing order (a
+  // frame held twice appears twice): what a checkpoint's slots must hold, exactly.
+  std::vector<FrameId> FramesHeldOutside() const;
 
  private:
   enum class Encoding : std::uint8_t { kTemplate = 0, kEighths = 1, kFloat = 2 };

@@ -8,7 +8,9 @@
 #include <sstream>
 
 #include "learner/config_loading.h"
+#include "learner/durable_files.h"
 #include "learner/evaluation.h"
+#include "learner/server_flags.h"
 #include "learner/torchscript_policy.h"
 #include "learner/vector_env.h"
 
@@ -16,10 +18,11 @@ int main(int argc, char** argv) {
   using namespace sam::learner;
   namespace fs = std::filesystem;
   CLI::App app{"Evaluate a spatial-action-maps policy: cubes per episode and cubes versus distance"};
-  std::string model, out_dir, servers, device = "auto";
+  std::string model, out_dir, device = "auto";
+  ServerFlags server_flags;
   ConfigSources sources;
   EvaluationOptions options;
-  int num_envs = 1, envs_per_server = 1;
+  int num_envs = 1;
   bool random_policy = false, video = false;
   app.add_option("--model", model, "policy.pt (TorchScript) written by sam_learner");
   app.add_option("--config", sources.config_path, "experiment YAML (default: config.yml beside the model)");
@@ -29,8 +32,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", options.seed, "seed of the first episode's layout; the rest follow");
   app.add_option("--epsilon", options.epsilon, "exploration during evaluation")->check(CLI::Range(0.0, 1.0));
   app.add_option("--envs", num_envs, "in-process instances in parallel")->check(CLI::PositiveNumber);
-  app.add_option("--servers", servers, "comma-separated sam_env_server (or robot bridge) addresses");
-  app.add_option("--envs-per-server", envs_per_server, "instances per server")->check(CLI::PositiveNumber);
+  server_flags.AddTo(app);
   app.add_option("--out", out_dir, "where eval.json, the curve CSV/PNG and the video go (default <model dir>/eval)");
   app.add_option("--device", device, "auto, cpu or cuda")->check(CLI::IsMember({"auto", "cpu", "cuda"}));
   app.add_flag("--random", random_policy, "uniformly random actions instead of a model");
@@ -48,13 +50,13 @@ int main(int argc, char** argv) {
     if (out_dir.empty()) out_dir = model.empty() ? "eval-random" : (fs::path(model).parent_path() / "eval").string();
     fs::create_directories(out_dir);
     std::unique_ptr<VectorEnv> env;
+    const std::vector<std::string> servers = server_flags.ServerList();
     if (servers.empty()) {
       env = MakeInProcessVectorEnv(config.env, num_envs);
     } else {
-      std::vector<std::string> list;
-      std::stringstream in(servers);
-      for (std::string item; std::getline(in, item, ',');) list.push_back(item);
-      env = MakeRemoteVectorEnv(config.env, list, envs_per_server);
+      ServerConnection connection = server_flags.Connection();
+      connection.retry_seed = options.seed;
+      env = MakeRemoteVectorEnv(config.env, servers, server_flags.envs_per_server, connection);
     }
     std::unique_ptr<TorchScriptPolicy> policy;
     if (!random_policy) {
@@ -68,7 +70,7 @@ int main(int argc, char** argv) {
     }
     const EvaluationResult result = Evaluate(policy.get(), *env, options);
     const std::string json = EvaluationJson(result);
-    std::ofstream(fs::path(out_dir) / "eval.json") << json << "\n";
+    WriteFileAtomically((fs::path(out_dir) / "eval.json").string(), json + "\n");
     WriteCurveCsv(result, (fs::path(out_dir) / "cubes_vs_distance.csv").string());
     WriteCurvePng(result, (fs::path(out_dir) / "cubes_vs_distance.png").string());
     std::cout << json << std::endl;

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "learner/config_loading.h"
+#include "learner/server_flags.h"
 #include "learner/trainer.h"
 
 int main(int argc, char** argv) {
@@ -14,7 +15,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Train a spatial-action-maps policy with double DQN"};
   ConfigSources sources;
   TrainerOptions options;
-  std::string servers;
+  ServerFlags server_flags;
   std::string resume_dir;
   bool dry_run = false, no_progress = false;
   app.add_option("--config", sources.config_path, "experiment YAML (the authors' format)")->check(CLI::ExistingFile);
@@ -23,8 +24,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", options.out_dir, "run directory (default runs/<timestamp>-<experiment>)");
   app.add_option("--resume", resume_dir, "continue the run in this directory from its latest checkpoint");
   app.add_option("--envs", options.num_envs, "in-process environment instances stepped in parallel")->check(CLI::PositiveNumber);
-  app.add_option("--servers", servers, "comma-separated sam_env_server addresses (host:port)");
-  app.add_option("--envs-per-server", options.envs_per_server, "instances per server")->check(CLI::PositiveNumber);
+  server_flags.AddTo(app);
   app.add_option("--device", options.device, "auto, cpu or cuda")->check(CLI::IsMember({"auto", "cpu", "cuda"}));
   app.add_option("--stop-after", options.stop_after_transitions, "stop after this many transitions (for tests)");
   app.add_flag("--dry-run", dry_run, "validate and print the resolved config as JSON, then exit");
@@ -48,17 +48,11 @@ int main(int argc, char** argv) {
     if (options.out_dir.empty()) {
       options.out_dir = options.config.log_dir ? *options.config.log_dir : DefaultRunDirectory(options.config);
     }
-    if (!servers.empty()) {
-      size_t start = 0;
-      while (start <= servers.size()) {
-        const size_t comma = servers.find(',', start);
-        const std::string item = servers.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-        if (item.empty()) throw std::invalid_argument("--servers '" + servers + "' has an empty entry");
-        options.servers.push_back(item);
-        if (comma == std::string::npos) break;
-        start = comma + 1;
-      }
-    }
+    options.servers = server_flags.ServerList();
+    options.envs_per_server = server_flags.envs_per_server;
+    options.connection = server_flags.Connection();
+    // --resume trains on the run's own environments unless these say otherwise.
+    options.override_environments = app.count("--envs") + app.count("--servers") + app.count("--envs-per-server") > 0;
     options.show_progress = !no_progress;
     const TrainerResult result = Train(options);
     std::printf("{\"transitions\": %lld, \"episodes\": %lld, \"lost_episodes\": %lld, \"wall_s\": %.1f, "

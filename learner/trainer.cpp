@@ -13,10 +13,12 @@
 #include <stdexcept>
 #include <thread>
 
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include "learner/checkpoint.h"
 #include "learner/dqn_agent.h"
+#include "learner/durable_files.h"
 #include "learner/epsilon_schedule.h"
 #include "learner/metrics_log.h"
 #include "learner/q_map_picture.h"
@@ -66,14 +68,70 @@ struct Meter {
   void Reset() { sum = 0.0; count = 0; }
 };
 
+constexpr const char* kEnvironmentsFile = "environments.json";
+
+// What a run trains on, as <run>/environments.json keeps it (never the token itself).
+std::string EnvironmentsToJson(const TrainerOptions& options) {
+  nlohmann::json json;
+  if (options.servers.empty()) {
+    json["in_process_instances"] = options.num_envs;
+  } else {
+    json["servers"] = options.servers;
+    json["envs_per_server"] = options.envs_per_server;
+    json["token"] = !options.connection.token.empty();
+    json["tls"] = options.connection.use_tls;
+    json["tls_root_cert"] = options.connection.tls_root_cert_path;
+    json["tls_server_name"] = options.connection.tls_server_name;
+  }
+  return json.dump(1) + "\n";
+}
+
+// On resume, unless told otherwise: the environments the run was started with, with the token
+// and any TLS setting given now.
+void UseRunEnvironments(const fs::path& file, TrainerOptions& options) {
+  std::ifstream in(file);
+  if (!in) {
+    spdlog::warn("--resume: {} is missing; training on the environments given now", file.string());
+    return;
+  }
+  try {
+    const nlohmann::json json = nlohmann::json::parse(in);
+    if (json.contains("in_process_instances")) {
+      options.servers.clear();
+      options.num_envs = json.at("in_process_instances");
+      return;
+    }
+    options.servers = json.at("servers").get<std::vector<std::string>>();
+    options.envs_per_server = json.at("envs_per_server");
+    ServerConnection& connection = options.connection;
+    connection.use_tls = connection.use_tls || json.at("tls").get<bool>();
+    if (connection.tls_root_cert_path.empty()) connection.tls_root_cert_path = json.at("tls_root_cert");
+    if (connection.tls_server_name.empty()) connection.tls_server_name = json.at("tls_server_name");
+    if (json.at("token").get<bool>() && connection.token.empty()) {
+      throw std::runtime_error("--resume: the run trained on servers that need a token (" + file.string() +
+                               "); give it with --token-file or SAM_TOKEN");
+    }
+  } catch (const nlohmann::json::exception& error) {
+    throw std::runtime_error("--resume: " + file.string() + " is malformed: " + error.what());
+  }
+}
+
 class TrainingRun {
  public:
   explicit TrainingRun(const TrainerOptions& options) : options_(options), config_(options.config) {
     Validate(config_);
     fs::create_directories(options.out_dir);
     out_ = fs::path(options.out_dir);
-    env_ = options.servers.empty() ? MakeInProcessVectorEnv(config_.env, options.num_envs)
-                                   : MakeRemoteVectorEnv(config_.env, options.servers, options.envs_per_server);
+    if (options_.resume && !options_.override_environments) UseRunEnvironments(out_ / kEnvironmentsFile, options_);
+    options_.connection.retry_seed = config_.seed;
+    env_ = options_.servers.empty()
+               ? MakeInProcessVectorEnv(config_.env, options_.num_envs)
+               : MakeRemoteVectorEnv(config_.env, options_.servers, options_.envs_per_server, options_.connection);
+    if (options_.resume) {
+      spdlog::info("--resume: training on {}, {}", env_->Describe(),
+                   options_.override_environments ? "as given now (not the environments the run was started with)"
+                                                  : "the environments the run was started with");
+    }
     const sim::EnvSpec& spec = env_->spec();
     if (spec.channels != config_.num_input_channels) {
       throw LearnerConfigError("config key 'num_input_channels' is " + std::to_string(config_.num_input_channels) +
@@ -87,13 +145,15 @@ class TrainingRun {
     state_.replay_rng.seed(config_.seed * 2 + 2);
     state_.slots.resize(env_->size());
     transitions_per_slot_.assign(env_->size(), 0);
-    if (options.resume) Resume();
+    if (options.resume) LoadCheckpointToResume();
     WriteFileAtomically((out_ / "config.yml").string(), config_yaml_);
+    WriteFileAtomically((out_ / kEnvironmentsFile).string(), EnvironmentsToJson(options_));
     const std::int64_t keep = options.resume ? state_.timestep : -1;
+    // One row per finished or lost episode, so the checkpoint's counts say how many to keep.
     episodes_csv_ = std::make_unique<CsvLog>((out_ / "episodes.csv").string(),
                                              std::vector<std::string>{"timestep", "episode", "cubes", "reward",
-                                                                      "distance_m", "steps", "wall_s"},
-                                             keep);
+                                                                      "distance_m", "steps", "wall_s", "lost"},
+                                             keep, options.resume ? state_.episodes + state_.lost_episodes : -1);
     steps_csv_ = std::make_unique<CsvLog>((out_ / "steps.csv").string(),
                                           std::vector<std::string>{"timestep", "episodes", "epsilon", "loss",
                                                                    "td_error", "q_min", "q_max", "grad_norm",
@@ -101,6 +161,7 @@ class TrainingRun {
                                           keep);
     train_tb_ = std::make_unique<TensorBoardWriter>((out_ / "tensorboard" / "train").string());
     visual_tb_ = std::make_unique<TensorBoardWriter>((out_ / "tensorboard" / "visualization").string());
+    if (options.resume) ReplayEpisodesInProgress();
     spdlog::info("run {}: {} on {}, network '{}' ({} parameters) on {}", out_.string(), config_.experiment_name,
                  env_->Describe(), config_.network, agent_->parameter_count(), agent_->device_name());
   }
@@ -140,6 +201,9 @@ class TrainingRun {
     result.transitions_per_slot = transitions_per_slot_;
     result.replay_bytes_per_transition = replay_->bytes_per_transition();
     result.replay_bytes = replay_->bytes_in_use();
+    result.environments = env_->Describe();
+    result.resumed_from = resumed_from_;
+    for (const SlotState& slot : state_.slots) result.steps_in_progress += slot.needs_reset ? 0 : slot.episode_steps;
     spdlog::info("run {}: {} transitions, {} episodes in {}; replay {:.0f} bytes/transition ({:.1f} MB)",
                  out_.string(), result.transitions, result.episodes, FormatDuration(result.wall_s),
                  result.replay_bytes_per_transition, result.replay_bytes / 1e6);
@@ -196,10 +260,13 @@ class TrainingRun {
         ++state_.lost_episodes;
         spdlog::warn("slot {}: episode lost after {} steps ({})", command.slot, slot.episode_steps, outcome.error);
         ++slot.episodes_started;
+        WriteEpisodeRow(slot, true);
       }
       replay_->ReleaseFrame(slot.current_frame);
       slot.current_frame = kNoFrame;
       slot.needs_reset = true;
+      slot.episode_actions.clear();
+      slot.episode_steps = 0;
       return false;
     }
     if (command.kind == SlotCommand::Kind::kReset) {
@@ -264,12 +331,18 @@ class TrainingRun {
            (options_.stop_after_transitions >= 0 && state_.timestep >= options_.stop_after_transitions);
   }
 
-  void EndEpisode(const SlotState& slot) {
+  // A finished episode, or one cut short by a lost instance (lost = 1; `episode` is then the
+  // number of finished episodes so far).
+  void WriteEpisodeRow(const SlotState& slot, bool lost) {
     const double wall_s = std::chrono::duration<double>(Clock::now() - run_start_).count();
     episodes_csv_->Row({static_cast<double>(state_.timestep), static_cast<double>(state_.episodes),
                         static_cast<double>(slot.episode_cubes), slot.episode_reward, slot.episode_distance_m,
-                        static_cast<double>(slot.episode_steps), wall_s});
+                        static_cast<double>(slot.episode_steps), wall_s, lost ? 1.0 : 0.0});
     episodes_csv_->Flush();
+  }
+
+  void EndEpisode(const SlotState& slot) {
+    WriteEpisodeRow(slot, false);
     state_.recent_cubes.push_back(slot.episode_cubes);
     if (state_.recent_cubes.size() > 20) state_.recent_cubes.erase(state_.recent_cubes.begin());
     train_tb_->AddScalar("cumulative_cubes", slot.episode_cubes, state_.timestep);
@@ -342,17 +415,30 @@ class TrainingRun {
     std::fflush(stderr);
   }
 
-  // Restores the checkpoint, then replays each slot's episode in progress into its fresh instance.
-  void Resume() {
-    const auto latest = LatestCheckpoint((out_ / "checkpoints").string());
-    if (!latest) throw std::runtime_error("--resume " + out_.string() + ": no checkpoint in " + (out_ / "checkpoints").string());
-    state_ = LoadCheckpoint(*latest, *agent_, *replay_);
-    if (static_cast<int>(state_.slots.size()) != env_->size()) {
-      throw std::runtime_error("checkpoint " + *latest + " was written with " + std::to_string(state_.slots.size()) +
-                               " environment instances; resume with the same number (got " +
-                               std::to_string(env_->size()) + ")");
+  // Restores the newest usable checkpoint (ReplayEpisodesInProgress follows once the logs are open).
+  void LoadCheckpointToResume() {
+    CheckpointExpectations expected;
+    expected.run_seed = config_.seed;
+    expected.num_slots = env_->size();
+    expected.num_actions = env_->spec().num_actions;
+    expected.learning_starts = config_.learning_starts;
+    expected.batch_size = config_.batch_size;
+    expected.replay_capacity = config_.replay_buffer_size;
+    expected.updates_per_transition = config_.updates_per_transition;
+    LoadedCheckpoint loaded;
+    try {
+      loaded = LoadNewestUsableCheckpoint((out_ / "checkpoints").string(), expected, *agent_, *replay_);
+    } catch (const std::exception& error) {
+      throw std::runtime_error("--resume " + out_.string() + ": " + error.what());
     }
+    state_ = std::move(loaded.state);
+    resumed_from_ = loaded.path;
     start_timestep_ = state_.timestep;
+  }
+
+  // Replays each slot's episode in progress into its fresh instance; one that cannot be
+  // replayed (its server is lost) is a lost episode.
+  void ReplayEpisodesInProgress() {
     std::int64_t replayed = 0;
     for (int s = 0; s < env_->size(); ++s) {
       SlotState& slot = state_.slots[s];
@@ -363,9 +449,7 @@ class TrainingRun {
         ++replayed;
       }
       if (!outcome[0].ok) {
-        replay_->ReleaseFrame(slot.current_frame);
-        slot.current_frame = kNoFrame;
-        slot.needs_reset = true;
+        Absorb({s, SlotCommand::Kind::kStep, 0, 0}, std::move(outcome[0]));  // a lost episode
         continue;
       }
       if (outcome[0].observation.data != replay_->FrameObservation(slot.current_frame).data) {
@@ -375,7 +459,7 @@ class TrainingRun {
         slot.current_frame = replay_->AddFrame(outcome[0].observation);
       }
     }
-    spdlog::info("resumed {} at transition {} (episode {}), replayed {} actions", *latest, state_.timestep,
+    spdlog::info("resumed {} at transition {} (episode {}), replayed {} actions", resumed_from_, state_.timestep,
                  state_.episodes, replayed);
   }
 
@@ -400,6 +484,7 @@ class TrainingRun {
   Clock::time_point last_log_time_, last_progress_;
   std::int64_t last_log_timestep_ = 0;
   std::int64_t start_timestep_ = 0;
+  std::string resumed_from_;
 };
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "learner/learner_config.h"
+#include "learner/vector_env.h"
 
 namespace sam::learner {
 
@@ -18,7 +19,11 @@ struct TrainerOptions {
   int num_envs = 1;                      // in-process instances (when servers is empty)
   std::vector<std::string> servers;      // remote sam_env_servers
   int envs_per_server = 1;
-  bool resume = false;                   // continue from out_dir/checkpoints/latest
+  ServerConnection connection;           // token and TLS for the servers
+  bool resume = false;                   // continue from the newest usable checkpoint in out_dir
+  // With resume: train on the environments given here rather than on those the run was
+  // started with (out_dir/environments.json: the instances or servers and the TLS settings).
+  bool override_environments = false;
   bool show_progress = true;             // live progress line on stderr
   std::int64_t stop_after_transitions = -1;  // stop early (after that transition's checkpoint)
 };
@@ -32,6 +37,9 @@ struct TrainerResult {
   double replay_bytes_per_transition = 0.0;
   std::size_t replay_bytes = 0;
   std::vector<std::int64_t> transitions_per_slot;  // stored by each instance in this process
+  std::string environments;    // what the run trained on ("2 server(s) x 2 instance(s)")
+  std::string resumed_from;    // the checkpoint folder; empty for a fresh run
+  std::int64_t steps_in_progress = 0;  // transitions of the episodes still running at the end
 };
 
 TrainerResult Train(const TrainerOptions& options);

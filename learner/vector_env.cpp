@@ -4,10 +4,36 @@
 #include <netdb.h>
 #include <sys/socket.h>
 
+#include <cctype>
+#include <cstdlib>
+#include <fstream>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 namespace sam::learner {
+namespace {
+
+std::string TrimTrailingWhitespace(std::string text) {
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
+  return text;
+}
+
+}  // namespace
+
+std::string ResolveToken(const std::string& token_file) {
+  if (token_file.empty()) {
+    const char* variable = std::getenv("SAM_TOKEN");
+    return variable ? TrimTrailingWhitespace(variable) : std::string();
+  }
+  std::ifstream in(token_file, std::ios::binary);
+  if (!in) throw std::runtime_error("--token-file '" + token_file + "' cannot be read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string token = TrimTrailingWhitespace(text.str());
+  if (token.empty()) throw std::runtime_error("--token-file '" + token_file + "' holds no token (it is empty)");
+  return token;
+}
 
 std::vector<std::string> ExpandServerAddresses(const std::vector<std::string>& servers) {
   std::vector<std::string> expanded;

@@ -3,6 +3,7 @@
 // The learner and the evaluator drive either through this interface.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -48,10 +49,30 @@ class VectorEnv {
 // `count` in-process instances of `config`.
 std::unique_ptr<VectorEnv> MakeInProcessVectorEnv(const sim::EnvConfig& config, int count);
 
+// How to reach secured servers, and how lost ones are retried.
+struct ServerConnection {
+  std::string token;               // sent as "authorization: Bearer <token>"; empty = none
+  bool use_tls = false;
+  std::string tls_root_cert_path;  // PEM of the CA or self-signed certificate; empty = system roots
+  std::string tls_server_name;     // name the certificate must carry, instead of the address's host
+  std::uint64_t retry_seed = 0;    // jitter of the reconnection delays
+};
+
+// The token to send: the contents of `token_file` without trailing whitespace when a file is
+// given, else $SAM_TOKEN (likewise trimmed), else "". Throws std::runtime_error naming the file
+// when it cannot be read or holds no token.
+std::string ResolveToken(const std::string& token_file);
+
+// Reconnection delays: kFirstRetryDelay, doubling up to kMaxRetryDelay, each drawn uniformly
+// from [delay / 2, delay] so that instances lost together do not retry together.
+inline constexpr std::chrono::milliseconds kFirstRetryDelay{250};
+inline constexpr std::chrono::milliseconds kMaxRetryDelay{1000};
+
 // `envs_per_server` instances on each server. A host name that resolves to several addresses
-// counts as one server per address. Throws std::runtime_error if no server can be reached.
+// counts as one server per address. Throws std::runtime_error if no server can be reached, or
+// naming the file when the TLS root certificate cannot be read.
 std::unique_ptr<VectorEnv> MakeRemoteVectorEnv(const sim::EnvConfig& config, const std::vector<std::string>& servers,
-                                               int envs_per_server);
+                                               int envs_per_server, const ServerConnection& connection = {});
 
 // "host:port" -> one "address:port" per resolved address (IPv4 preferred); literals unchanged.
 std::vector<std::string> ExpandServerAddresses(const std::vector<std::string>& servers);
