@@ -11,11 +11,14 @@
 #include <filesystem>
 #include <fstream>
 #include <future>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include "learner/config_loading.h"
 #include "learner/trainer.h"
+#include "learner/vector_env.h"
 #include "server/service/server_process.h"
 
 namespace sam::learner {
@@ -37,6 +40,30 @@ int CountLines(const fs::path& path) {
   int lines = 0;
   for (std::string line; std::getline(in, line);) ++lines;
   return lines;
+}
+
+struct EpisodeRows {
+  std::int64_t finished = 0, lost = 0, steps = 0;
+};
+
+EpisodeRows ReadEpisodeRows(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "timestep,episode,cubes,reward,distance_m,steps,wall_s,lost");
+  EpisodeRows rows;
+  while (std::getline(in, line)) {
+    std::vector<double> values;
+    std::stringstream fields(line);
+    for (std::string field; std::getline(fields, field, ',');) values.push_back(std::stod(field));
+    if (values.size() != 8) {
+      ADD_FAILURE() << "episodes.csv row '" << line << "'";
+      continue;
+    }
+    rows.steps += static_cast<std::int64_t>(values[5]);
+    (values[7] == 1.0 ? rows.lost : rows.finished) += 1;
+  }
+  return rows;
 }
 
 TEST(RemoteTraining, ThreeHundredTransitionsAgainstARealServer) {
@@ -139,6 +166,68 @@ TEST(RemoteTraining, AServerThatDiesAndRestartsIsSurvived) {
   EXPECT_GT(result.transitions_per_slot[1], 0);
   EXPECT_GT(before_kill_lines, 1);
   EXPECT_TRUE(fs::exists(fs::path(options.out_dir) / "success"));
+  // The episode cut short is in episodes.csv, marked lost, so every transition is accounted for.
+  const EpisodeRows rows = ReadEpisodeRows(fs::path(options.out_dir) / "episodes.csv");
+  EXPECT_EQ(rows.lost, result.lost_episodes);
+  EXPECT_EQ(rows.finished, result.episodes);
+  EXPECT_EQ(rows.steps + result.steps_in_progress, result.transitions);
+}
+
+TEST(RemoteTraining, ResumeTrainsOnTheServersTheRunStartedOn) {
+  service::ServerProcess server(SAM_ENV_SERVER_BINARY, {"--max-envs", "8"});
+  TrainerOptions options;
+  options.config = RemoteConfig(200);
+  options.out_dir = (fs::temp_directory_path() / "sam_remote_resume").string();
+  fs::remove_all(options.out_dir);
+  options.device = "cpu";
+  options.show_progress = false;
+  options.servers = {server.address()};
+  options.envs_per_server = 2;
+  options.stop_after_transitions = 100;
+  EXPECT_EQ(Train(options).environments, "1 server(s) x 2 instance(s)");
+  // --resume without --servers: the run's own servers (from environments.json), not 2 in-process.
+  TrainerOptions resumed;
+  resumed.config = options.config;
+  resumed.out_dir = options.out_dir;
+  resumed.device = "cpu";
+  resumed.show_progress = false;
+  resumed.resume = true;
+  resumed.num_envs = 2;
+  resumed.stop_after_transitions = 104;
+  const TrainerResult on_servers = Train(resumed);
+  EXPECT_EQ(on_servers.environments, "1 server(s) x 2 instance(s)");
+  EXPECT_EQ(on_servers.transitions, 104);
+  // Told otherwise, it trains where it is told.
+  resumed.override_environments = true;
+  const TrainerResult in_process = Train(resumed);
+  EXPECT_EQ(in_process.environments, "2 in-process instance(s)");
+  EXPECT_EQ(fs::path(in_process.resumed_from).filename(), "checkpoint_00000100");
+}
+
+// A server that comes back is used again within about a second: the retry delay stops doubling
+// at kMaxRetryDelay, and each attempt opens a fresh channel (gRPC's own backoff grows further).
+TEST(RemoteVectorEnv, ReconnectsWithinAboutASecondOfTheServerComingBack) {
+  const int port = FreePort();
+  auto server = std::make_unique<FixedPortServer>(port);
+  auto env = MakeRemoteVectorEnv(RemoteConfig(10).env, {server->address()}, 1);
+  ASSERT_TRUE(env->Run({{0, SlotCommand::Kind::kReset, 0, 1}})[0].ok);
+  server->Kill();
+  const auto lost_at = std::chrono::steady_clock::now();
+  EXPECT_FALSE(env->Run({{0, SlotCommand::Kind::kStep, 0, 0}})[0].ok);
+  // Down for 4 s: retries doubling without a cap would next come 7.75 s after the loss.
+  auto keep_trying_until = [&](std::chrono::steady_clock::time_point until) {
+    while (std::chrono::steady_clock::now() < until) {
+      if (env->Run({{0, SlotCommand::Kind::kReset, 0, 1}})[0].ok) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return false;
+  };
+  EXPECT_FALSE(keep_trying_until(lost_at + std::chrono::seconds(4)));
+  server = std::make_unique<FixedPortServer>(port);  // returns once the port accepts
+  const auto back_at = std::chrono::steady_clock::now();
+  ASSERT_TRUE(keep_trying_until(back_at + std::chrono::seconds(20)));
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - back_at).count();
+  EXPECT_LT(waited, 1.6) << "the server was back " << waited << " s before the instance was recreated";
 }
 
 }  // namespace

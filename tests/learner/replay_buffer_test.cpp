@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <set>
 #include <sstream>
@@ -169,6 +170,77 @@ TEST(ReplayBuffer, SaveLoadRoundTrip) {
   std::stringstream again;
   replay.Save(again);
   EXPECT_THROW(other_shape.Load(again), std::runtime_error);
+}
+
+// Every count and index read from a replay file is checked before use (not by assert): a
+// corrupt one is refused with a message naming the value, and the buffer stays as it was.
+TEST(ReplayBuffer, LoadChecksEveryIndexAndKeepsTheBufferOnFailure) {
+  ReplayBuffer replay(4, kShape, 1);
+  FrameId current = replay.AddFrame(MakeObservation(0));
+  for (int t = 0; t < 6; ++t) {
+    const FrameId next = replay.AddFrame(MakeObservation(t + 1));
+    replay.Push({current, t, 0.25f * t, 1.0f, next});
+    replay.ReleaseFrame(current);
+    current = next;
+  }
+  std::stringstream saved;
+  replay.Save(saved);
+  const std::string good = saved.str();
+  // The file ends with the transition table (20-byte records), the ring index and the count pushed.
+  ASSERT_EQ(sizeof(Transition), 20u);
+  const std::size_t end = good.size();
+  const std::size_t last_transition = end - 12 - sizeof(Transition);
+  const std::size_t first_frame_references = 8 + 5 * 4 + 1 + kShape.floats() * sizeof(float);
+  auto with = [&](std::size_t offset, auto value) {
+    std::string bytes = good;
+    std::memcpy(bytes.data() + offset, &value, sizeof(value));
+    return bytes;
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {with(last_transition, std::int32_t{100000}), "100000"},                          // state frame id
+      {with(last_transition + 16, std::int32_t{7777}), "7777"},                         // next-state frame id
+      {with(last_transition + 4, std::int32_t{-3}), "action -3"},                       // action
+      {with(end - 12, std::int32_t{9}), "next ring index is 9"},                        // ring index
+      {with(end - 8, std::int64_t{2}), "says 2 transitions were pushed"},               // count pushed
+      {with(first_frame_references, std::int32_t{99}), "frame 0 has 99 references"},   // reference count
+      {good + "x", "bytes after its end"},
+      {good.substr(0, end - 3), "truncated"},
+  };
+  ReplayBuffer copy(4, kShape, 1);
+  for (const auto& [bytes, expected] : cases) {
+    std::stringstream corrupt(bytes);
+    try {
+      copy.Load(corrupt);
+      ADD_FAILURE() << "a corrupt file was loaded (expected '" << expected << "')";
+    } catch (const std::runtime_error& error) {
+      EXPECT_NE(std::string(error.what()).find(expected), std::string::npos) << error.what();
+    }
+    EXPECT_EQ(copy.size(), 0);  // untouched
+  }
+  {  // A channel encoding outside the three there are.
+    ReplayBuffer one(4, kShape, 1);
+    const FrameId a = one.AddFrame(MakeObservation(0));
+    one.Push({a, 1, 0.0f, 1.0f, one.AddFrame(MakeObservation(1))});
+    std::stringstream bytes;
+    one.Save(bytes);
+    std::string corrupt = bytes.str();
+    corrupt[first_frame_references + 4] = 7;  // frame a's first channel
+    std::stringstream in(corrupt);
+    try {
+      copy.Load(in);
+      ADD_FAILURE() << "a bad channel encoding was loaded";
+    } catch (const std::runtime_error& error) {
+      EXPECT_NE(std::string(error.what()).find("encoding 7"), std::string::npos) << error.what();
+    }
+  }
+  std::stringstream intact(good);
+  copy.Load(intact);
+  EXPECT_EQ(copy.size(), 4);
+  EXPECT_EQ(copy.FramesHeldOutside(), std::vector<FrameId>{current});  // the actor's frame
+  std::stringstream corrupt(cases[0].first);
+  EXPECT_THROW(copy.Load(corrupt), std::runtime_error);
+  EXPECT_EQ(copy.size(), 4);
+  EXPECT_EQ(copy.FrameObservation(copy.transition(0).state).data, replay.FrameObservation(replay.transition(0).state).data);
 }
 
 }  // namespace

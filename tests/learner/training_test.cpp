@@ -57,11 +57,12 @@ TEST(Training, ShortRunWritesItsOutputs) {
   }
   EXPECT_EQ(CountLines(out / "steps.csv"), 1 + 40 / 5);
   EXPECT_EQ(CountLines(out / "episodes.csv"), 1 + result.episodes);
-  // Only the newest checkpoint is kept.
+  // The two newest checkpoints are kept.
   int checkpoints = 0;
   for (const auto& entry : fs::directory_iterator(out / "checkpoints")) checkpoints += entry.is_directory();
-  EXPECT_EQ(checkpoints, 1);
+  EXPECT_EQ(checkpoints, 2);
   EXPECT_TRUE(fs::exists(out / "checkpoints/checkpoint_00000040/replay_buffer.bin"));
+  EXPECT_TRUE(fs::exists(out / "checkpoints/checkpoint_00000030/manifest.json"));
   // TensorBoard: scalars in train/, Q-map images in visualization/.
   for (const char* sub : {"train", "visualization"}) {
     int records = 0;
