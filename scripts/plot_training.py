@@ -32,6 +32,8 @@ def main():
         run = pathlib.Path(run)
         label = run.name
         episodes = read_csv(run / 'episodes.csv')
+        if episodes and 'lost' in episodes:  # episodes cut short by a lost server are not results
+            episodes = {key: values[episodes['lost'] == 0] for key, values in episodes.items()}
         if episodes:
             t, cubes = episodes['timestep'], episodes['cubes']
             ax_cubes.plot(t, cubes, '.', alpha=0.3)

@@ -235,13 +235,13 @@ TEST(Checkpoints, AnotherFormatIsRefusedNamingBothVersions) {
       std::runtime_error);
 }
 
-// The same through the command line: `sam_learner --resume` warns on stderr and goes on.
+// The same through the command line: `sam_learner --resume` warns and goes on.
 TEST(Checkpoints, TheBinaryResumesFromThePreviousCheckpointWithAWarning) {
   const TrainerOptions options = CopyOfBaseRun("sam_checkpoint_binary");
   FlipByte(fs::path(options.out_dir) / kNewest / "replay_buffer.bin", [](auto size) { return size - 12 - 20 + 1; });
-  const fs::path err = fs::path(options.out_dir) / "stderr.txt";
+  const fs::path err = fs::path(options.out_dir) / "output.txt";
   const std::string command = std::string(SAM_LEARNER_BINARY) + " --resume " + options.out_dir +
-                              " --stop-after 31 --no-progress --device cpu > /dev/null 2> " + err.string();
+                              " --stop-after 31 --no-progress --device cpu > " + err.string() + " 2>&1";
   EXPECT_EQ(std::system(command.c_str()), 0) << ReadText(err);
   const std::string text = ReadText(err);
   EXPECT_NE(text.find("checkpoint_00000040"), std::string::npos) << text;

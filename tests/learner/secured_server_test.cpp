@@ -99,8 +99,8 @@ TEST_F(SecuredServer, EvaluationTakesTheTokenFromTheEnvironment) {
 
 TEST_F(SecuredServer, AWrongMissingOrEmptyTokenIsAClearError) {
   std::string output;
-  std::ofstream(*dir_ / "wrong") << "s3cret-tokem";
-  EXPECT_NE(Run("env -u SAM_TOKEN " + LearnerCommand("wrong", "--token-file " + (*dir_ / "wrong").string() + " " + Tls()),
+  std::ofstream(*dir_ / "wrong_token") << "s3cret-tokem";
+  EXPECT_NE(Run("env -u SAM_TOKEN " + LearnerCommand("wrong", "--token-file " + (*dir_ / "wrong_token").string() + " " + Tls()),
                 "wrong", &output),
             0);
   EXPECT_NE(output.find("UNAUTHENTICATED"), std::string::npos) << output;
