@@ -67,7 +67,7 @@ log "servers on 127.0.0.1:${PORTS[0]} (pid ${PIDS[0]}) and 127.0.0.1:${PORTS[1]}
   --set checkpoint_freq=250 --set inactivity_cutoff=25 --set log_freq_steps=50 --set seed="$SEED" \
   --device cpu --no-progress --out "$OUT/run" \
   --servers "127.0.0.1:${PORTS[0]},127.0.0.1:${PORTS[1]}" --envs-per-server 2 \
-  > "$OUT/learner.json" 2> "$OUT/learner.log" &
+  > "$OUT/learner.out" 2> "$OUT/learner.err" &
 LEARNER_PID=$!
 log "learner pid $LEARNER_PID: $((LEARNING_STARTS + TRANSITIONS)) transitions on 2 servers x 2 instances"
 
@@ -99,13 +99,14 @@ status=0
 wait "$LEARNER_PID" || status=$?
 LEARNER_PID=0
 log "learner exited with status $status"
-[[ $status -eq 0 ]] || { tail -20 "$OUT/learner.log" >&2; log "FAIL: learner status $status"; exit 1; }
+[[ $status -eq 0 ]] || { tail -20 "$OUT/learner.out" "$OUT/learner.err" >&2; log "FAIL: learner status $status"; exit 1; }
 
 python3 - "$OUT" "$((LEARNING_STARTS + TRANSITIONS))" "$kills" "$SECONDS" <<'PY' | tee -a "$OUT/chaos.log"
 import csv, json, os, sys
 out, expected, kills, wall = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
 run = os.path.join(out, 'run')
-summary = json.loads(open(os.path.join(out, 'learner.json')).read().strip().splitlines()[-1])
+# The summary is the last JSON line of the learner's stdout (its log lines may go there too).
+summary = json.loads([l for l in open(os.path.join(out, 'learner.out')) if l.startswith('{')][-1])
 latest = open(os.path.join(run, 'checkpoints', 'latest')).read().strip()
 state = json.load(open(os.path.join(run, 'checkpoints', latest, 'state.json')))
 rows = list(csv.DictReader(open(os.path.join(run, 'episodes.csv'))))

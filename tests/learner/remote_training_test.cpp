@@ -35,6 +35,19 @@ LearnerConfig RemoteConfig(int total_timesteps) {
   return LoadConfig(sources);
 }
 
+// A run on `servers` in a fresh temporary folder `name`, CPU, no progress line.
+TrainerOptions RemoteOptions(const std::string& name, std::vector<std::string> servers, int envs_per_server = 1) {
+  TrainerOptions options;
+  options.config = RemoteConfig(200);
+  options.out_dir = (fs::temp_directory_path() / name).string();
+  fs::remove_all(options.out_dir);
+  options.device = "cpu";
+  options.show_progress = false;
+  options.servers = std::move(servers);
+  options.envs_per_server = envs_per_server;
+  return options;
+}
+
 int CountLines(const fs::path& path) {
   std::ifstream in(path);
   int lines = 0;
@@ -68,14 +81,7 @@ EpisodeRows ReadEpisodeRows(const fs::path& path) {
 
 TEST(RemoteTraining, ThreeHundredTransitionsAgainstARealServer) {
   service::ServerProcess server(SAM_ENV_SERVER_BINARY, {"--max-envs", "4"});
-  TrainerOptions options;
-  options.config = RemoteConfig(200);
-  options.out_dir = (fs::temp_directory_path() / "sam_remote_training").string();
-  fs::remove_all(options.out_dir);
-  options.device = "cpu";
-  options.show_progress = false;
-  options.servers = {server.address()};
-  options.envs_per_server = 2;
+  const TrainerOptions options = RemoteOptions("sam_remote_training", {server.address()}, 2);
   const TrainerResult result = Train(options);
   EXPECT_EQ(result.transitions, 300);
   EXPECT_EQ(result.lost_episodes, 0);
@@ -145,13 +151,7 @@ TEST(RemoteTraining, AServerThatDiesAndRestartsIsSurvived) {
   const int port = FreePort();
   auto doomed = std::make_unique<FixedPortServer>(port);
   service::ServerProcess steady(SAM_ENV_SERVER_BINARY, {});
-  TrainerOptions options;
-  options.config = RemoteConfig(200);
-  options.out_dir = (fs::temp_directory_path() / "sam_remote_kill").string();
-  fs::remove_all(options.out_dir);
-  options.device = "cpu";
-  options.show_progress = false;
-  options.servers = {doomed->address(), steady.address()};
+  const TrainerOptions options = RemoteOptions("sam_remote_kill", {doomed->address(), steady.address()});
   auto training = std::async(std::launch::async, [&] { return Train(options); });
   // Kill the first server (SIGKILL: no goodbye) once some transitions are stored.
   const fs::path steps = fs::path(options.out_dir) / "steps.csv";
@@ -175,22 +175,13 @@ TEST(RemoteTraining, AServerThatDiesAndRestartsIsSurvived) {
 
 TEST(RemoteTraining, ResumeTrainsOnTheServersTheRunStartedOn) {
   service::ServerProcess server(SAM_ENV_SERVER_BINARY, {"--max-envs", "8"});
-  TrainerOptions options;
-  options.config = RemoteConfig(200);
-  options.out_dir = (fs::temp_directory_path() / "sam_remote_resume").string();
-  fs::remove_all(options.out_dir);
-  options.device = "cpu";
-  options.show_progress = false;
-  options.servers = {server.address()};
-  options.envs_per_server = 2;
+  TrainerOptions options = RemoteOptions("sam_remote_resume", {server.address()}, 2);
   options.stop_after_transitions = 100;
   EXPECT_EQ(Train(options).environments, "1 server(s) x 2 instance(s)");
   // --resume without --servers: the run's own servers (from environments.json), not 2 in-process.
-  TrainerOptions resumed;
-  resumed.config = options.config;
-  resumed.out_dir = options.out_dir;
-  resumed.device = "cpu";
-  resumed.show_progress = false;
+  TrainerOptions resumed = options;
+  resumed.servers.clear();
+  resumed.envs_per_server = 1;
   resumed.resume = true;
   resumed.num_envs = 2;
   resumed.stop_after_transitions = 104;

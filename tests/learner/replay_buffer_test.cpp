@@ -139,8 +139,8 @@ TEST(ReplayBuffer, SamplesUniformlyWithoutRepeats) {
   for (int a = 0; a < capacity; ++a) EXPECT_NEAR(counts[a], 1500, 160) << "transition " << a;
 }
 
-TEST(ReplayBuffer, SaveLoadRoundTrip) {
-  ReplayBuffer replay(4, kShape, 1);
+// Six transitions of one actor through a buffer of 4; returns the frame the actor holds.
+FrameId PushSixTransitions(ReplayBuffer& replay) {
   FrameId current = replay.AddFrame(MakeObservation(0));
   for (int t = 0; t < 6; ++t) {
     const FrameId next = replay.AddFrame(MakeObservation(t + 1));
@@ -148,6 +148,12 @@ TEST(ReplayBuffer, SaveLoadRoundTrip) {
     replay.ReleaseFrame(current);
     current = next;
   }
+  return current;
+}
+
+TEST(ReplayBuffer, SaveLoadRoundTrip) {
+  ReplayBuffer replay(4, kShape, 1);
+  const FrameId current = PushSixTransitions(replay);
   std::stringstream bytes;
   replay.Save(bytes);
   ReplayBuffer copy(4, kShape, 1);
@@ -176,13 +182,7 @@ TEST(ReplayBuffer, SaveLoadRoundTrip) {
 // corrupt one is refused with a message naming the value, and the buffer stays as it was.
 TEST(ReplayBuffer, LoadChecksEveryIndexAndKeepsTheBufferOnFailure) {
   ReplayBuffer replay(4, kShape, 1);
-  FrameId current = replay.AddFrame(MakeObservation(0));
-  for (int t = 0; t < 6; ++t) {
-    const FrameId next = replay.AddFrame(MakeObservation(t + 1));
-    replay.Push({current, t, 0.25f * t, 1.0f, next});
-    replay.ReleaseFrame(current);
-    current = next;
-  }
+  const FrameId current = PushSixTransitions(replay);
   std::stringstream saved;
   replay.Save(saved);
   const std::string good = saved.str();
