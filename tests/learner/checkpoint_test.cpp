@@ -3,6 +3,7 @@
 // previous one with a warning. Real tiny runs, real files, real flipped bytes.
 #include <gtest/gtest.h>
 #include <spdlog/sinks/ostream_sink.h>
+#include <unistd.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -58,9 +59,10 @@ TrainerOptions RunOptions(const std::string& name) {
 }
 
 // One run stopped at 40 of 50 transitions, with checkpoints at 30 and 40; each test copies it.
+// (One per process: ctest runs each test in its own, perhaps several at once.)
 const fs::path& BaseRun() {
   static const fs::path base = [] {
-    TrainerOptions options = RunOptions("sam_checkpoint_base");
+    TrainerOptions options = RunOptions("sam_checkpoint_base_" + std::to_string(::getpid()));
     options.stop_after_transitions = 40;
     Train(options);
     return fs::path(options.out_dir);
@@ -134,6 +136,8 @@ struct Corruption {
   std::string file;  // what the warning must name
   std::function<void(const fs::path& run)> apply;
 };
+
+void PrintTo(const Corruption& corruption, std::ostream* out) { *out << corruption.name; }
 
 class CorruptNewestCheckpoint : public ::testing::TestWithParam<Corruption> {};
 

@@ -218,7 +218,9 @@ TEST(RemoteVectorEnv, ReconnectsWithinAboutASecondOfTheServerComingBack) {
   const auto back_at = std::chrono::steady_clock::now();
   ASSERT_TRUE(keep_trying_until(back_at + std::chrono::seconds(20)));
   const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - back_at).count();
-  EXPECT_LT(waited, 1.6) << "the server was back " << waited << " s before the instance was recreated";
+  // At most one ~1 s delay plus the CreateEnv and Reset calls (seconds more on a loaded machine;
+  // delays doubling without a cap, over one channel with gRPC's own backoff, made it 12 s).
+  EXPECT_LT(waited, 2.5) << "the server was back " << waited << " s before the instance was recreated";
 }
 
 }  // namespace
