@@ -28,6 +28,22 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
+# gRPC's CMake config first asks for a c-ares CMake config, which Debian does not ship, and
+# prints "Could NOT find c-ares" once per directory before its fallback finds the library.
+# Find c-ares once here, quietly, the way that fallback does; then gRPC once for every part.
+if(NOT TARGET c-ares::cares)
+  find_path(c-ares_INCLUDE_DIR NAMES ares.h)
+  find_library(c-ares_LIBRARY NAMES cares)
+  if(c-ares_INCLUDE_DIR AND c-ares_LIBRARY)
+    add_library(c-ares::cares UNKNOWN IMPORTED)
+    set_target_properties(c-ares::cares PROPERTIES IMPORTED_LOCATION "${c-ares_LIBRARY}"
+                                                   INTERFACE_INCLUDE_DIRECTORIES "${c-ares_INCLUDE_DIR}")
+    set(c-ares_FOUND TRUE)
+  endif()
+endif()
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+
 if(SAM_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

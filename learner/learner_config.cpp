@@ -178,8 +178,8 @@ void SetKey(LearnerConfig& config, std::string_view key, std::string_view value,
     }
     return;
   }
-  throw LearnerConfigError("unknown config key '" + std::string(key) + "' (" + std::string(origin) +
-                           "); accepted keys: " + Join(AcceptedKeys()));
+  throw LearnerConfigError("unknown config key '" + sim::ExcerptForMessage(key) + "' (" + std::string(origin) + ")" +
+                           sim::DidYouMean(key, AcceptedKeys()) + "; accepted keys: " + Join(AcceptedKeys()));
 }
 
 void ApplyYamlFile(LearnerConfig& config, const std::string& path) {

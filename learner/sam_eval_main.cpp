@@ -1,7 +1,9 @@
 // sam_eval: evaluates a TorchScript policy as the paper does (SPEC §7). Flags only.
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -17,6 +19,8 @@
 int main(int argc, char** argv) {
   using namespace sam::learner;
   namespace fs = std::filesystem;
+  // Logs on stderr; stdout carries only eval.json's text, so `sam_eval ... > eval.json` works.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("sam_eval"));
   CLI::App app{"Evaluate a spatial-action-maps policy: cubes per episode and cubes versus distance"};
   std::string model, out_dir, device = "auto";
   ServerFlags server_flags;
@@ -74,7 +78,13 @@ int main(int argc, char** argv) {
     WriteCurveCsv(result, (fs::path(out_dir) / "cubes_vs_distance.csv").string());
     WriteCurvePng(result, (fs::path(out_dir) / "cubes_vs_distance.png").string());
     std::cout << json << std::endl;
+    std::fprintf(stderr, "sam_eval: %zu episodes, %.2f +- %.2f cubes per episode, %.2f m per episode; %s\n",
+                 result.episodes.size(), result.mean_cubes, result.std_cubes, result.mean_distance_m,
+                 (fs::path(out_dir) / "eval.json").string().c_str());
     return 0;
+  } catch (const std::invalid_argument& error) {  // a bad flag or config value (LearnerConfigError, sim::ConfigError)
+    spdlog::error("{}", error.what());
+    return 2;
   } catch (const std::exception& error) {
     spdlog::error("{}", error.what());
     return 1;

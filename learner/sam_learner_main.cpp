@@ -1,7 +1,10 @@
 // sam_learner: trains a policy (SPEC §7). Flags only; the work is in trainer.h.
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -10,8 +13,18 @@
 #include "learner/server_flags.h"
 #include "learner/trainer.h"
 
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+
+extern "C" void OnInterrupt(int) { g_interrupted.store(true); }
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace sam::learner;
+  // Logs and progress on stderr; stdout carries only the machine-readable result.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("sam_learner"));
   CLI::App app{"Train a spatial-action-maps policy with double DQN"};
   ConfigSources sources;
   TrainerOptions options;
@@ -54,13 +67,20 @@ int main(int argc, char** argv) {
     // --resume trains on the run's own environments unless these say otherwise.
     options.override_environments = app.count("--envs") + app.count("--servers") + app.count("--envs-per-server") > 0;
     options.show_progress = !no_progress;
+    // Ctrl-C (or SIGTERM): checkpoint where the run is and say how to continue.
+    options.interrupt = &g_interrupted;
+    std::signal(SIGINT, OnInterrupt);
+    std::signal(SIGTERM, OnInterrupt);
     const TrainerResult result = Train(options);
-    std::printf("{\"transitions\": %lld, \"episodes\": %lld, \"lost_episodes\": %lld, \"wall_s\": %.1f, "
-                "\"replay_bytes_per_transition\": %.0f, \"out\": \"%s\"}\n",
-                static_cast<long long>(result.transitions), static_cast<long long>(result.episodes),
-                static_cast<long long>(result.lost_episodes), result.wall_s, result.replay_bytes_per_transition,
-                options.out_dir.c_str());
-    return 0;
+    std::printf("{\"transitions\": %lld, \"total_transitions\": %lld, \"episodes\": %lld, \"lost_episodes\": %lld, "
+                "\"wall_s\": %.1f, \"replay_bytes_per_transition\": %.0f, \"interrupted\": %s, \"out\": \"%s\"}\n",
+                static_cast<long long>(result.transitions), static_cast<long long>(result.total_transitions),
+                static_cast<long long>(result.episodes), static_cast<long long>(result.lost_episodes), result.wall_s,
+                result.replay_bytes_per_transition, result.interrupted ? "true" : "false", options.out_dir.c_str());
+    return result.interrupted ? 130 : 0;
+  } catch (const std::invalid_argument& error) {  // a bad flag or config value (LearnerConfigError, sim::ConfigError)
+    spdlog::error("{}", error.what());
+    return 2;
   } catch (const std::exception& error) {
     spdlog::error("{}", error.what());
     return 1;

@@ -81,10 +81,22 @@ TorchScriptPolicy::TorchScriptPolicy(const std::string& path, int channels, int 
                                      const std::string& device)
     : impl_(std::make_unique<Impl>()), channels_(channels), height_(height), width_(width) {
   impl_->device = ResolveDevice(device);
+  // Our words first; LibTorch's own message (a C++ stack of its internals) only as a last line.
+  std::error_code ignored;
+  if (!std::filesystem::exists(path, ignored)) {
+    throw std::invalid_argument("model '" + path + "' does not exist; give the policy.pt that sam_learner wrote "
+                                "in its run folder (runs/<run>/policy.pt)");
+  }
+  if (std::filesystem::is_directory(path, ignored)) {
+    throw std::invalid_argument("model '" + path + "' is a folder; give the policy.pt file inside it");
+  }
   try {
     impl_->module = torch::jit::load(path, impl_->device);
   } catch (const c10::Error& error) {
-    throw std::runtime_error("cannot load TorchScript policy '" + path + "': " + error.what_without_backtrace());
+    std::string detail = error.what_without_backtrace();
+    detail = detail.substr(0, detail.find('\n'));
+    throw std::invalid_argument("model '" + path + "' is not a TorchScript policy (a policy.pt written by "
+                                "sam_learner, or any torch.jit module mapping 1xCxHxW states to Q values): " + detail);
   }
   impl_->module.eval();
   // One forward on zeros tells the number of actions (pixels or commands).

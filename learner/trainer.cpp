@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <deque>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -120,13 +121,14 @@ class TrainingRun {
  public:
   explicit TrainingRun(const TrainerOptions& options) : options_(options), config_(options.config) {
     Validate(config_);
-    fs::create_directories(options.out_dir);
     out_ = fs::path(options.out_dir);
     if (options_.resume && !options_.override_environments) UseRunEnvironments(out_ / kEnvironmentsFile, options_);
     options_.connection.retry_seed = config_.seed;
+    // The environments first: a server that cannot be reached leaves no empty run folder behind.
     env_ = options_.servers.empty()
                ? MakeInProcessVectorEnv(config_.env, options_.num_envs)
                : MakeRemoteVectorEnv(config_.env, options_.servers, options_.envs_per_server, options_.connection);
+    fs::create_directories(options.out_dir);
     if (options_.resume) {
       spdlog::info("--resume: training on {}, {}", env_->Describe(),
                    options_.override_environments ? "as given now (not the environments the run was started with)"
@@ -164,6 +166,9 @@ class TrainingRun {
     if (options.resume) ReplayEpisodesInProgress();
     spdlog::info("run {}: {} on {}, network '{}' ({} parameters) on {}", out_.string(), config_.experiment_name,
                  env_->Describe(), config_.network, agent_->parameter_count(), agent_->device_name());
+    spdlog::info("budget: {} random warm-up transitions (learning_starts) + {} learning transitions "
+                 "(total_timesteps, as in the authors' files) = {} transitions in all",
+                 config_.learning_starts, config_.total_timesteps, config_.total_timesteps_with_warm_up());
   }
 
   TrainerResult Go() {
@@ -172,7 +177,12 @@ class TrainingRun {
     last_log_timestep_ = state_.timestep;
     const std::int64_t total = config_.total_timesteps_with_warm_up();
     bool stop = state_.timestep >= total;
+    bool interrupted = false;
     while (!stop) {
+      if (options_.interrupt != nullptr && options_.interrupt->load()) {
+        interrupted = true;
+        break;
+      }
       std::vector<SlotCommand> commands = ChooseCommands();
       std::vector<SlotOutcome> outcomes = env_->Run(commands);
       bool any_ok = false;
@@ -185,6 +195,13 @@ class TrainingRun {
     }
     ShowProgress(true);
     if (options_.show_progress) std::fputc('\n', stderr);
+    if (interrupted) {
+      SaveCheckpoint((out_ / "checkpoints").string(), *agent_, *replay_, state_, config_yaml_);
+      agent_->ExportPolicy((out_ / "policy.pt").string());
+      spdlog::warn("interrupted at transition {} of {}; checkpoint saved in {} (policy.pt is the policy so far); "
+                   "continue with: sam_learner --resume {}",
+                   state_.timestep, total, (out_ / "checkpoints").string(), out_.string());
+    }
     const bool finished = state_.timestep >= total;
     if (finished) {
       agent_->ExportPolicy((out_ / "policy.pt").string());
@@ -203,6 +220,8 @@ class TrainingRun {
     result.replay_bytes = replay_->bytes_in_use();
     result.environments = env_->Describe();
     result.resumed_from = resumed_from_;
+    result.total_transitions = total;
+    result.interrupted = interrupted;
     for (const SlotState& slot : state_.slots) result.steps_in_progress += slot.needs_reset ? 0 : slot.episode_steps;
     spdlog::info("run {}: {} transitions, {} episodes in {}; replay {:.0f} bytes/transition ({:.1f} MB)",
                  out_.string(), result.transitions, result.episodes, FormatDuration(result.wall_s),
@@ -404,11 +423,21 @@ class TrainingRun {
     if (!force && now - last_progress_ < std::chrono::seconds(1)) return;
     last_progress_ = now;
     const std::int64_t total = config_.total_timesteps_with_warm_up();
-    const double elapsed = std::chrono::duration<double>(now - run_start_).count();
-    const double rate = elapsed > 0 ? (state_.timestep - start_timestep_) / elapsed : 0.0;
-    const double eta = rate > 0 ? (total - state_.timestep) / rate : std::nan("");
-    std::fprintf(stderr, "%s[%lld/%lld] %.2f steps/s ETA %s eps %.3f loss %.4g episodes %lld cubes/ep %.2f   ",
-                 isatty(2) ? "\r" : "", static_cast<long long>(state_.timestep), static_cast<long long>(total), rate,
+    // Rate and ETA from the last ~30 s only: the random warm-up is far faster than training, so
+    // an average since the start would promise far too early an end.
+    progress_samples_.emplace_back(now, state_.timestep);
+    while (progress_samples_.size() > 2 && now - progress_samples_.front().first > std::chrono::seconds(30)) {
+      progress_samples_.pop_front();
+    }
+    const auto& [oldest_time, oldest_timestep] = progress_samples_.front();
+    const double window_s = std::chrono::duration<double>(now - oldest_time).count();
+    const double rate = window_s > 0 ? (state_.timestep - oldest_timestep) / window_s : 0.0;
+    const bool warming_up = state_.timestep < config_.learning_starts;
+    // While warming up, the training rate is not known yet: no ETA rather than a wrong one.
+    const double eta = rate > 0 && !warming_up ? (total - state_.timestep) / rate : std::nan("");
+    std::fprintf(stderr, "%s%s [%lld/%lld] %.2f steps/s ETA %s eps %.3f loss %.4g episodes %lld cubes/ep %.2f   ",
+                 isatty(2) ? "\r" : "", warming_up ? "random warm-up" : "training",
+                 static_cast<long long>(state_.timestep), static_cast<long long>(total), rate,
                  FormatDuration(eta).c_str(), Epsilon(), last_loss_, static_cast<long long>(state_.episodes),
                  RecentCubes());
     if (!isatty(2)) std::fputc('\n', stderr);
@@ -482,6 +511,7 @@ class TrainingRun {
   double steps_per_s_ = 0.0;
   Clock::time_point run_start_ = Clock::now();
   Clock::time_point last_log_time_, last_progress_;
+  std::deque<std::pair<Clock::time_point, std::int64_t>> progress_samples_;  // (when, timestep), last 30 s
   std::int64_t last_log_timestep_ = 0;
   std::int64_t start_timestep_ = 0;
   std::string resumed_from_;

@@ -3,6 +3,7 @@
 // checkpoints, CSV / TensorBoard / progress output, and policy.pt at the end.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -26,6 +27,9 @@ struct TrainerOptions {
   bool override_environments = false;
   bool show_progress = true;             // live progress line on stderr
   std::int64_t stop_after_transitions = -1;  // stop early (after that transition's checkpoint)
+  // When it becomes true (e.g. on SIGINT), the run checkpoints where it is and returns with
+  // TrainerResult::interrupted; --resume continues it. May be null.
+  const std::atomic<bool>* interrupt = nullptr;
 };
 
 struct TrainerResult {
@@ -40,6 +44,8 @@ struct TrainerResult {
   std::string environments;    // what the run trained on ("2 server(s) x 2 instance(s)")
   std::string resumed_from;    // the checkpoint folder; empty for a fresh run
   std::int64_t steps_in_progress = 0;  // transitions of the episodes still running at the end
+  std::int64_t total_transitions = 0;  // the budget: learning_starts + total_timesteps
+  bool interrupted = false;            // stopped by TrainerOptions::interrupt, checkpointed
 };
 
 TrainerResult Train(const TrainerOptions& options);

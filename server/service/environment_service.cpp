@@ -63,6 +63,20 @@ const char* CodeName(grpc::StatusCode code) {
   }
 }
 
+// The preset an instance was built from, as reported back: the one named, or, when the request
+// named none, the preset its resolved config equals (any seed), else the default it started
+// from. (A client that sends every knob as a typed field and no name gets the preset its
+// knobs describe, not the server's --env.)
+std::string BuiltFromName(const v1::EnvConfig& request, const sim::EnvConfig& resolved, const std::string& default_name) {
+  if (!request.env_name().empty()) return request.env_name();
+  for (const std::string& name : sim::PresetNames()) {
+    sim::EnvConfig preset = sim::PresetConfig(name);
+    preset.random_seed = resolved.random_seed;
+    if (preset == resolved) return name;
+  }
+  return default_name;
+}
+
 // Whether the client of a unary call has stopped waiting for its answer.
 bool ClientGaveUp(const grpc::ServerContext& context) {
   return const_cast<grpc::ServerContext&>(context).IsCancelled() ||
@@ -241,8 +255,7 @@ void EnvironmentService::DoCreate(const grpc::ServerContext& context, const std:
   const std::optional<std::uint64_t> seed =
       request.has_seed() ? std::optional<std::uint64_t>(request.seed()) : std::nullopt;
   const sim::EnvConfig config = BuildEnvConfig(request.config(), seed, options_.default_env_name);
-  const std::string env_name =
-      request.config().env_name().empty() ? options_.default_env_name : request.config().env_name();
+  const std::string env_name = BuiltFromName(request.config(), config, options_.default_env_name);
 
   const int worker_index = registry_.Reserve();
   auto instance = std::make_shared<EnvInstance>();

@@ -116,7 +116,8 @@ const KeyAccess& FindKey(std::string_view key) {
   for (const auto& access : KeyTable()) {
     if (access.name == key) return access;
   }
-  throw ConfigError("unknown config key '" + ExcerptForMessage(key) + "' (allowed: " + Join(ConfigKeys()) + ")");
+  throw ConfigError("unknown config key '" + ExcerptForMessage(key) + "'" + DidYouMean(key, ConfigKeys()) +
+                    "; allowed: " + Join(ConfigKeys()));
 }
 
 void RequirePositive(std::string_view key, double value) {
@@ -179,7 +180,8 @@ EnvConfig PresetConfig(std::string_view env_name) {
         env_name == "LargeColumns" ? ObstacleConfig::kLargeColumns : ObstacleConfig::kLargeDivider;
     return config;
   }
-  throw ConfigError("unknown environment '" + ExcerptForMessage(env_name) + "' (allowed: " + Join(PresetNames()) + ")");
+  throw ConfigError("unknown environment '" + ExcerptForMessage(env_name) + "'" + DidYouMean(env_name, PresetNames()) +
+                    "; allowed: " + Join(PresetNames()));
 }
 
 const std::vector<std::string>& ConfigKeys() {

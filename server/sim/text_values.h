@@ -2,6 +2,7 @@
 // every config reader so that "0.25", "true" and "null" mean the same thing everywhere.
 #pragma once
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -62,6 +63,38 @@ inline std::string FormatDoubleText(double value) {
 inline std::string ExcerptForMessage(std::string_view text, std::size_t max_chars = 200) {
   if (text.size() <= max_chars) return std::string(text);
   return std::string(text.substr(0, max_chars)) + "... (" + std::to_string(text.size()) + " bytes in all)";
+}
+
+// The name among `names` closest to `typed` by edit distance, when it is close enough to be
+// the name meant (at most a third of its length away); empty otherwise. For "did you mean".
+inline std::string ClosestName(std::string_view typed, const std::vector<std::string>& names) {
+  if (typed.size() > 200) return "";
+  std::string best;
+  std::size_t best_distance = std::numeric_limits<std::size_t>::max();
+  for (const std::string& name : names) {
+    std::vector<std::size_t> row(name.size() + 1);
+    for (std::size_t j = 0; j <= name.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= typed.size(); ++i) {
+      std::size_t diagonal = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= name.size(); ++j) {
+        const std::size_t above = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (typed[i - 1] == name[j - 1] ? 0 : 1)});
+        diagonal = above;
+      }
+    }
+    if (row[name.size()] < best_distance) {
+      best_distance = row[name.size()];
+      best = name;
+    }
+  }
+  return best_distance * 3 <= std::max(typed.size(), best.size()) ? best : "";
+}
+
+// " (did you mean 'x'?)" or "".
+inline std::string DidYouMean(std::string_view typed, const std::vector<std::string>& names) {
+  const std::string closest = ClosestName(typed, names);
+  return closest.empty() ? "" : " (did you mean '" + closest + "'?)";
 }
 
 inline std::string JoinNames(const std::vector<std::string>& names) {

@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
       path.push_back(env.Scene().robot.position());
       std::snprintf(name, sizeof(name), "/step%04d_scene.png", step);
       sam::pictures::WriteImage(out_dir + name, sam::pictures::ScenePicture(env.Scene(), path));
-      std::printf("step %3d action %5d reward %+7.3f cubes %d/%d distance %.3f m collision %d physics_steps %d%s\n", step,
+      std::printf("step %3d action %5d reward %+7.3f cubes %d (episode %d) distance %.3f m collision %d physics_steps %d%s\n", step,
                   action, info.reward, info.cubes, info.cumulative_cubes, info.distance_m, info.collision ? 1 : 0,
                   info.physics_steps, info.done ? (info.truncated ? " done (inactivity)" : " done (all cubes)") : "");
       observation = result.observation;

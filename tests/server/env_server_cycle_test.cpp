@@ -5,6 +5,8 @@
 #include <cstring>
 #include <random>
 
+#include "sam/v1/environment.grpc.pb.h"
+#include "server/service/config_from_proto.h"
 #include "server/sim/config.h"
 #include "server/sim/environment.h"
 #include "tests/server/test_server.h"
@@ -137,6 +139,32 @@ TEST(EnvServerCycle, GetSceneIsTheSimulationsOwnScene) {
   EXPECT_GT(got.obstacles.size(), 4u);  // walls, fillets, columns
   EXPECT_EQ(got.obstacles[3].polygon_m, expected.obstacles[3].polygon_m);
   EXPECT_EQ(CodeOf([&] { client->GetScene("env-missing"); }), client::RpcCode::kNotFound);
+}
+
+TEST(EnvServerCycle, InstancesReportThePresetTheyWereBuiltFrom) {
+  auto options = TestServerOptions();
+  options.service.default_env_name = "LargeColumns";
+  auto server = StartServer(options);
+  auto stub = v1::Environment::NewStub(grpc::CreateChannel(server->address(), grpc::InsecureChannelCredentials()));
+  auto create = [&](const v1::EnvConfig& config) {
+    v1::CreateEnvRequest request;
+    *request.mutable_config() = config;
+    grpc::ClientContext context;
+    v1::CreateEnvResponse response;
+    EXPECT_TRUE(stub->CreateEnv(&context, request, &response).ok());
+    return response.config();
+  };
+  // Every SmallEmpty knob as a typed field and no name, as a learner sends it.
+  v1::EnvConfig small_empty_knobs;
+  service::EnvConfigToProto(sim::PresetConfig("SmallEmpty"), &small_empty_knobs);
+  const v1::EnvConfig reported = create(small_empty_knobs);
+  EXPECT_EQ(reported.env_name(), "SmallEmpty") << "not the server's --env";
+  EXPECT_EQ(reported.room_width(), 0.5);
+  EXPECT_EQ(create(v1::EnvConfig()).env_name(), "LargeColumns");  // nothing given: the default
+  v1::EnvConfig named;
+  named.set_env_name("SmallColumns");
+  named.set_num_cubes(3);
+  EXPECT_EQ(create(named).env_name(), "SmallColumns");
 }
 
 TEST(EnvServerCycle, ConfigOverridesReachTheSimulation) {
