@@ -1,32 +1,55 @@
-# sam_env_server (and sam_learner) image. Installs exactly what CI installs, through the same
-# scripts/setup.sh, so the image cannot drift from what the tests run on.
-#   docker build -f docker/Dockerfile -t sam:latest .     (from the repository root; BuildKit
-#   applies docker/Dockerfile.dockerignore, which keeps local build trees out of the context)
+# sam images, one per role, from one build stage (compiled once; both targets reuse its cached layers):
+#   docker build -f docker/Dockerfile --target server  -t sam-server:latest  .   # sam_env_server (+ sam_robot_bridge)
+#   docker build -f docker/Dockerfile --target learner -t sam-learner:latest .   # sam_learner, sam_eval, Python client
+# from the repository root; without --target it builds the server image (the last stage).
+# docker/Dockerfile.dockerignore keeps local build trees out of the context.
+# Every stage installs its packages through scripts/setup.sh, the script CI runs: the build stage the build set,
+# each runtime stage only its runtime set (setup.sh --runtime ROLE), so the images cannot drift from CI.
+
 FROM debian:12 AS build
 WORKDIR /src
 COPY scripts/setup.sh scripts/setup.sh
 RUN bash scripts/setup.sh && rm -rf /var/lib/apt/lists/*
 COPY . .
-# SAM_TARGETS: what the image carries; drop sam_learner for a server-only image.
-ARG SAM_TARGETS="sam_env_server sam_learner"
+# Optional targets (sam_robot_bridge) are built and shipped once the project defines them.
 RUN cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSAM_BUILD_TESTS=OFF \
- && cmake --build build --target ${SAM_TARGETS} sam_proto_python \
- && mkdir -p /opt/sam/bin \
- && for target in ${SAM_TARGETS}; do find build -type f -name "$target" -perm -u+x -exec cp {} /opt/sam/bin/ \; ; done \
- && ls /opt/sam/bin
+ && optional="" \
+ && for target in sam_robot_bridge; do \
+      if ninja -C build -t targets all | grep -q "^${target}:"; then optional="$optional $target"; fi; \
+    done \
+ && cmake --build build --target sam_env_server sam_learner sam_eval sam_proto_python $optional \
+ && mkdir -p /opt/sam/server/bin /opt/sam/learner/bin \
+ && for target in sam_env_server $optional; do \
+      find build -type f -name "$target" -perm -u+x -exec cp {} /opt/sam/server/bin/ \; ; done \
+ && for target in sam_learner sam_eval; do \
+      find build -type f -name "$target" -perm -u+x -exec cp {} /opt/sam/learner/bin/ \; ; done \
+ && ls -l /opt/sam/server/bin /opt/sam/learner/bin
 
-# The runtime image: same packages (setup.sh), only the binaries from the build stage.
-FROM debian:12
+# The learner image: sam_learner (default), sam_eval and the Python client with its generated stubs.
+FROM debian:12 AS learner
 COPY scripts/setup.sh /tmp/setup.sh
-RUN bash /tmp/setup.sh && rm -rf /var/lib/apt/lists/* /tmp/setup.sh
-COPY --from=build /opt/sam/bin/ /usr/local/bin/
+RUN bash /tmp/setup.sh --runtime learner && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin /tmp/setup.sh
+COPY --from=build /opt/sam/learner/bin/ /usr/local/bin/
+RUN ! ldd /usr/local/bin/* | grep "not found"
 COPY --from=build /src/build/generated/python /opt/sam/python
 COPY scripts/python /opt/sam/scripts/python
 ENV SAM_PYTHON_STUBS=/opt/sam/python
-# The simulation renders headless through Mesa's surfaceless EGL (no GPU, no X server);
+WORKDIR /runs
+ENTRYPOINT ["sam_learner"]
+CMD ["--help"]
+
+# The server image: runtime libraries only.
+FROM debian:12 AS server
+COPY scripts/setup.sh /tmp/setup.sh
+RUN bash /tmp/setup.sh --runtime server && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin /tmp/setup.sh
+COPY --from=build /opt/sam/server/bin/ /usr/local/bin/
+# Fails the build when the runtime set lacks a library a binary needs.
+RUN ! ldd /usr/local/bin/* | grep "not found"
+# Defaults as environment variables (flags beat them): inside a container the server must listen on every
+# interface to be reachable at all, so SAM_HOST=0.0.0.0. `docker run sam-server --host 127.0.0.1 --port 50077`
+# or `-e SAM_PORT=50077` replace them. Add a token (--token-file or SAM_TOKEN) and TLS whenever the container
+# network is not private. The simulation renders headless through Mesa's surfaceless EGL (no GPU, no X server);
 # SAM_EGL_PLATFORM=device prefers a GPU when the container has one.
+ENV SAM_HOST=0.0.0.0 SAM_PORT=50051
 EXPOSE 50051
-# Inside a container the server must listen on every interface to be reachable at all; add
-# --token (and --tls-cert/--tls-key) whenever the container network is not private.
-ENTRYPOINT ["sam_env_server", "--host", "0.0.0.0", "--port", "50051"]
-CMD ["--env", "SmallEmpty"]
+ENTRYPOINT ["sam_env_server"]

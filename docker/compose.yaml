@@ -1,15 +1,24 @@
-# Three env servers and one learner on one Docker host.
+# Three env servers and one learner on one Docker (or Podman) host.
 #   docker compose -f docker/compose.yaml up --build
-# Each server gets its own CPUs and hosts the learner's instances; the learner reaches them by
-# service name on the compose network (private, so no token; see docker/README.md to add one).
+#   podman-compose -f docker/compose.yaml up --build
+# Nothing is pinned, so it starts on any machine: each server steps its instances on
+# SAM_SERVER_THREADS workers (default 0 = one per core of the host) and the kernel shares the cores among
+# them. To give each server cores of its own (needs 6 CPUs; change the sets in the file for other shapes):
+#   docker compose -f docker/compose.yaml -f docker/compose.pinned.yaml up --build
+# The learner reaches the servers by service name on the compose network (private, so no token; see
+# docker/README.md to add one).
 x-env-server: &env-server
-  image: sam:latest
+  image: sam-server:latest
   build:
     context: ..
     dockerfile: docker/Dockerfile
+    target: server
   restart: unless-stopped
   stop_signal: SIGTERM      # finish in-flight steps, close instances, exit 0
   stop_grace_period: 30s
+  # The image sets SAM_HOST=0.0.0.0 and SAM_PORT=50051; flags in `command` replace them.
+  command: ["--env", "LargeColumns", "--threads", "${SAM_SERVER_THREADS:-0}", "--max-envs", "16",
+            "--idle-timeout", "1800"]
   healthcheck:
     test: ["CMD-SHELL", "bash -c '</dev/tcp/127.0.0.1/50051'"]
     interval: 5s
@@ -19,24 +28,21 @@ x-env-server: &env-server
 services:
   env-a:
     <<: *env-server
-    command: ["--env", "LargeColumns", "--threads", "2", "--max-envs", "16", "--idle-timeout", "1800"]
-    cpuset: "0-1"
   env-b:
     <<: *env-server
-    command: ["--env", "LargeColumns", "--threads", "2", "--max-envs", "16", "--idle-timeout", "1800"]
-    cpuset: "2-3"
   env-c:
     <<: *env-server
-    command: ["--env", "LargeColumns", "--threads", "2", "--max-envs", "16", "--idle-timeout", "1800"]
-    cpuset: "4-5"
 
   learner:
-    image: sam:latest
+    image: sam-learner:latest
+    build:
+      context: ..
+      dockerfile: docker/Dockerfile
+      target: learner
     depends_on:
       env-a: {condition: service_healthy}
       env-b: {condition: service_healthy}
       env-c: {condition: service_healthy}
-    entrypoint: ["sam_learner"]
     command: ["--env", "LargeColumns", "--servers", "env-a:50051,env-b:50051,env-c:50051",
               "--envs-per-server", "2", "--out", "/runs/large-columns"]
     volumes:

@@ -1,8 +1,8 @@
 # Env servers: a Deployment with one server per node (pod anti-affinity) behind a headless
 # Service, whose DNS name resolves to every ready pod's IP. Scale with
 #   kubectl scale deployment/sam-env --replicas=N
-# The token comes from the Secret sam-token (key "token"), mounted as a file, never on a
-# command line:
+# The token comes from the Secret sam-token (key "token"), mounted as a file and read with
+# --token-file, never on a command line or in the environment:
 #   kubectl create secret generic sam-token --from-literal=token="$(openssl rand -hex 32)"
 apiVersion: apps/v1
 kind: Deployment
@@ -26,9 +26,10 @@ spec:
               topologyKey: kubernetes.io/hostname
       containers:
         - name: sam-env-server
-          image: sam:latest
+          image: sam-server:latest  # docker/Dockerfile --target server
           imagePullPolicy: IfNotPresent
-          # The image's entrypoint is sam_env_server --host 0.0.0.0 --port 50051.
+          # The image's entrypoint is sam_env_server with SAM_HOST=0.0.0.0 and SAM_PORT=50051 set in its
+          # environment; a --host or --port here would replace them.
           args: ["--env", "LargeColumns", "--threads", "0", "--max-envs", "32", "--idle-timeout", "1800",
                  "--token-file", "/secrets/sam/token"]
           volumeMounts:

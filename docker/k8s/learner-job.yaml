@@ -1,5 +1,6 @@
 # The learner as a Job. An init container resolves the headless Service to the ready env
-# server pods and writes the --servers list; the learner then drives instances on all of them.
+# server pods and writes the --servers list; the learner then drives instances on all of them,
+# authenticating with the token of the Secret sam-token, mounted as a file (--token-file).
 apiVersion: batch/v1
 kind: Job
 metadata:
@@ -16,8 +17,8 @@ spec:
           secret: {secretName: sam-token, defaultMode: 0400}
       initContainers:
         - name: find-env-servers
-          image: sam:latest
-          command: ["/bin/sh", "-c"]  # the image's entrypoint is the server; override it
+          image: sam-learner:latest  # any image with getent, awk and paste; this one is pulled anyway
+          command: ["/bin/sh", "-c"]  # the image's entrypoint is sam_learner; override it
           args:
             - |
               until getent ahostsv4 sam-env >/dev/null; do sleep 2; done
@@ -26,7 +27,7 @@ spec:
           volumeMounts: [{name: shared, mountPath: /shared}]
       containers:
         - name: sam-learner
-          image: sam:latest
+          image: sam-learner:latest  # docker/Dockerfile --target learner
           command: ["/bin/sh", "-c"]
           args:
             - exec sam_learner --env LargeColumns --servers "$(cat /shared/servers)"

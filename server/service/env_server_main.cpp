@@ -1,5 +1,6 @@
 // sam_env_server: hosts simulated Spatial Action Maps environments over gRPC (sam.v1).
 //   sam_env_server --port 50051 --env LargeColumns
+// Flags beat the environment: SAM_HOST and SAM_PORT are defaults for --host and --port.
 // SIGINT/SIGTERM: stop accepting, finish in-flight steps, close instances, exit 0.
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -63,12 +64,14 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
 
   CLI::App app{"sam_env_server: simulated Spatial Action Maps environments over gRPC (sam.v1.Environment)."};
+  // --host and --port also read SAM_HOST and SAM_PORT, so an image can set its defaults in the
+  // environment and a flag on the command line still replaces them.
   app.add_option("--port", options.port, "TCP port to listen on (0 = any free port, printed at start)")
-      ->capture_default_str()->check(CLI::Range(0, 65535));
+      ->capture_default_str()->envname("SAM_PORT")->check(CLI::Range(0, 65535));
   app.add_option("--host", options.host,
                  "address to bind; the default serves this machine only, 0.0.0.0 serves every network "
                  "(pair it with --token and TLS)")
-      ->capture_default_str();
+      ->capture_default_str()->envname("SAM_HOST");
   app.add_option("--env", options.service.default_env_name,
                  "preset used when CreateEnv sends an empty config: " + JoinNames(sam::sim::PresetNames()))
       ->capture_default_str();

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <thread>
 
 #include "server/service/server_process.h"
@@ -43,6 +44,39 @@ TEST(ServerProcess, UnknownDefaultEnvFailsToStartWithTheName) {
       RunAndCapture(std::string(SAM_ENV_SERVER_BINARY) + " --port 0 --env NoSuchRoom", &status);
   EXPECT_NE(status, 0);
   EXPECT_NE(output.find("NoSuchRoom"), std::string::npos) << output;
+}
+
+// The images set SAM_HOST/SAM_PORT as defaults; a flag on the command line must still win.
+TEST(ServerProcess, SamHostAndSamPortAreDefaults) {
+  int status = -1;
+  // SAM_PORT=0: any free port, so the ready line differs from the built-in default 50051.
+  const std::string output = RunAndCapture(
+      "SAM_HOST=127.0.0.1 SAM_PORT=0 timeout -s TERM 5 " + std::string(SAM_ENV_SERVER_BINARY) +
+          " --stats-interval 0",
+      &status);
+  EXPECT_NE(output.find("ready on 127.0.0.1:"), std::string::npos) << output;
+  EXPECT_EQ(output.find("ready on 127.0.0.1:50051"), std::string::npos) << output;
+  // An invalid SAM_PORT is checked like the flag.
+  const std::string bad = RunAndCapture("SAM_PORT=70000 " + std::string(SAM_ENV_SERVER_BINARY), &status);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(bad.find("--port"), std::string::npos) << bad;
+}
+
+TEST(ServerProcess, FlagsBeatSamHostAndSamPort) {
+  // ServerProcess passes --host 127.0.0.1 --port 0; the environment names values that cannot start.
+  setenv("SAM_HOST", "256.0.0.1", 1);
+  setenv("SAM_PORT", "70000", 1);
+  std::string address;
+  try {
+    service::ServerProcess server(SAM_ENV_SERVER_BINARY, {"--stats-interval", "0"});
+    address = server.address();
+    EXPECT_EQ(server.Stop(20.0), 0);
+  } catch (const std::exception& error) {
+    ADD_FAILURE() << error.what();
+  }
+  unsetenv("SAM_HOST");
+  unsetenv("SAM_PORT");
+  EXPECT_EQ(address.rfind("127.0.0.1:", 0), 0u) << address;
 }
 
 TEST(ServerProcess, SigtermFinishesInFlightStepsAndExitsZero) {
