@@ -1,0 +1,3 @@
+from sam_client.random_episode import main
+
+main()
