@@ -2,7 +2,10 @@
 """CI test of the Python client against a real sam_env_server process on loopback.
 
     /usr/bin/python3 scripts/python/test_env_client.py --server-binary build/server/service/sam_env_server \
-        --stubs build/generated/python
+        [--stubs build/generated/python]
+
+It tests the compatibility modules (sam_env_client, random_episode) with the stubs from
+SAM_PYTHON_STUBS; tests/server/python_package_test.py tests the installed package.
 """
 import argparse
 import os
@@ -117,10 +120,11 @@ def main():
     global ARGS
     parser = argparse.ArgumentParser()
     parser.add_argument("--server-binary", required=True)
-    parser.add_argument("--stubs", required=True, help="directory of the generated sam/v1 Python stubs")
+    parser.add_argument("--stubs", help="directory of the generated sam/v1 Python stubs (SAM_PYTHON_STUBS); "
+                        "default: the sam_client package finds or generates its own")
     ARGS, rest = parser.parse_known_args()
-    os.environ["SAM_PYTHON_STUBS"] = ARGS.stubs
-    sys.path.insert(0, ARGS.stubs)
+    if ARGS.stubs:
+        os.environ["SAM_PYTHON_STUBS"] = ARGS.stubs
     sys.path.insert(0, HERE)
     unittest.main(argv=[sys.argv[0], "-v", *rest])
 

@@ -44,3 +44,10 @@ add_test(NAME server.python_client
   COMMAND /usr/bin/python3 ${SAM_SOURCE_ROOT}/scripts/python/test_env_client.py
           --server-binary $<TARGET_FILE:sam_env_server> --stubs ${SAM_PYTHON_GENERATED_DIR})
 set_tests_properties(server.python_client PROPERTIES TIMEOUT 120 LABELS server)
+
+# The Python client as a package: installed into a fresh venv (--system-site-packages, pip
+# --no-build-isolation --no-deps: no network) and stepping a real server through it.
+add_test(NAME server.python_package
+  COMMAND /usr/bin/python3 ${SAM_SOURCE_ROOT}/tests/server/python_package_test.py
+          --server-binary $<TARGET_FILE:sam_env_server>)
+set_tests_properties(server.python_package PROPERTIES TIMEOUT 120 LABELS server)
