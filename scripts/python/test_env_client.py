@@ -9,8 +9,6 @@ SAM_PYTHON_STUBS; tests/server/python_package_test.py tests the installed packag
 """
 import argparse
 import os
-import signal
-import subprocess
 import sys
 import unittest
 
@@ -20,27 +18,11 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ARGS = None
 
 
-class ServerProcess:
-    def __init__(self, binary, *extra):
-        self.process = subprocess.Popen([binary, "--host", "127.0.0.1", "--port", "0", "--threads", "2",
-                                         "--stats-interval", "0", *extra],
-                                        stdout=subprocess.PIPE, text=True)
-        line = self.process.stdout.readline()
-        marker = "sam_env_server ready on "
-        if not line.startswith(marker):
-            self.process.kill()
-            raise RuntimeError(f"server did not start: {line!r}")
-        self.address = line[len(marker):].strip()
-
-    def stop(self, timeout_s=20):
-        self.process.send_signal(signal.SIGTERM)
-        return self.process.wait(timeout=timeout_s)
-
-
 class PythonClientTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        cls.server = ServerProcess(ARGS.server_binary, "--token", "py-token")
+        from sam_client.server_process import ServerProcess
+        cls.server = ServerProcess(ARGS.server_binary, "--threads", "2", "--token", "py-token")
 
     @classmethod
     def tearDownClass(cls):

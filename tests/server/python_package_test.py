@@ -9,7 +9,6 @@ python, a real sam_env_server stepped through the installed package.
 import argparse
 import os
 import shutil
-import signal
 import subprocess
 import sys
 import tempfile
@@ -38,31 +37,15 @@ def build_venv(workdir):
     return venv
 
 
-class ServerProcess:
-    def __init__(self, binary, *extra):
-        self.process = subprocess.Popen([binary, "--host", "127.0.0.1", "--port", "0", "--threads", "2",
-                                         "--stats-interval", "0", *extra],
-                                        stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
-        line = self.process.stdout.readline()
-        marker = "sam_env_server ready on "
-        if not line.startswith(marker):
-            self.process.kill()
-            raise RuntimeError(f"server did not start: {line!r}")
-        self.address = line[len(marker):].strip()
-
-    def stop(self, timeout_s=20):
-        if self.process.poll() is None:
-            self.process.send_signal(signal.SIGTERM)
-        return self.process.wait(timeout=timeout_s)
-
-
 class InstalledPackageTest(unittest.TestCase):
     """Runs inside the venv (--inside-venv): everything imported comes from the installed package."""
 
     @classmethod
     def setUpClass(cls):
         # The server's default env is LargeColumns: the client must not override it.
-        cls.server = ServerProcess(ARGS.server_binary, "--env", "LargeColumns", "--token", TOKEN)
+        from sam_client.server_process import ServerProcess
+        cls.server = ServerProcess(ARGS.server_binary, "--threads", "2", "--env", "LargeColumns", "--token", TOKEN,
+                                   stderr=subprocess.DEVNULL)
         os.environ["SAM_TOKEN"] = TOKEN
 
     @classmethod
