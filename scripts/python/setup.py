@@ -2,6 +2,7 @@
 (sam_client/_generated/) from the repository's proto/ (../../proto, or $SAM_PROTO_DIR).
 Everything else is in pyproject.toml."""
 import importlib.util
+import shutil
 from pathlib import Path
 
 from setuptools import setup
@@ -19,6 +20,9 @@ def _codegen():
 
 class BuildPyWithStubs(build_py):
     def run(self):
+        # pip builds in-tree: start from an empty build/lib/sam_client so that a module removed
+        # from the source cannot linger in the wheel.
+        shutil.rmtree(Path(self.build_lib) / "sam_client", ignore_errors=True)
         super().run()
         codegen = _codegen()
         proto_root = codegen.find_proto_root(HERE / "sam_client")

@@ -142,6 +142,19 @@ class InstalledPackageTest(unittest.TestCase):
         self.assertIn("UNAUTHENTICATED", refused.stderr)
 
 
+    @unittest.skipIf(shutil.which("openssl") is None, "needs openssl")
+    def test_tls_with_a_root_certificate_file(self):
+        from sam_client import SamEnv
+        from sam_client.server_process import ServerProcess
+        cert, key = (os.path.join(ARGS.workdir, name) for name in ("cert.pem", "key.pem"))
+        subprocess.run(["openssl", "req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout", key, "-out", cert,
+                        "-days", "1", "-subj", "/CN=localhost", "-addext", "subjectAltName=DNS:localhost,IP:127.0.0.1"],
+                       check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        with ServerProcess(ARGS.server_binary, "--threads", "1", "--tls-cert", cert, "--tls-key", key,
+                           stderr=subprocess.DEVNULL) as server:
+            with SamEnv(server.address, tls_root_certs=cert) as env:  # a path; PEM bytes work too
+                self.assertEqual(env.reset(seed=0)[0].shape, (4, 96, 96))
+
     def test_source_checkout_generates_its_stubs_on_first_use(self):
         # Not installed: `python3 -m sam_client.random_episode` from scripts/python generates the
         # stubs from ../../proto into $SAM_CLIENT_CACHE and defaults to the server's env.
