@@ -2,12 +2,13 @@
 """CI test of the Python client against a real sam_env_server process on loopback.
 
     /usr/bin/python3 scripts/python/test_env_client.py --server-binary build/server/service/sam_env_server \
-        --stubs build/generated/python
+        [--stubs build/generated/python]
+
+It tests the compatibility modules (sam_env_client, random_episode) with the stubs from
+SAM_PYTHON_STUBS; tests/server/python_package_test.py tests the installed package.
 """
 import argparse
 import os
-import signal
-import subprocess
 import sys
 import unittest
 
@@ -17,27 +18,11 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ARGS = None
 
 
-class ServerProcess:
-    def __init__(self, binary, *extra):
-        self.process = subprocess.Popen([binary, "--host", "127.0.0.1", "--port", "0", "--threads", "2",
-                                         "--stats-interval", "0", *extra],
-                                        stdout=subprocess.PIPE, text=True)
-        line = self.process.stdout.readline()
-        marker = "sam_env_server ready on "
-        if not line.startswith(marker):
-            self.process.kill()
-            raise RuntimeError(f"server did not start: {line!r}")
-        self.address = line[len(marker):].strip()
-
-    def stop(self, timeout_s=20):
-        self.process.send_signal(signal.SIGTERM)
-        return self.process.wait(timeout=timeout_s)
-
-
 class PythonClientTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        cls.server = ServerProcess(ARGS.server_binary, "--token", "py-token")
+        from sam_client.server_process import ServerProcess
+        cls.server = ServerProcess(ARGS.server_binary, "--threads", "2", "--token", "py-token")
 
     @classmethod
     def tearDownClass(cls):
@@ -117,10 +102,11 @@ def main():
     global ARGS
     parser = argparse.ArgumentParser()
     parser.add_argument("--server-binary", required=True)
-    parser.add_argument("--stubs", required=True, help="directory of the generated sam/v1 Python stubs")
+    parser.add_argument("--stubs", help="directory of the generated sam/v1 Python stubs (SAM_PYTHON_STUBS); "
+                        "default: the sam_client package finds or generates its own")
     ARGS, rest = parser.parse_known_args()
-    os.environ["SAM_PYTHON_STUBS"] = ARGS.stubs
-    sys.path.insert(0, ARGS.stubs)
+    if ARGS.stubs:
+        os.environ["SAM_PYTHON_STUBS"] = ARGS.stubs
     sys.path.insert(0, HERE)
     unittest.main(argv=[sys.argv[0], "-v", *rest])
 
