@@ -36,7 +36,7 @@ def main():
             episodes = {key: values[episodes['lost'] == 0] for key, values in episodes.items()}
         if episodes:
             t, cubes = episodes['timestep'], episodes['cubes']
-            ax_cubes.plot(t, cubes, '.', alpha=0.3)
+            ax_cubes.plot(t, cubes, '.', alpha=0.3, label='{} (episodes)'.format(label))
             if len(cubes) >= args.window:
                 kernel = np.ones(args.window) / args.window
                 ax_cubes.plot(t[args.window - 1:], np.convolve(cubes, kernel, mode='valid'),
@@ -46,11 +46,15 @@ def main():
             ax_loss.plot(steps['timestep'], steps['loss'], label=label)
     ax_cubes.set_xlabel('transitions')
     ax_cubes.set_ylabel('cubes per episode')
-    ax_cubes.legend(fontsize=8)
     ax_loss.set_xlabel('transitions')
     ax_loss.set_ylabel('loss (mean per log interval)')
-    ax_loss.set_yscale('log')
-    ax_loss.legend(fontsize=8)
+    for ax in (ax_cubes, ax_loss):
+        if ax.get_legend_handles_labels()[0]:  # a short run may have nothing to label yet
+            ax.legend(fontsize=8)
+        else:
+            ax.text(0.5, 0.5, 'no data yet', ha='center', va='center', transform=ax.transAxes, color='gray')
+    if any(line.get_ydata().size and (line.get_ydata() > 0).any() for line in ax_loss.get_lines()):
+        ax_loss.set_yscale('log')
     fig.tight_layout()
     fig.savefig(args.out, dpi=120)
     print('wrote ' + args.out)

@@ -3,8 +3,12 @@
 # write the pictures. Usage: scripts/run.sh
 #   SAM_EXPERIMENT  experiment YAML      (default config/experiments/base/small_empty.yml)
 #   SAM_NETWORK     paper | small        (default: small on a CPU machine, paper with CUDA)
-#   SAM_TRANSITIONS training transitions (default 10000 with the small network, else the config's)
+#   SAM_TRANSITIONS learning transitions after the random warm-up (total_timesteps, as in the
+#                   authors' files; default 10000 with the small network, else the config's).
+#                   The run takes learning_starts (1000) random transitions more than this.
 #   SAM_RUN_DIR     output folder        (default runs/main-<experiment>)
+# Rerunning resumes an interrupted run; with another SAM_TRANSITIONS it continues the run to
+# the new budget; with another SAM_NETWORK it refuses (use another SAM_RUN_DIR).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -18,20 +22,48 @@ run_dir=${SAM_RUN_DIR:-runs/main-$name}
 if [ -z "${SAM_NETWORK:-}" ]; then
   if command -v nvidia-smi >/dev/null 2>&1 && nvidia-smi >/dev/null 2>&1; then SAM_NETWORK=paper; else SAM_NETWORK=small; fi
 fi
+transitions=${SAM_TRANSITIONS:-}
+if [ -z "$transitions" ] && [ "$SAM_NETWORK" = small ]; then transitions=10000; fi
 overrides=(--set "network=$SAM_NETWORK")
-if [ -n "${SAM_TRANSITIONS:-}" ]; then
-  overrides+=(--set "total_timesteps=$SAM_TRANSITIONS")
-elif [ "$SAM_NETWORK" = small ]; then
-  overrides+=(--set "total_timesteps=10000")
-fi
+[ -n "$transitions" ] && overrides+=(--set "total_timesteps=$transitions")
 
 # A first look at the environment: one short episode with pictures of every step.
-build/server/tools/sam_env_tool --env SmallEmpty --seed 0 --steps 10 --out "$run_dir/environment_preview"
+build/server/tools/sam_env_tool --env SmallEmpty --seed 0 --steps 10 --out "$run_dir/environment_preview" >/dev/null
 
+config_value() { sed -n "s/^$1: *//p" "$run_dir/config.yml" | head -1; }
 if [ -e "$run_dir/checkpoints/latest" ]; then
-  build/learner/sam_learner --resume "$run_dir"
+  run_network=$(config_value network)
+  run_transitions=$(config_value total_timesteps)
+  if [ "$run_network" != "$SAM_NETWORK" ]; then
+    echo "run.sh: $run_dir holds a run of the '$run_network' network; SAM_NETWORK is '$SAM_NETWORK'." >&2
+    echo "run.sh: set SAM_RUN_DIR to a new folder (or remove $run_dir) to train another network." >&2
+    exit 2
+  fi
+  if [ -n "$transitions" ] && [ "$run_transitions" != "$transitions" ]; then
+    echo "run.sh: continuing $run_dir from its budget of $run_transitions learning transitions to $transitions" >&2
+    build/learner/sam_learner --resume "$run_dir" --set "total_timesteps=$transitions" >/dev/null
+  elif [ -e "$run_dir/success" ]; then
+    echo "run.sh: $run_dir already finished its $run_transitions learning transitions; evaluating it again" >&2
+  else
+    echo "run.sh: resuming the interrupted run in $run_dir" >&2
+    build/learner/sam_learner --resume "$run_dir" >/dev/null
+  fi
 else
-  build/learner/sam_learner --config "$experiment" "${overrides[@]}" --out "$run_dir"
+  build/learner/sam_learner --config "$experiment" "${overrides[@]}" --out "$run_dir" >/dev/null
 fi
-build/learner/sam_eval --model "$run_dir/policy.pt" --video
-echo "run: training outputs, policy.pt and eval/ are in $run_dir"
+build/learner/sam_eval --model "$run_dir/policy.pt" --video --pictures 5 >/dev/null
+/usr/bin/python3 scripts/plot_training.py "$run_dir" --out "$run_dir/training_curves.png" >/dev/null
+
+cat >&2 <<SUMMARY
+
+run.sh: done. Everything is in $run_dir:
+  policy.pt                         the trained policy (TorchScript; see README "Use the policy")
+  training_curves.png               cubes per episode and loss against transitions
+  episodes.csv, steps.csv           the same numbers as CSV; tensorboard/ for TensorBoard
+  eval/eval.json                    evaluation: cubes per episode (mean, std), distance, every episode
+  eval/cubes_vs_distance.png        the paper's cubes-versus-distance curve
+  eval/episode_0.*                  a video of the first evaluation episode
+  eval/q_maps/                      state and Q-map pictures of its first greedy steps
+  environment_preview/              pictures of a short random episode
+  checkpoints/                      the last two checkpoints (rerun this script to resume)
+SUMMARY

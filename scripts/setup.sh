@@ -40,6 +40,8 @@ build_packages=(
   libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev zlib1g-dev
   python3-grpcio python3-protobuf python3-numpy python3-yaml python3-matplotlib
+  python3-venv python3-pip python3-setuptools python3-wheel
+  libcpp-httplib-dev chromium chromium-driver python3-selenium
 )
 
 # What the simulation needs at run time, in the server and in the learner (which also simulates in-process):
