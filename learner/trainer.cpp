@@ -426,13 +426,15 @@ class TrainingRun {
     // Rate and ETA from the last ~30 s only: the random warm-up is far faster than training, so
     // an average since the start would promise far too early an end.
     progress_samples_.emplace_back(now, state_.timestep);
-    while (progress_samples_.size() > 2 && now - progress_samples_.front().first > std::chrono::seconds(30)) {
-      progress_samples_.pop_front();
+    const bool warming_up = state_.timestep < config_.learning_starts;
+    while (progress_samples_.size() > 1 &&
+           (now - progress_samples_.front().first > std::chrono::seconds(30) ||
+            (!warming_up && progress_samples_.front().second < config_.learning_starts))) {
+      progress_samples_.pop_front();  // too old, or from the warm-up once training has begun
     }
     const auto& [oldest_time, oldest_timestep] = progress_samples_.front();
     const double window_s = std::chrono::duration<double>(now - oldest_time).count();
     const double rate = window_s > 0 ? (state_.timestep - oldest_timestep) / window_s : 0.0;
-    const bool warming_up = state_.timestep < config_.learning_starts;
     // While warming up, the training rate is not known yet: no ETA rather than a wrong one.
     const double eta = rate > 0 && !warming_up ? (total - state_.timestep) / rate : std::nan("");
     std::fprintf(stderr, "%s%s [%lld/%lld] %.2f steps/s ETA %s eps %.3f loss %.4g episodes %lld cubes/ep %.2f   ",

@@ -19,6 +19,12 @@ if(SAM_BUILD_LEARNER AND TARGET sam_learner_torch)
   add_dependencies(sam_training_tests sam_learner)
   gtest_discover_tests(sam_training_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
+  # The binaries as a user meets them: stdout/stderr, error messages, Ctrl-C.
+  add_test(NAME learner.command_line
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/command_line_test.py
+            --learner $<TARGET_FILE:sam_learner> --eval $<TARGET_FILE:sam_eval>)
+  set_tests_properties(learner.command_line PROPERTIES TIMEOUT 300)
+
   if(TARGET sam_env_server AND TARGET sam_env_service)
     add_executable(sam_remote_training_tests remote_training_test.cpp secured_server_test.cpp)
     target_link_libraries(sam_remote_training_tests PRIVATE sam_training sam_env_service GTest::gtest_main)
