@@ -6,9 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
-#include <fstream>
 #include <random>
-#include <sstream>
 #include <stdexcept>
 
 #include <spdlog/spdlog.h>
@@ -31,36 +29,14 @@ struct RemoteSlot {
   std::unique_ptr<concurrency::SerialWorker> worker;
 };
 
-std::string ReadPem(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("--tls-root-cert '" + path + "' cannot be read");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (text.str().find("-----BEGIN") == std::string::npos) {
-    throw std::runtime_error("--tls-root-cert '" + path + "' holds no PEM certificate");
-  }
-  return text.str();
-}
-
 class RemoteVectorEnv : public VectorEnv {
  public:
   RemoteVectorEnv(const sim::EnvConfig& config, const std::vector<std::string>& addresses, int envs_per_server,
                   const ServerConnection& connection)
       : addresses_(addresses), envs_per_server_(envs_per_server), secured_(connection.use_tls || !connection.token.empty()) {
     request_.overrides = sim::ConfigToKeyValues(config);
-    const std::string pem = connection.use_tls && !connection.tls_root_cert_path.empty()
-                                ? ReadPem(connection.tls_root_cert_path)
-                                : std::string();
     for (const auto& address : addresses) {
-      client::EnvClientOptions options;
-      options.address = address;
-      options.call_timeout = std::chrono::milliseconds(20000);
-      options.connect_timeout = std::chrono::milliseconds(10000);
-      options.token = connection.token;
-      options.use_tls = connection.use_tls;
-      options.tls_root_certs_pem = pem;
-      options.tls_server_name_override = connection.tls_server_name;
-      auto shared = std::make_shared<client::EnvClient>(options);
+      auto shared = std::make_shared<client::EnvClient>(ClientOptionsFor(address, connection));
       for (int k = 0; k < envs_per_server; ++k) {
         auto slot = std::make_unique<RemoteSlot>();
         slot->client = shared;

@@ -19,7 +19,31 @@ std::string TrimTrailingWhitespace(std::string text) {
   return text;
 }
 
+std::string ReadPem(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("--tls-root-cert '" + path + "' cannot be read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (text.str().find("-----BEGIN") == std::string::npos) {
+    throw std::runtime_error("--tls-root-cert '" + path + "' holds no PEM certificate");
+  }
+  return text.str();
+}
+
 }  // namespace
+
+client::EnvClientOptions ClientOptionsFor(const std::string& address, const ServerConnection& connection) {
+  client::EnvClientOptions options;
+  options.address = address;
+  options.call_timeout = std::chrono::milliseconds(20000);
+  options.connect_timeout = std::chrono::milliseconds(10000);
+  options.token = connection.token;
+  options.use_tls = connection.use_tls;
+  options.tls_root_certs_pem =
+      connection.use_tls && !connection.tls_root_cert_path.empty() ? ReadPem(connection.tls_root_cert_path) : std::string();
+  options.tls_server_name_override = connection.tls_server_name;
+  return options;
+}
 
 std::string ResolveToken(const std::string& token_file) {
   if (token_file.empty()) {

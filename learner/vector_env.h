@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "server/sim/config.h"
+#include "server/client/env_client.h"
 #include "server/sim/environment.h"
 
 namespace sam::learner {
@@ -62,6 +63,11 @@ struct ServerConnection {
 // given, else $SAM_TOKEN (likewise trimmed), else "". Throws std::runtime_error naming the file
 // when it cannot be read or holds no token.
 std::string ResolveToken(const std::string& token_file);
+
+// Client options for one server address: the token, TLS and the PEM read from
+// tls_root_cert_path (throws std::runtime_error naming the file when it cannot be read or holds
+// no PEM certificate), with 20 s call and 10 s connect deadlines.
+client::EnvClientOptions ClientOptionsFor(const std::string& address, const ServerConnection& connection);
 
 // Reconnection delays: kFirstRetryDelay, doubling up to kMaxRetryDelay, each drawn uniformly
 // from [delay / 2, delay] so that instances lost together do not retry together.

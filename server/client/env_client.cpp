@@ -179,11 +179,12 @@ void EnvClient::CloseEnv(const std::string& env_id) {
                                                          &v1::Environment::Stub::CloseEnv, wire);
 }
 
-sim::SceneSnapshot EnvClient::GetScene(const std::string& env_id) {
+sim::SceneSnapshot EnvClient::GetScene(const std::string& env_id, std::string* camera_view_png) {
   v1::GetSceneRequest wire;
   wire.set_env_id(env_id);
   auto response = impl_->Call<v1::GetSceneRequest, v1::GetSceneResponse>(
       "GetScene", &v1::Environment::Stub::GetScene, wire);
+  if (camera_view_png) *camera_view_png = response.camera_view_png();
   return wire::SceneFromProto(response);
 }
 

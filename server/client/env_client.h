@@ -119,8 +119,9 @@ class EnvClient {
   sim::Observation Reset(const std::string& env_id, std::optional<std::uint64_t> seed = std::nullopt);
   sim::StepResult Step(const std::string& env_id, int action);
   void CloseEnv(const std::string& env_id);
-  // The scene from above (FAILED_PRECONDITION before the instance's first Reset).
-  sim::SceneSnapshot GetScene(const std::string& env_id);
+  // The scene from above (FAILED_PRECONDITION before the instance's first Reset). With
+  // `camera_view_png`, also the PNG of a robot bridge's camera view there (empty for the simulator).
+  sim::SceneSnapshot GetScene(const std::string& env_id, std::string* camera_view_png = nullptr);
 
   // Opens the bidirectional StepStream for one instance: one request, one response, in order.
   class StepStream {

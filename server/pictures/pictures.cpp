@@ -37,16 +37,25 @@ void MarkAction(cv::Mat& image, std::optional<ActionPixel> action, int scale) {
 
 }  // namespace
 
+cv::Mat ChannelPicture(const sim::Observation& observation, int channel, std::optional<ActionPixel> action, int scale) {
+  if (channel < 0 || channel >= observation.channels) {
+    throw std::out_of_range("ChannelPicture: channel " + std::to_string(channel) + " of a state with " +
+                            std::to_string(observation.channels) + " channels");
+  }
+  cv::Mat tile;
+  cv::resize(Jet(ChannelMat(observation, channel)), tile, cv::Size(observation.width * scale, observation.height * scale), 0,
+             0, cv::INTER_NEAREST);
+  MarkAction(tile, action, scale);
+  return tile;
+}
+
 cv::Mat StatePicture(const sim::Observation& observation, const std::vector<std::string>& channel_names,
                      std::optional<ActionPixel> action, int scale) {
   const int title_px = 18, gap_px = 4;
   const int tile_w = observation.width * scale, tile_h = observation.height * scale;
   cv::Mat canvas(tile_h + title_px, observation.channels * (tile_w + gap_px) - gap_px, CV_8UC3, cv::Scalar(40, 40, 40));
   for (int c = 0; c < observation.channels; ++c) {
-    cv::Mat tile;
-    cv::resize(Jet(ChannelMat(observation, c)), tile, cv::Size(tile_w, tile_h), 0, 0, cv::INTER_NEAREST);
-    MarkAction(tile, action, scale);
-    tile.copyTo(canvas(cv::Rect(c * (tile_w + gap_px), title_px, tile_w, tile_h)));
+    ChannelPicture(observation, c, action, scale).copyTo(canvas(cv::Rect(c * (tile_w + gap_px), title_px, tile_w, tile_h)));
     const std::string name = c < static_cast<int>(channel_names.size()) ? channel_names[c] : "channel " + std::to_string(c);
     cv::putText(canvas, name, cv::Point(c * (tile_w + gap_px) + 2, title_px - 5), cv::FONT_HERSHEY_SIMPLEX, 0.4,
                 cv::Scalar(230, 230, 230), 1, cv::LINE_AA);

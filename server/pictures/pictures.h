@@ -17,6 +17,11 @@ struct ActionPixel {
   int col = 0;
 };
 
+// One channel colour-mapped (jet, scaled to the channel's own range), `scale`x enlarged, the
+// chosen action marked: pixel (row, col) of the state is the block at (row*scale, col*scale).
+cv::Mat ChannelPicture(const sim::Observation& observation, int channel, std::optional<ActionPixel> action = std::nullopt,
+                       int scale = 3);
+
 // Every channel colour-mapped (jet, scaled to the channel's own range), side by side, each
 // `scale`x enlarged, titled, with the chosen action marked on each.
 cv::Mat StatePicture(const sim::Observation& observation, const std::vector<std::string>& channel_names,
