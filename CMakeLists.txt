@@ -34,7 +34,7 @@ if(SAM_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
-foreach(part proto server learner robot_bridge)
+foreach(part proto server learner viewer robot_bridge)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
