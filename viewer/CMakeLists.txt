@@ -7,6 +7,7 @@ if(NOT SAM_BUILD_LEARNER OR NOT TARGET sam_learner_torch)
   return()
 endif()
 
+find_package(Torch REQUIRED)  # imported targets are directory-scoped; linked by sam_viewer only
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
