@@ -173,7 +173,7 @@ std::vector<unsigned char> ViewerSession::ChannelPng(int channel) {
 std::vector<unsigned char> ViewerSession::ScenePng() {
   std::lock_guard lock(mutex_);
   if (!scene_) throw ViewerError("NOT_FOUND", "the server gives no scene");
-  return pictures::EncodePng(pictures::ScenePicture(*scene_, path_, 200));
+  return pictures::EncodePng(pictures::ScenePicture(*scene_, path_, 320));
 }
 
 std::vector<unsigned char> ViewerSession::QMapPng() {
