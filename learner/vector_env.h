@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "server/sim/config.h"
 #include "server/client/env_client.h"
+#include "server/sim/config.h"
 #include "server/sim/environment.h"
 
 namespace sam::learner {
