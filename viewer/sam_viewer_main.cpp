@@ -1,6 +1,7 @@
 // sam_viewer: watch and drive one instance of any sam.v1 server in a browser. Flags only; the
 // session is viewer/viewer_session.h, the HTTP side viewer/viewer_http.h.
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <csignal>
@@ -16,6 +17,7 @@ sam::viewer::ViewerHttpServer* g_server = nullptr;
 }
 
 int main(int argc, char** argv) {
+  spdlog::set_default_logger(spdlog::stderr_color_mt("sam_viewer"));  // logs on stderr, results on stdout
   using namespace sam;
   CLI::App app{"Watch and drive one environment of a sam_env_server (or robot bridge) in the browser"};
   std::string server, model, device = "cpu", host = "127.0.0.1";

@@ -3,6 +3,7 @@
 // per-step paired overhead) and aggregate steps/s with 1, 2 and 4 instances stepped in parallel.
 //   sam_bench_grpc --env SmallEmpty --steps 300 --seconds 5
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -48,6 +49,7 @@ std::vector<int> RandomActions(int count, int num_actions, std::uint64_t seed) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  spdlog::set_default_logger(spdlog::stderr_color_mt("sam_bench_grpc"));  // logs on stderr, results on stdout
   std::string env_name = "SmallEmpty";
   std::string server_binary = sam::service::ExecutableDirectory() + "/sam_env_server";
   int steps = 300;

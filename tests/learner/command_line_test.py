@@ -91,6 +91,17 @@ def main():
           'then the training phase, with an ETA from the recent rate', result)
     check('budget: 20 random warm-up transitions' in stderr and '= 100020 transitions in all' in stderr,
           'the log states the whole budget', result)
+
+    # A finished run continued to a larger budget (what run.sh does when SAM_TRANSITIONS grows).
+    small = work / 'small'
+    base = [args.learner, '--env', 'SmallEmpty', '--set', 'network=small', '--set', 'learning_starts=20',
+            '--set', 'batch_size=4', '--no-progress']
+    result = run(base + ['--set', 'total_timesteps=10', '--out', str(small)])
+    check(result.returncode == 0 and json.loads(result.stdout)['transitions'] == 30, 'a 20 + 10 run finishes', result)
+    result = run([args.learner, '--resume', str(small), '--set', 'total_timesteps=25', '--no-progress'])
+    out = json.loads(result.stdout) if result.returncode == 0 else {}
+    check(out.get('transitions') == 45 and out.get('total_transitions') == 45,
+          '--resume with a larger total_timesteps continues it to the new budget', result)
     shutil.rmtree(work)
     print('command line: all checks passed')
 
