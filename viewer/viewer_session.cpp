@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include "server/pictures/pictures.h"
+#include "server/sim/actions.h"
 
 namespace sam::viewer {
 namespace {
@@ -36,8 +37,7 @@ int SteeringAction(Steer steer, int num_actions) {
                       : steer == Steer::kForward ? 0.0
                       : steer == Steer::kRight   ? -std::numbers::pi / 2
                                                  : -std::numbers::pi;
-  const long action = std::lround((std::numbers::pi / 2 - turn) * num_actions / (2 * std::numbers::pi));
-  return static_cast<int>(((action % num_actions) + num_actions) % num_actions);
+  return sim::SteeringCommandNearest(turn, num_actions);
 }
 
 nlohmann::json ErrorJson(const std::exception& error) {

@@ -48,7 +48,7 @@ std::vector<NamedToken> ReadTokenFile(const std::string& path) {
   std::ifstream file(path);
   if (!file) throw std::runtime_error("cannot read token file '" + path + "'");
   std::vector<NamedToken> tokens;
-  std::vector<std::string> bare;
+  bool has_bare_token = false;
   std::string line;
   int line_number = 0;
   while (std::getline(file, line)) {
@@ -58,7 +58,7 @@ std::vector<NamedToken> ReadTokenFile(const std::string& path) {
     for (std::string word; fields >> word;) words.push_back(word);
     if (words.empty() || words[0][0] == '#') continue;
     if (words.size() == 1) {
-      bare.push_back(words[0]);
+      has_bare_token = true;
       tokens.push_back({"default", words[0]});
     } else if (words.size() == 2) {
       tokens.push_back({words[0], words[1]});
@@ -69,7 +69,7 @@ std::vector<NamedToken> ReadTokenFile(const std::string& path) {
   }
   if (file.bad()) throw std::runtime_error("cannot read token file '" + path + "'");
   if (tokens.empty()) throw std::runtime_error("token file '" + path + "' holds no token");
-  if (!bare.empty() && tokens.size() > 1) {
+  if (has_bare_token && tokens.size() > 1) {
     throw std::runtime_error("token file '" + path + "': a bare TOKEN line is allowed only as the file's one token; name every token ('NAME TOKEN') when there are several");
   }
   try {

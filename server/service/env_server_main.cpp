@@ -100,7 +100,15 @@ int main(int argc, char** argv) {
   app.add_option("--max-threads", options.max_threads,
                  "threads gRPC may use for unary calls, more calls at once get RESOURCE_EXHAUSTED "
                  "(0 = 2 x --max-envs + 16)")
-      ->capture_default_str()->check(CLI::Range(0, 100000));
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](const std::string& text) {
+            const int value = std::atoi(text.c_str());
+            return value == 0 || (value >= 4 && value <= 100000) ? std::string()
+                                                                : "must be 0 (automatic) or in [4, 100000] (gRPC "
+                                                                  "needs a few threads to poll)";
+          },
+          "0 or [4, 100000]"));
   app.add_option("--max-calls-per-connection", options.max_calls_per_connection,
                  "calls one client connection may have open at once (HTTP/2 MAX_CONCURRENT_STREAMS)")
       ->capture_default_str()->check(CLI::PositiveNumber);

@@ -79,8 +79,7 @@ std::string BuiltFromName(const v1::EnvConfig& request, const sim::EnvConfig& re
 
 // Whether the client of a unary call has stopped waiting for its answer.
 bool ClientGaveUp(const grpc::ServerContext& context) {
-  return const_cast<grpc::ServerContext&>(context).IsCancelled() ||
-         context.deadline() <= std::chrono::system_clock::now();
+  return context.IsCancelled() || context.deadline() <= std::chrono::system_clock::now();
 }
 
 }  // namespace

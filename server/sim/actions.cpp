@@ -16,12 +16,21 @@ Vec2 PixelToRobotFrameOffset(int row, int col) {
   return {-kLocalMapWidth_m / 2 + col / kPixelsPerMeter, kLocalMapWidth_m / 2 - row / kPixelsPerMeter};
 }
 
+double SteeringTurn_rad(int action, int num_turns) {
+  return std::numbers::pi / 2 - action * (2 * std::numbers::pi / num_turns);
+}
+
+int SteeringCommandNearest(double turn_rad, int num_turns) {
+  const long action = std::lround((std::numbers::pi / 2 - turn_rad) * num_turns / (2 * std::numbers::pi));
+  return static_cast<int>(((action % num_turns) + num_turns) % num_turns);
+}
+
 Vec2 DecodeBladeTarget(const EnvConfig& config, int action, const Pose2& robot) {
   assert(action >= 0 && action < NumActions(config));
   double distance_m = 0.0, turn_rad = 0.0;
   if (config.use_steering_commands) {
     distance_m = *config.fixed_step_size + kRobotRadius_m;
-    turn_rad = std::numbers::pi / 2 - action * (2 * std::numbers::pi / config.steering_commands_num_turns);
+    turn_rad = SteeringTurn_rad(action, config.steering_commands_num_turns);
   } else {
     const Vec2 offset = PixelToRobotFrameOffset(action / kLocalMapSize_px, action % kLocalMapSize_px);
     distance_m = config.fixed_step_size ? *config.fixed_step_size + kRobotRadius_m : std::hypot(offset.x_m, offset.y_m);

@@ -16,6 +16,12 @@ int NumActions(const EnvConfig& config);
 // Offset of the blade target of pixel (row, col) in the robot frame: x to the right, y forward.
 Vec2 PixelToRobotFrameOffset(int row, int col);
 
+// Steering command `action` of `num_turns` turns the robot by this much before it drives
+// (counter-clockwise, from straight ahead): command 0 is a quarter turn left, then clockwise in
+// equal steps. SteeringCommandNearest is its inverse: the command whose turn is closest.
+double SteeringTurn_rad(int action, int num_turns);
+int SteeringCommandNearest(double turn_rad, int num_turns);
+
 // Where the blade should end up for `action` from `robot`, clamped to the room.
 Vec2 DecodeBladeTarget(const EnvConfig& config, int action, const Pose2& robot);
 

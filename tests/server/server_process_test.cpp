@@ -47,6 +47,14 @@ TEST(ServerProcess, UnknownDefaultEnvFailsToStartWithTheName) {
 }
 
 // The images set SAM_HOST/SAM_PORT as defaults; a flag on the command line must still win.
+TEST(ServerProcess, AThreadQuotaTheServerCannotUseIsABadFlag) {
+  int status = 0;
+  const std::string output =
+      RunAndCapture(std::string(SAM_ENV_SERVER_BINARY) + " --port 0 --max-threads 2", &status);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(output.find("0 (automatic) or in [4, 100000]"), std::string::npos) << output;
+}
+
 TEST(ServerProcess, SamHostAndSamPortAreDefaults) {
   int status = -1;
   // SAM_PORT=0: any free port, so the ready line differs from the built-in default 50051.

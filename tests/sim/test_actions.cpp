@@ -67,6 +67,18 @@ TEST(Actions, SteeringCommandsAndFixedStep) {
   EXPECT_NEAR(ahead.y_m, 0.0, 1e-12);
 }
 
+TEST(Actions, SteeringCommandNearestInvertsSteeringTurn) {
+  for (int turns : {1, 4, 18, 360}) {
+    for (int action = 0; action < turns; ++action) {
+      EXPECT_EQ(SteeringCommandNearest(SteeringTurn_rad(action, turns), turns), action) << turns;
+      EXPECT_EQ(SteeringCommandNearest(SteeringTurn_rad(action, turns) + 2 * M_PI, turns), action) << turns;
+    }
+  }
+  EXPECT_EQ(SteeringCommandNearest(0.0, 4), 1);     // straight ahead
+  EXPECT_EQ(SteeringCommandNearest(-M_PI / 2, 4), 2);  // right
+  EXPECT_DOUBLE_EQ(SteeringTurn_rad(0, 18), M_PI / 2);  // command 0: a quarter turn left
+}
+
 TEST(Actions, LastWaypointIsPulledBackByTheRobotRadius) {
   const EnvConfig config = [] {
     EnvConfig c = PresetConfig("SmallEmpty");
