@@ -85,6 +85,16 @@ bool TooExpensive(const sam::v1::CreateEnvRequest& request) {
   return false;
 }
 
+// Creates the instance unless its config is too expensive; a created one joins KnownIds().
+void CreateAndRemember(const sam::v1::CreateEnvRequest& request, const char* rpc) {
+  if (TooExpensive(request)) return;
+  grpc::ServerContext context;
+  sam::v1::CreateEnvResponse response;
+  const grpc::Status status = Service().CreateEnv(&context, &request, &response);
+  Check(status, rpc);
+  if (status.ok()) KnownIds().push_back(response.env_id());
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -105,11 +115,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     case 1: {
       sam::v1::CreateEnvRequest request;
       if (!request.ParseFromArray(body, body_size)) request.Clear();
-      if (TooExpensive(request)) return 0;
-      sam::v1::CreateEnvResponse response;
-      const grpc::Status status = service.CreateEnv(&context, &request, &response);
-      Check(status, "CreateEnv");
-      if (status.ok()) KnownIds().push_back(response.env_id());
+      CreateAndRemember(request, "CreateEnv");
       break;
     }
     case 2: {
@@ -170,11 +176,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         entry->set_value(std::string(reinterpret_cast<const char*>(data + at + 2), length));
         at += 2 + length;
       }
-      if (TooExpensive(request)) return 0;
-      sam::v1::CreateEnvResponse response;
-      const grpc::Status status = service.CreateEnv(&context, &request, &response);
-      Check(status, "CreateEnv overrides");
-      if (status.ok()) KnownIds().push_back(response.env_id());
+      CreateAndRemember(request, "CreateEnv overrides");
       break;
     }
   }
