@@ -4,15 +4,19 @@
 # built with clang under -fsanitize=fuzzer-no-link,address,undefined in BUILD_DIR, so coverage
 # guides the fuzzer through the server's code, not only through the target file.
 #   tests/server/run_libfuzzer.sh [SECONDS=60] [BUILD_DIR=build-libfuzzer]
-# Needs clang-14 and libclang-rt-14-dev (Debian). Prints libFuzzer's final statistics; the
+# Installs clang-14 and libclang-rt-14-dev (Debian) when missing (as root). Prints libFuzzer's final statistics; the
 # corpus it grows is kept in BUILD_DIR/fuzz_corpus for the next run.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 seconds="${1:-60}"
 build="${2:-$root/build-libfuzzer}"
+if ! command -v clang++ >/dev/null || ! ls /usr/lib/llvm-14/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a >/dev/null 2>&1; then
+  apt-get -o DPkg::Lock::Timeout=900 update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=900 install -y -qq clang-14 libclang-rt-14-dev >/dev/null
+fi
 sanitizers="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+  -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
   -DCMAKE_C_FLAGS="$sanitizers" -DCMAKE_CXX_FLAGS="$sanitizers" \
   -DSAM_LIBFUZZER=ON -DSAM_BUILD_LEARNER=OFF >/dev/null
 cmake --build "$build" -j "${SAM_BUILD_JOBS:-2}" --target sam_fuzz_handlers
