@@ -1,0 +1,17 @@
+# Camera sources, calibration, AprilTag detection, the room frame from floor tags, the scene tracker
+# and the synthetic tabletop camera.
+find_package(apriltag REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
+
+add_library(sam_bridge_vision
+  camera_config.cpp
+  tag_family.cpp
+  tag_layout.cpp
+  yaml_fields.cpp
+)
+target_include_directories(sam_bridge_vision PUBLIC ${SAM_SOURCE_ROOT})
+target_link_libraries(sam_bridge_vision
+  PUBLIC opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d yaml-cpp Eigen3::Eigen
+  PRIVATE apriltag::apriltag)
+set_target_properties(sam_bridge_vision PROPERTIES POSITION_INDEPENDENT_CODE ON)
