@@ -5,7 +5,18 @@ find_package(yaml-cpp REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
 
 add_library(sam_bridge_vision
+  apriltag_detector.cpp
+  atomic_file.cpp
   camera_config.cpp
+  camera_intrinsics.cpp
+  camera_pose.cpp
+  camera_source.cpp
+  distorted_camera_renderer.cpp
+  lens_undistortion.cpp
+  pose_filter.cpp
+  room_frame.cpp
+  scene_tracker.cpp
+  synthetic_tabletop_camera.cpp
   tag_family.cpp
   tag_layout.cpp
   yaml_fields.cpp
