@@ -2,11 +2,13 @@
 # and the synthetic tabletop camera.
 find_package(apriltag REQUIRED)
 find_package(yaml-cpp REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
+# aruco (ChArUco boards) comes from opencv_contrib: Debian's libopencv-contrib-dev.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d aruco)
 
 add_library(sam_bridge_vision
   apriltag_detector.cpp
   atomic_file.cpp
+  camera_calibration.cpp
   camera_config.cpp
   camera_intrinsics.cpp
   camera_pose.cpp
@@ -24,5 +26,5 @@ add_library(sam_bridge_vision
 target_include_directories(sam_bridge_vision PUBLIC ${SAM_SOURCE_ROOT})
 target_link_libraries(sam_bridge_vision
   PUBLIC opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d yaml-cpp Eigen3::Eigen
-  PRIVATE apriltag::apriltag)
+  PRIVATE apriltag::apriltag opencv_aruco)
 set_target_properties(sam_bridge_vision PROPERTIES POSITION_INDEPENDENT_CODE ON)
