@@ -21,6 +21,7 @@ add_library(sam_bridge_vision
   synthetic_tabletop_camera.cpp
   tag_family.cpp
   tag_layout.cpp
+  tracking_view.cpp
   yaml_fields.cpp
 )
 target_include_directories(sam_bridge_vision PUBLIC ${SAM_SOURCE_ROOT})
