@@ -32,7 +32,7 @@ build_packages=(
   libbullet-dev
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
   libtorch-dev libopenblas0-openmp
-  libopencv-dev
+  libopencv-dev libopencv-contrib-dev
   libeigen3-dev
   libapriltag-dev
   libspdlog-dev libfmt-dev
