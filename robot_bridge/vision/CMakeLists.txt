@@ -18,9 +18,11 @@ add_library(sam_bridge_vision
   pose_filter.cpp
   room_frame.cpp
   scene_tracker.cpp
+  synthetic_station.cpp
   synthetic_tabletop_camera.cpp
   tag_family.cpp
   tag_layout.cpp
+  tracker_config.cpp
   tracking_view.cpp
   yaml_fields.cpp
 )

@@ -1,0 +1,47 @@
+#include "robot_bridge/vision/tracker_config.h"
+
+#include "robot_bridge/vision/apriltag_detector.h"
+#include "robot_bridge/vision/vision_errors.h"
+#include "robot_bridge/vision/yaml_fields.h"
+
+namespace sam::bridge {
+
+TrackerOptions ParseTrackerOptions(const YAML::Node& tracking) {
+  TrackerOptions options;
+  if (!tracking || tracking.IsNull()) return options;
+  const YamlFields fields(tracking, "tracking");
+  fields.RejectUnknownKeys({"decimate", "blur_sigma_px", "threads", "min_decision_margin", "max_hamming",
+                            "min_corner_tags", "cube_missing_frames", "receptacle_frames", "deadband_m",
+                            "deadband_deg", "smoothing", "max_robot_speed_m_per_s", "max_cube_speed_m_per_s",
+                            "confirm_jump_frames"});
+  auto integer = [&](const char* key, int fallback) { return fields.Has(key) ? fields.RequiredInt(key) : fallback; };
+  options.detector.decimate = fields.OptionalDouble("decimate", options.detector.decimate);
+  options.detector.blur_sigma_px = fields.OptionalDouble("blur_sigma_px", options.detector.blur_sigma_px);
+  options.detector.threads = integer("threads", options.detector.threads);
+  options.min_decision_margin = fields.OptionalDouble("min_decision_margin", options.min_decision_margin);
+  options.max_hamming = integer("max_hamming", options.max_hamming);
+  if (options.max_hamming < 0 || options.max_hamming > 3) {
+    throw VisionConfigError("tracking.max_hamming must be in [0, 3], got " + std::to_string(options.max_hamming));
+  }
+  options.detector.max_hamming_bits = std::max(options.detector.max_hamming_bits, options.max_hamming);
+  options.room_frame.min_corner_tags = integer("min_corner_tags", options.room_frame.min_corner_tags);
+  options.cube_missing_frames = integer("cube_missing_frames", options.cube_missing_frames);
+  options.receptacle_frames = integer("receptacle_frames", options.receptacle_frames);
+  for (PoseFilterOptions* filter : {&options.robot_filter, &options.cube_filter}) {
+    filter->deadband_m = fields.OptionalDouble("deadband_m", filter->deadband_m);
+    filter->deadband_rad = sim::DegreesToRadians(fields.OptionalDouble("deadband_deg", filter->deadband_rad * 180 / 3.14159265358979));
+    filter->smoothing = fields.OptionalDouble("smoothing", filter->smoothing);
+    filter->confirm_jump_frames = integer("confirm_jump_frames", filter->confirm_jump_frames);
+  }
+  options.robot_filter.max_speed_m_per_s =
+      fields.OptionalDouble("max_robot_speed_m_per_s", options.robot_filter.max_speed_m_per_s);
+  options.cube_filter.max_speed_m_per_s =
+      fields.OptionalDouble("max_cube_speed_m_per_s", options.cube_filter.max_speed_m_per_s);
+  // The tracker and the detector check the ranges and name what is allowed.
+  CheckPoseFilterOptions(options.robot_filter, "tracking");
+  CheckPoseFilterOptions(options.cube_filter, "tracking");
+  AprilTagDetector check(options.detector);
+  return options;
+}
+
+}  // namespace sam::bridge
