@@ -13,6 +13,7 @@ add_library(sam_bridge_vision
   camera_intrinsics.cpp
   camera_pose.cpp
   camera_source.cpp
+  corner_tag_average.cpp
   distorted_camera_renderer.cpp
   lens_undistortion.cpp
   pose_filter.cpp

@@ -21,6 +21,13 @@ TrackerOptions Checked(const TrackerOptions& options) {
     throw VisionConfigError("tracker.room_frame.min_corner_tags must be >= 2, got " +
                             std::to_string(options.room_frame.min_corner_tags));
   }
+  if (options.corner_average_frames < 1) {
+    throw VisionConfigError("tracker.corner_average_frames must be >= 1, got " +
+                            std::to_string(options.corner_average_frames));
+  }
+  if (!(options.corner_restart_px > 0)) {
+    throw VisionConfigError("tracker.corner_restart_px must be > 0, got " + sim::FormatDoubleText(options.corner_restart_px));
+  }
   if (!(options.max_size_error > 0)) {
     throw VisionConfigError("tracker.max_size_error must be > 0, got " + sim::FormatDoubleText(options.max_size_error));
   }
@@ -35,6 +42,7 @@ SceneTracker::SceneTracker(const TagLayout& layout, const CameraIntrinsics& intr
         detector.family = layout.family;
         return detector;
       }()),
+      corner_average_(options_.corner_average_frames, options_.corner_restart_px),
       robot_filter_(options.robot_filter) {}
 
 void SceneTracker::Reset() {
@@ -82,7 +90,7 @@ TrackedScene SceneTracker::UpdateFromDetections(const std::vector<TagDetection>&
     TagDetection copy = detection;
     for (cv::Point2d& corner : copy.corners_px) corner = undistorted[next++];
     copy.center_px = (copy.corners_px[0] + copy.corners_px[1] + copy.corners_px[2] + copy.corners_px[3]) * 0.25;
-    ideal.push_back(copy);
+    ideal.push_back(layout_.FindCorner(id) != nullptr ? corner_average_.Add(copy) : copy);
   }
 
   std::string why_not;

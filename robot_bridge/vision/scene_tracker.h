@@ -14,6 +14,7 @@
 
 #include "robot_bridge/vision/apriltag_detector.h"
 #include "robot_bridge/vision/camera_intrinsics.h"
+#include "robot_bridge/vision/corner_tag_average.h"
 #include "robot_bridge/vision/lens_undistortion.h"
 #include "robot_bridge/vision/pose_filter.h"
 #include "robot_bridge/vision/room_frame.h"
@@ -35,6 +36,8 @@ struct ReceptacleRegion {
 struct TrackerOptions {
   DetectorOptions detector;
   RoomFrameFitOptions room_frame;
+  int corner_average_frames = 30;       // corner tags averaged over this many frames (1: none)
+  double corner_restart_px = 2.0;       // a corner tag further from its average was moved: start again
   double min_decision_margin = 25.0;  // weaker detections are ignored
   int max_hamming = 1;                // detections with more corrected bits are ignored
   double max_size_error = 0.2;        // |measured / declared tag size - 1| above this: not a tag of the layout
@@ -85,6 +88,7 @@ class SceneTracker {
   TrackerOptions options_;
   LensUndistortion undistortion_;
   AprilTagDetector detector_;
+  CornerTagAverage corner_average_;
   std::optional<RoomFrame> room_frame_;
   PoseFilter robot_filter_;
   std::map<int, CubeTrack> cubes_;

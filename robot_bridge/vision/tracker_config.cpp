@@ -13,7 +13,7 @@ TrackerOptions ParseTrackerOptions(const YAML::Node& tracking) {
   fields.RejectUnknownKeys({"decimate", "blur_sigma_px", "threads", "min_decision_margin", "max_hamming",
                             "min_corner_tags", "cube_missing_frames", "receptacle_frames", "deadband_m",
                             "deadband_deg", "smoothing", "max_robot_speed_m_per_s", "max_cube_speed_m_per_s",
-                            "confirm_jump_frames"});
+                            "confirm_jump_frames", "corner_average_frames"});
   auto integer = [&](const char* key, int fallback) { return fields.Has(key) ? fields.RequiredInt(key) : fallback; };
   options.detector.decimate = fields.OptionalDouble("decimate", options.detector.decimate);
   options.detector.blur_sigma_px = fields.OptionalDouble("blur_sigma_px", options.detector.blur_sigma_px);
@@ -26,6 +26,11 @@ TrackerOptions ParseTrackerOptions(const YAML::Node& tracking) {
   options.detector.max_hamming_bits = std::max(options.detector.max_hamming_bits, options.max_hamming);
   options.room_frame.min_corner_tags = integer("min_corner_tags", options.room_frame.min_corner_tags);
   options.cube_missing_frames = integer("cube_missing_frames", options.cube_missing_frames);
+  options.corner_average_frames = integer("corner_average_frames", options.corner_average_frames);
+  if (options.corner_average_frames < 1) {
+    throw VisionConfigError("tracking.corner_average_frames must be >= 1, got " +
+                            std::to_string(options.corner_average_frames));
+  }
   options.receptacle_frames = integer("receptacle_frames", options.receptacle_frames);
   for (PoseFilterOptions* filter : {&options.robot_filter, &options.cube_filter}) {
     filter->deadband_m = fields.OptionalDouble("deadband_m", filter->deadband_m);
