@@ -103,9 +103,7 @@ void RunTrack(const std::string& config_path, const std::string& station_name, c
               int frames) {
   const StationVision station = LoadStationVision(config_path, station_name);
   const CameraIntrinsics intrinsics = LoadCameraIntrinsics(station.camera.calibration_path);
-  TrackerOptions options;
-  options.receptacle = station.receptacle;
-  SceneTracker tracker(station.layout, intrinsics, options);
+  SceneTracker tracker(station.layout, intrinsics, station.tracking);
   const auto start = std::chrono::steady_clock::now();
   auto source = OpenCameraSource(station.camera, [start] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

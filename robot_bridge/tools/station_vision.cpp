@@ -5,6 +5,7 @@
 #include <optional>
 #include <vector>
 
+#include "robot_bridge/vision/tracker_config.h"
 #include "robot_bridge/vision/vision_errors.h"
 #include "server/sim/config.h"
 #include "server/sim/constants.h"
@@ -71,6 +72,12 @@ StationVision LoadStationVision(const std::filesystem::path& config_path, const 
   if (!tags || !tags.IsScalar()) throw VisionConfigError(where + ": 'tags' must be the path of a tag layout file");
   const std::filesystem::path tags_path(tags.Scalar());
   station.layout = LoadTagLayout(tags_path.is_absolute() ? tags_path : base_dir / tags_path);
+  try {
+    station.tracking = ParseTrackerOptions(chosen["tracking"]);
+  } catch (const VisionConfigError& error) {
+    throw VisionConfigError(where + ": " + error.what());
+  }
+  station.tracking.receptacle = station.receptacle;
   return station;
 }
 

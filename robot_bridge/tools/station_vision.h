@@ -1,5 +1,6 @@
 // What `sam_bridge_tool track` needs of one station of a bridge config: its camera section, its
-// tag layout and its room (a simulation preset: the room's size and receptacle).
+// tag layout, its room (a simulation preset: the room's size and receptacle) and its optional
+// tracking section.
 #pragma once
 
 #include <filesystem>
@@ -19,6 +20,7 @@ struct StationVision {
   ReceptacleRegion receptacle;
   CameraConfig camera;
   TagLayout layout;
+  TrackerOptions tracking;  // receptacle filled in from the room
 };
 
 // `station_name` empty: the first station. Throws VisionConfigError naming the file, the station

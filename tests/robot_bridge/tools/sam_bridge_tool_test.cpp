@@ -150,6 +150,7 @@ stations:
     camera: {source: frames/, calibration: camera.yaml}
     tags: tags.yaml
     robot: {driver: simulated}
+    tracking: {decimate: 1.5, cube_missing_frames: 4}
 )";
   const ToolRun run = Tool("track --config " + (folder / "bridge.yaml").string() + " --station table-1 --out " +
                        (folder / "views").string() + " --frames 5");
@@ -177,6 +178,14 @@ stations:
   EXPECT_NE(unknown.err.find("no station named 'table-2' (did you mean 'table-1'?); stations: table-1"),
             std::string::npos)
       << unknown.err;
+
+  std::string config = ReadAll(folder / "bridge.yaml");
+  config.replace(config.find("decimate: 1.5"), 13, "decimate: 0.5");
+  std::ofstream(folder / "bridge.yaml") << config;
+  const ToolRun bad = Tool("track --config " + (folder / "bridge.yaml").string() + " --out " + (folder / "views").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("station 'table-1': detector decimate must be a number >= 1, got 0.5"), std::string::npos)
+      << bad.err;
 }
 
 TEST(SamBridgeToolTest, BadInputExitsWithTwoAndSaysWhatIsWrong) {
