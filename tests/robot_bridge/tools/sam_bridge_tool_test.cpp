@@ -4,6 +4,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <cstdio>
+#include <cstring>
+#include <zlib.h>
 #include <sys/wait.h>
 #include <filesystem>
 #include <fstream>
@@ -85,6 +87,30 @@ TEST(SamBridgeToolTest, TagsPrintsEveryTagAtItsExactSizeAsPngAndPdf) {
     ++pages;
   }
   EXPECT_NE(pdf.find("/Count " + std::to_string(pages)), std::string::npos);
+
+  // The cross-reference table points at every object, and page 1's image is page 1's pixels.
+  const std::size_t xref = std::stoul(pdf.substr(pdf.rfind("startxref\n") + 10));
+  ASSERT_EQ(pdf.compare(xref, 5, "xref\n"), 0);
+  std::istringstream table(pdf.substr(xref + 5));
+  int first = 0, count = 0;
+  table >> first >> count;
+  EXPECT_EQ(count, 2 + 3 * pages + 1);
+  std::string offset, generation, kind;
+  table >> offset >> generation >> kind;  // the free head entry
+  for (int object = 1; object < count; ++object) {
+    table >> offset >> generation >> kind;
+    EXPECT_EQ(pdf.compare(std::stoul(offset), std::to_string(object).size() + 6, std::to_string(object) + " 0 obj"), 0)
+        << "object " << object;
+  }
+  const std::size_t stream = pdf.find("stream\n", pdf.find("/Subtype /Image")) + 7;
+  const std::size_t length_at = pdf.find("/Length ", pdf.find("/Subtype /Image")) + 8;
+  const std::size_t length = std::stoul(pdf.substr(length_at));
+  const cv::Mat page1 = cv::imread((folder / "out" / "tags_page1.png").string(), cv::IMREAD_GRAYSCALE);
+  std::vector<unsigned char> pixels(page1.total());
+  uLongf size = pixels.size();
+  ASSERT_EQ(uncompress(pixels.data(), &size, reinterpret_cast<const Bytef*>(pdf.data() + stream), length), Z_OK);
+  ASSERT_EQ(size, page1.total());
+  EXPECT_EQ(std::memcmp(pixels.data(), page1.data, size), 0);
   EXPECT_EQ(width_px.size(), 15u);
   const double px_per_m = 300 / 0.0254;
   EXPECT_NEAR(width_px[0], 0.06 * px_per_m, 1.5);
