@@ -20,7 +20,9 @@ set(SAM_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 set(SAM_GENERATED_ROOT ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 find_package(Threads REQUIRED)
-find_package(Bullet REQUIRED)
+# Bullet in double precision, as pybullet is built (Debian ships both; see docs/SIMULATION.md).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET_FLOAT64 REQUIRED IMPORTED_TARGET bullet-float64)
 find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)

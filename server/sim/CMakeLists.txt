@@ -5,6 +5,7 @@ add_library(sam_sim
   configuration_space.cpp
   egl_context.cpp
   environment.cpp
+  explicit_scene.cpp
   layout.cpp
   local_crop.cpp
   overhead_map.cpp
@@ -15,6 +16,5 @@ add_library(sam_sim
   world.cpp
 )
 target_include_directories(sam_sim PUBLIC ${SAM_SOURCE_ROOT})
-target_include_directories(sam_sim SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
-target_link_libraries(sam_sim PRIVATE ${BULLET_LIBRARIES} OpenGL::EGL OpenGL::OpenGL PUBLIC Threads::Threads)
+target_link_libraries(sam_sim PRIVATE PkgConfig::BULLET_FLOAT64 nlohmann_json::nlohmann_json OpenGL::EGL OpenGL::OpenGL PUBLIC Threads::Threads)
 set_target_properties(sam_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -69,13 +69,23 @@ class Environment::Impl {
     timings_ = StepTimings{};
     const auto start = Clock::now();
     if (seed) random_.Seed(*seed);
-    layout_ = GenerateRoomLayout(config_, random_);
+    return StartEpisode(GenerateRoomLayout(config_, random_), /*settle=*/true, start);
+  }
+
+  const Observation& ResetToScene(const ExplicitScene& scene) {
+    timings_ = StepTimings{};
+    const auto start = Clock::now();
+    return StartEpisode(LayoutFromScene(scene, config_), /*settle=*/false, start);
+  }
+
+  const Observation& StartEpisode(RoomLayout layout, bool settle, Clock::time_point start) {
+    layout_ = std::move(layout);
     {
       ScopedTimer timer(timings_.physics_ms);
       active_ = false;
       world_ = std::make_unique<World>(layout_);
       world_->SetAbandonFlag(abandon_);
-      world_->SettleUntilStill(kActionPhysicsStepLimit);
+      if (settle) world_->SettleUntilStill(kActionPhysicsStepLimit, random_);
     }
     {
       ScopedTimer timer(timings_.render_ms);
@@ -137,7 +147,7 @@ class Environment::Impl {
     try {
       Execute(plan, distance_m, physics_steps, info.collision);
       ScopedTimer timer(timings_.physics_ms);
-      physics_steps += world_->SettleUntilStill(kActionPhysicsStepLimit);
+      physics_steps += world_->SettleUntilStill(kActionPhysicsStepLimit, random_);
     } catch (const StepAbandonedError&) {
       active_ = false;
       throw;
@@ -357,7 +367,7 @@ class Environment::Impl {
         if (index == last) break;
         ++index;
       }
-      if (steps >= kActionPhysicsStepLimit) {
+      if (steps > kActionPhysicsStepLimit) {  // the authors' count: the 801st step ends it
         distance_m += Distance(w[index - 1], pose.position());
         break;
       }
@@ -389,6 +399,7 @@ Environment::~Environment() = default;
 const EnvConfig& Environment::config() const { return impl_->config_; }
 const EnvSpec& Environment::spec() const { return impl_->spec_; }
 const Observation& Environment::Reset(std::optional<std::uint64_t> seed) { return impl_->Reset(seed); }
+const Observation& Environment::ResetToScene(const ExplicitScene& scene) { return impl_->ResetToScene(scene); }
 StepResult Environment::Step(int action) { return impl_->Step(action); }
 void Environment::SetAbandonFlag(const std::atomic<bool>* flag) {
   impl_->abandon_ = flag;

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "server/sim/config.h"
+#include "server/sim/explicit_scene.h"
 #include "server/sim/geometry.h"
 
 namespace sam::sim {
@@ -138,6 +139,10 @@ class Environment {
   // Starts a new episode with a new layout drawn from the environment's generator. With a seed,
   // the generator is reseeded first, so Reset(s) gives the same episode whatever came before.
   const Observation& Reset(std::optional<std::uint64_t> seed = std::nullopt);
+  // Starts an episode in `scene` instead of a drawn room: bodies are placed at rest where the
+  // scene puts them, without settling (a recorded or measured scene is already still). The
+  // generator is left as it is. Throws ConfigError when the scene does not fit the config.
+  const Observation& ResetToScene(const ExplicitScene& scene);
 
   // Throws InvalidActionError for an action outside [0, num_actions) and EpisodeStateError before
   // the first Reset or after the episode ended; the environment is unchanged in both cases.

@@ -1,37 +1,55 @@
 #include "server/sim/world.h"
 
 #include <btBulletDynamicsCommon.h>
-#include <BulletDynamics/ConstraintSolver/btGeneric6DofSpring2Constraint.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyFixedConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
 #include <cassert>
 #include <cmath>
 #include <mutex>
-#include <stdexcept>
+#include <numbers>
 #include <string>
 
 #include "server/sim/constants.h"
 #include "server/sim/environment.h"
 
-// Bullet's global sleep delay (seconds of rest before a body may sleep).
-extern btScalar gDeactivationTime;
+// The broadphase's AABB padding, a process-wide Bullet global; pybullet sets it to 0 at reset.
+extern btScalar gDbvtMargin;
 
 namespace sam::sim {
 namespace {
 
+// pybullet's default collision margin for shapes it makes (createCollisionShape, URDF shapes).
 constexpr double kShapeMargin_m = 0.001;
-constexpr double kFloorThickness_m = 0.1;
-constexpr double kTouchDistance_m = 0.0005;
+constexpr double kFloorThickness_m = 1.0;  // the authors' plane.urdf: a box 10 units tall at 0.1 scale
+constexpr double kFloorFriction = 1.0;     // plane.urdf's <lateral_friction value="1"/>
+constexpr double kBodyFriction = 0.5;      // Bullet's default, which every other body keeps
+constexpr double kReceptacleMass_kg = 0.01;
+constexpr int kCylinderFacets = 32;
+// A cube sleeps after this long with |v|^2 + |omega|^2 below the threshold (m^2/s^2 + rad^2/s^2):
+// 1 cm/s, from which a sliding cube stops within 2 ms on this floor (friction 0.5 x 1).
+constexpr double kCubeSleepMotion = 1e-4;
+constexpr double kCubeSleepAfter_s = 0.1;        // pybullet's URDF cylinder: a convex hull of 32 facets
 constexpr int kCubeTag = 1;
 constexpr int kObstacleTag = 2;
 constexpr int kRobotTag = 3;
+constexpr int kFloorTag = 4;
+// Broadphase groups: the robot's colliders have their own, which the floor's mask leaves out. The
+// authors' robot also rests on the floor, but their fixed constraint holds its height and tilt,
+// and the floor's friction (0.49 N against the 10 N drive) never limits it: without those 8
+// contact points the trajectories match theirs as well (docs/SIMULATION.md) at a third of the
+// cost of a physics step.
+constexpr int kRobotFilter = 1 << 6;
 
 void ConfigureBulletOnce() {
   static std::once_flag once;
-  std::call_once(once, [] { gDeactivationTime = 0.25; });
+  std::call_once(once, [] { gDbvtMargin = 0; });
 }
 
 double YawOf(const btQuaternion& q) {
-  // Only z rotations occur: the robot's roll and pitch are locked, and resting cubes stay flat.
   const btScalar siny = 2 * (q.w() * q.z() + q.x() * q.y());
   const btScalar cosy = 1 - 2 * (q.y() * q.y() + q.z() * q.z());
   return std::atan2(siny, cosy);
@@ -45,6 +63,8 @@ btTransform PlanarTransform(double x, double y, double z, double yaw) {
   return transform;
 }
 
+btMatrix3x3 YawBasis(double yaw) { return btMatrix3x3(btQuaternion(btVector3(0, 0, 1), yaw)); }
+
 // Bullet's default pools (4096 manifolds and algorithms) cost ~20 ms of page faults per world;
 // a room has tens of bodies, and the pools fall back to the heap when full.
 btDefaultCollisionConstructionInfo SmallPools() {
@@ -54,30 +74,93 @@ btDefaultCollisionConstructionInfo SmallPools() {
   return info;
 }
 
+// The solver settings pybullet's physics server gives a world at reset
+// (PhysicsServerCommandProcessor::createEmptyDynamicsWorld).
+void UsePybulletSolverSettings(btMultiBodyDynamicsWorld& world) {
+  btContactSolverInfo& info = world.getSolverInfo();
+  info.m_erp2 = 0.08;
+  info.m_frictionERP = 0.2;
+  info.m_linearSlop = 0.00001;
+  info.m_numIterations = 50;
+  info.m_minimumSolverBatchSize = 0;
+  info.m_warmstartingFactor = 0.1;
+  info.m_leastSquaresResidualThreshold = 1e-7;
+  world.setForceUpdateAllAabbs(false);
+}
+
+// Bullet joins two bodies into one simulation island when their bounding boxes overlap, so a
+// resting cube near the robot stays awake and costs 50 solver iterations every physics step.
+// Here only bodies with contact points between them share an island (the solver's constraints
+// are the same either way), so resting cubes sleep until something touches them.
+class ContactIslands final : public btSimulationIslandManager {
+ public:
+  void updateActivationState(btCollisionWorld* collision_world, btDispatcher* dispatcher) override {
+    btCollisionObjectArray& objects = collision_world->getCollisionObjectArray();
+    int index = 0;
+    for (int i = 0; i < objects.size(); ++i) {
+      btCollisionObject* object = objects[i];
+      if (!object->isStaticOrKinematicObject()) object->setIslandTag(index++);
+      object->setCompanionId(-1);
+      object->setHitFraction(1);
+    }
+    initUnionFind(index);
+    for (int m = 0; m < dispatcher->getNumManifolds(); ++m) {
+      const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
+      if (manifold->getNumContacts() == 0) continue;
+      const btCollisionObject* a = manifold->getBody0();
+      const btCollisionObject* b = manifold->getBody1();
+      if (a->mergesSimulationIslands() && b->mergesSimulationIslands()) {
+        getUnionFind().unite(a->getIslandTag(), b->getIslandTag());
+      }
+    }
+  }
+};
+
+class MultiBodyWorld final : public btMultiBodyDynamicsWorld {
+ public:
+  MultiBodyWorld(btDispatcher* dispatcher, btBroadphaseInterface* broadphase, btMultiBodyConstraintSolver* solver,
+                 btCollisionConfiguration* configuration)
+      : btMultiBodyDynamicsWorld(dispatcher, broadphase, solver, configuration) {
+    // Replaced the way btDiscreteDynamicsWorld allocates (and, owning it, frees) its manager.
+    m_islandManager->~btSimulationIslandManager();
+    btAlignedFree(m_islandManager);
+    m_islandManager = new (btAlignedAlloc(sizeof(ContactIslands), 16)) ContactIslands();
+  }
+};
+
 }  // namespace
 
 struct World::Bodies {
   btDefaultCollisionConfiguration collision_configuration{SmallPools()};
   btCollisionDispatcher dispatcher{&collision_configuration};
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_configuration};
+  btHashedOverlappingPairCache pair_cache;
+  btDbvtBroadphase broadphase{&pair_cache};
+  btMultiBodyConstraintSolver solver;
+  MultiBodyWorld world{&dispatcher, &broadphase, &solver, &collision_configuration};
 
+  double room_length_m = 0.0;
+  double room_width_m = 0.0;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
-  std::vector<std::unique_ptr<btRigidBody>> static_bodies;
-  std::vector<std::unique_ptr<btRigidBody>> cubes;
+  std::vector<std::unique_ptr<btMultiBody>> multibodies;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
+  std::vector<btMultiBody*> cubes;
   std::vector<bool> cube_removed;
-  std::unique_ptr<btRigidBody> robot;
-  std::unique_ptr<btGeneric6DofSpring2Constraint> drive;
-  btCollisionShape* cube_shape = nullptr;
+  btMultiBody* robot = nullptr;
+  std::unique_ptr<btMultiBodyFixedConstraint> drive;
+
+  Bodies() { broadphase.setVelocityPrediction(0); }
 
   ~Bodies() {
-    if (drive) world.removeConstraint(drive.get());
-    if (robot) world.removeRigidBody(robot.get());
+    if (drive) world.removeMultiBodyConstraint(drive.get());
     for (std::size_t i = 0; i < cubes.size(); ++i) {
-      if (!cube_removed[i]) world.removeRigidBody(cubes[i].get());
+      if (cube_removed[i]) {  // detached: put back so that the loop below removes everything alike
+        world.addCollisionObject(cubes[i]->getBaseCollider(), btBroadphaseProxy::DefaultFilter,
+                                 btBroadphaseProxy::AllFilter);
+        world.addMultiBody(cubes[i]);
+      }
     }
-    for (auto& body : static_bodies) world.removeRigidBody(body.get());
+    for (auto& collider : colliders) world.removeCollisionObject(collider.get());
+    for (auto& body : multibodies) world.removeMultiBody(body.get());
   }
 
   template <typename Shape, typename... Args>
@@ -89,33 +172,105 @@ struct World::Bodies {
     return raw;
   }
 
-  void AddStatic(btCollisionShape* shape, const btTransform& transform, int tag) {
-    btRigidBody::btRigidBodyConstructionInfo info(0, nullptr, shape);
-    info.m_startWorldTransform = transform;
-    info.m_friction = 0.5;
-    auto body = std::make_unique<btRigidBody>(info);
-    body->setUserIndex(tag);
-    world.addRigidBody(body.get());
-    static_bodies.push_back(std::move(body));
+  // A compound of one child at `offset`, as pybullet wraps every URDF link's shapes; its inertia
+  // is that of the compound's bounding box, margins included, as pybullet computes it.
+  btCompoundShape* Compound(btCollisionShape* child, const btTransform& offset) {
+    auto* compound = MakeShape<btCompoundShape>();
+    compound->addChildShape(offset, child);
+    return compound;
+  }
+
+  btMultiBodyLinkCollider* AddCollider(btMultiBody* body, int link, btCollisionShape* shape,
+                                       const btTransform& transform, double friction, int tag) {
+    auto collider = std::make_unique<btMultiBodyLinkCollider>(body, link);
+    collider->setCollisionShape(shape);
+    collider->setWorldTransform(transform);
+    collider->setFriction(friction);
+    collider->setUserIndex(tag);
+    const bool is_static = link < 0 && body->hasFixedBase();
+    if (is_static) collider->setCollisionFlags(collider->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+    int group = is_static ? btBroadphaseProxy::StaticFilter : btBroadphaseProxy::DefaultFilter;
+    int mask = is_static ? btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter : btBroadphaseProxy::AllFilter;
+    if (tag == kRobotTag) group = kRobotFilter;
+    if (tag == kFloorTag) mask ^= kRobotFilter;
+    world.addCollisionObject(collider.get(), group, mask);
+    btMultiBodyLinkCollider* raw = collider.get();
+    colliders.push_back(std::move(collider));
+    return raw;
+  }
+
+  // A body without links, as pybullet's createMultiBody makes it (mass 0: a fixed base).
+  btMultiBody* AddSingleBody(btCollisionShape* shape, double mass_kg, const btVector3& inertia,
+                             const btTransform& transform, double friction, int tag) {
+    // A fixed base that may "sleep" is marked FIXED_BASE_MULTI_BODY, so that pairs of it and a
+    // sleeping cube are skipped; it never moves either way.
+    auto body = std::make_unique<btMultiBody>(0, mass_kg, inertia, /*fixedBase=*/mass_kg == 0, /*canSleep=*/mass_kg == 0);
+    btMultiBody* raw = body.get();
+    raw->setBaseWorldTransform(transform);
+    raw->setBaseCollider(AddCollider(raw, -1, shape, transform, friction, tag));
+    raw->finalizeMultiDof();
+    world.addMultiBody(raw);
+    multibodies.push_back(std::move(body));
+    return raw;
+  }
+
+  static void SyncColliders(btMultiBody& body) {
+    btAlignedObjectArray<btQuaternion> world_to_local;
+    btAlignedObjectArray<btVector3> local_origin;
+    body.forwardKinematics(world_to_local, local_origin);
+    body.updateCollisionObjectWorldTransforms(world_to_local, local_origin);
+  }
+
+  // pybullet's resetBasePositionAndOrientation, with the body at rest.
+  void Teleport(btMultiBody& body, const btTransform& transform) {
+    body.setBaseWorldTransform(transform);
+    body.setBaseVel(btVector3(0, 0, 0));
+    body.setBaseOmega(btVector3(0, 0, 0));
+    SyncColliders(body);
+    if (body.getBaseCollider() != nullptr) world.updateSingleAabb(body.getBaseCollider());
+    for (int l = 0; l < body.getNumLinks(); ++l) world.updateSingleAabb(body.getLink(l).m_collider);
+  }
+
+  void AimDrive(const Pose2& target, double z_m, double max_force_N) {
+    drive->setPivotInB(btVector3(target.x_m, target.y_m, z_m));
+    drive->setFrameInB(YawBasis(target.heading_rad));
+    drive->setMaxAppliedImpulse(max_force_N * kPhysicsTimeStep_s);
+  }
+
+  bool RobotTouches(int tag) const {
+    const int num_manifolds = dispatcher.getNumManifolds();
+    for (int m = 0; m < num_manifolds; ++m) {
+      const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(m);
+      if (manifold->getNumContacts() == 0) continue;
+      const int tag0 = manifold->getBody0()->getUserIndex(), tag1 = manifold->getBody1()->getUserIndex();
+      if ((tag0 == kRobotTag && tag1 == tag) || (tag1 == kRobotTag && tag0 == tag)) return true;
+    }
+    return false;
   }
 };
 
 World::World(const RoomLayout& layout) : bodies_(std::make_unique<Bodies>()) {
   ConfigureBulletOnce();
   Bodies& b = *bodies_;
+  b.room_length_m = layout.room_length_m;
+  b.room_width_m = layout.room_width_m;
+  UsePybulletSolverSettings(b.world);
   b.world.setGravity(btVector3(0, 0, kGravity_mps2));
+  const btVector3 no_inertia(0, 0, 0);
 
-  // Floor: a slab whose top is z = 0, under the room and the walls.
+  // Created in the authors' order (plane, obstacles, receptacle, cubes, robot), which is the
+  // order Bullet meets them in its broadphase and solver.
   const double floor_half_length = layout.room_length_m / 2 + kWallThickness_m;
   const double floor_half_width = layout.room_width_m / 2 + kWallThickness_m;
-  b.AddStatic(b.MakeShape<btBoxShape>(btVector3(floor_half_length, floor_half_width, kFloorThickness_m / 2)),
-              PlanarTransform(0, 0, -kFloorThickness_m / 2, 0), 0);
+  b.AddSingleBody(b.MakeShape<btBoxShape>(btVector3(floor_half_length, floor_half_width, kFloorThickness_m / 2)), 0,
+                  no_inertia, PlanarTransform(0, 0, -kFloorThickness_m / 2, 0), kFloorFriction, kFloorTag);
 
-  // Static obstacles.
   for (const Obstacle& obstacle : layout.obstacles) {
     const btTransform transform =
         PlanarTransform(obstacle.pose.x_m, obstacle.pose.y_m, kWallHeight_m / 2, obstacle.pose.heading_rad);
+    btCollisionShape* shape = nullptr;
     if (obstacle.kind == ObstacleKind::kCornerFillet) {
+      // corner.obj: one convex hull per piece, in a compound.
       auto* compound = b.MakeShape<btCompoundShape>();
       for (const auto& triangle : CornerFilletTriangles()) {
         auto* prism = b.MakeShape<btConvexHullShape>();
@@ -124,62 +279,81 @@ World::World(const RoomLayout& layout) : bodies_(std::make_unique<Bodies>()) {
           prism->addPoint(btVector3(v.x_m, v.y_m, kWallHeight_m / 2), false);
         }
         prism->recalcLocalAabb();
+        prism->optimizeConvexHull();
         btTransform identity;
         identity.setIdentity();
         compound->addChildShape(identity, prism);
       }
-      b.AddStatic(compound, transform, kObstacleTag);
+      shape = compound;
     } else {
-      b.AddStatic(b.MakeShape<btBoxShape>(btVector3(obstacle.length_m / 2, obstacle.width_m / 2, kWallHeight_m / 2)),
-                  transform, kObstacleTag);
+      shape = b.MakeShape<btBoxShape>(btVector3(obstacle.length_m / 2, obstacle.width_m / 2, kWallHeight_m / 2));
     }
+    b.AddSingleBody(shape, 0, no_inertia, transform, kBodyFriction, kObstacleTag);
   }
 
-  // Cubes.
-  b.cube_shape = b.MakeShape<btBoxShape>(btVector3(kCubeWidth_m / 2, kCubeWidth_m / 2, kCubeWidth_m / 2));
+  // The authors' receptacle is a body too: 10 g, a box of no size (its margin is what collides),
+  // no inertia, resting on the floor at the receptacle's centre. Cubes pushed over it meet it.
+  b.AddSingleBody(b.MakeShape<btBoxShape>(btVector3(0, 0, 0)), kReceptacleMass_kg, no_inertia,
+                  PlanarTransform(layout.receptacle_center_m.x_m, layout.receptacle_center_m.y_m, 0, 0), kBodyFriction,
+                  0);
+
+  auto* cube_shape = b.MakeShape<btBoxShape>(btVector3(kCubeWidth_m / 2, kCubeWidth_m / 2, kCubeWidth_m / 2));
   btVector3 cube_inertia;
-  b.cube_shape->calculateLocalInertia(kCubeMass_kg, cube_inertia);
+  cube_shape->calculateLocalInertia(kCubeMass_kg, cube_inertia);
   for (const Pose2& start : layout.cube_starts) {
-    btRigidBody::btRigidBodyConstructionInfo info(kCubeMass_kg, nullptr, b.cube_shape, cube_inertia);
-    info.m_startWorldTransform = PlanarTransform(start.x_m, start.y_m, kCubeWidth_m / 2, start.heading_rad);
-    info.m_friction = 0.5;
-    auto cube = std::make_unique<btRigidBody>(info);
-    cube->setUserIndex(kCubeTag);
-    cube->setSleepingThresholds(0.01, 0.05);
-    b.world.addRigidBody(cube.get());
-    b.cubes.push_back(std::move(cube));
+    btMultiBody* cube = b.AddSingleBody(cube_shape, kCubeMass_kg, cube_inertia,
+                                        PlanarTransform(start.x_m, start.y_m, kCubeWidth_m / 2, start.heading_rad),
+                                        kBodyFriction, kCubeTag);
+    // The authors' bodies never sleep. Ours may, once truly at rest, which is where most of the
+    // solver's work went (every resting cube's floor contacts, 50 iterations per physics step);
+    // anything touching a sleeping cube wakes it before it moves.
+    cube->setCanSleep(true);
+    cube->setSleepThreshold(kCubeSleepMotion);
+    cube->setSleepTimeout(kCubeSleepAfter_s);
+    b.cubes.push_back(cube);
     b.cube_removed.push_back(false);
   }
 
-  // Robot: the base box ahead of the origin and the cylinder behind it, origin on the floor.
-  auto* robot_shape = b.MakeShape<btCompoundShape>();
-  robot_shape->addChildShape(PlanarTransform(kRobotBoxOffset_m, 0, kRobotHeight_m / 2, 0),
-                             b.MakeShape<btBoxShape>(btVector3(kRobotBoxLength_m / 2, kRobotBoxWidth_m / 2, kRobotHeight_m / 2)));
-  robot_shape->addChildShape(PlanarTransform(kRobotCylinderOffset_m, 0, kRobotHeight_m / 2, 0),
-                             b.MakeShape<btCylinderShapeZ>(btVector3(kRobotCylinderRadius_m, kRobotCylinderRadius_m, kRobotHeight_m / 2)));
-  btVector3 robot_inertia;
-  robot_shape->calculateLocalInertia(kRobotMass_kg, robot_inertia);
+  // The robot, as pybullet loads assets/robot.urdf: a base link (the box, 100 g) and a massless
+  // link on a fixed joint (the cylinder, a 32-facet hull), origin on the floor.
   const Pose2& start = layout.robot_start;
-  btRigidBody::btRigidBodyConstructionInfo robot_info(kRobotMass_kg, nullptr, robot_shape, robot_inertia);
-  robot_info.m_startWorldTransform = PlanarTransform(start.x_m, start.y_m, 0, start.heading_rad);
-  robot_info.m_friction = 0.5;
-  b.robot = std::make_unique<btRigidBody>(robot_info);
-  b.robot->setUserIndex(kRobotTag);
-  b.robot->setActivationState(DISABLE_DEACTIVATION);
-  b.world.addRigidBody(b.robot.get());
+  const btTransform start_transform = PlanarTransform(start.x_m, start.y_m, 0, start.heading_rad);
+  btCompoundShape* base_shape =
+      b.Compound(b.MakeShape<btBoxShape>(btVector3(kRobotBoxLength_m / 2, kRobotBoxWidth_m / 2, kRobotHeight_m / 2)),
+                 PlanarTransform(kRobotBoxOffset_m, 0, kRobotHeight_m / 2, 0));
+  auto* cylinder = b.MakeShape<btConvexHullShape>();
+  for (int i = 0; i < kCylinderFacets; ++i) {
+    const double angle = 2 * std::numbers::pi * i / kCylinderFacets;
+    const double x = kRobotCylinderRadius_m * std::sin(angle), y = kRobotCylinderRadius_m * std::cos(angle);
+    cylinder->addPoint(btVector3(x, y, kRobotHeight_m / 2), false);
+    cylinder->addPoint(btVector3(x, y, -kRobotHeight_m / 2), false);
+  }
+  cylinder->recalcLocalAabb();
+  cylinder->optimizeConvexHull();
+  btCompoundShape* backpack_shape = b.Compound(cylinder, PlanarTransform(kRobotCylinderOffset_m, 0, kRobotHeight_m / 2, 0));
+  btVector3 robot_inertia;
+  base_shape->calculateLocalInertia(kRobotMass_kg, robot_inertia);
+  auto robot = std::make_unique<btMultiBody>(1, kRobotMass_kg, robot_inertia, /*fixedBase=*/false, /*canSleep=*/false);
+  b.robot = robot.get();
+  b.robot->setupFixed(0, 0.0, btVector3(0, 0, 0), -1, btQuaternion::getIdentity(), btVector3(0, 0, 0),
+                      btVector3(0, 0, 0));
+  b.robot->setBaseCollider(b.AddCollider(b.robot, -1, base_shape, start_transform, kBodyFriction, kRobotTag));
+  b.robot->getLink(0).m_collider = b.AddCollider(b.robot, 0, backpack_shape, start_transform, kBodyFriction, kRobotTag);
+  b.robot->setHasSelfCollision(false);
+  b.robot->finalizeMultiDof();
+  b.robot->setBaseWorldTransform(start_transform);
+  Bodies::SyncColliders(*b.robot);
+  b.world.addMultiBody(b.robot);
+  b.multibodies.push_back(std::move(robot));
 
-  // The drive: x, y and yaw are servoed by force-limited motors; z, roll and pitch are held.
-  btTransform identity;
-  identity.setIdentity();
-  b.drive = std::make_unique<btGeneric6DofSpring2Constraint>(btTypedConstraint::getFixedBody(), *b.robot, identity,
-                                                              identity, RO_XYZ);
-  b.drive->setLinearLowerLimit(btVector3(1, 1, 0));
-  b.drive->setLinearUpperLimit(btVector3(-1, -1, 0));
-  b.drive->setAngularLowerLimit(btVector3(0, 0, 1));
-  b.drive->setAngularUpperLimit(btVector3(0, 0, -1));
-  for (int axis : {0, 1, 5}) b.drive->enableMotor(axis, true);
-  b.world.addConstraint(b.drive.get(), /*disableCollisionsBetweenLinkedBodies=*/true);
-  Step(start, kRobotSettleForce_N);
+  // The drive: a fixed constraint from the robot's base to the world.
+  btMatrix3x3 identity_basis;
+  identity_basis.setIdentity();
+  b.drive = std::make_unique<btMultiBodyFixedConstraint>(b.robot, -1, static_cast<btRigidBody*>(nullptr),
+                                                         btVector3(0, 0, 0), btVector3(0, 0, 0), identity_basis,
+                                                         identity_basis);
+  b.world.addMultiBodyConstraint(b.drive.get());
+  b.AimDrive(start, 0, kRobotDriveForce_N);
 }
 
 World::~World() = default;
@@ -189,29 +363,20 @@ void World::Step(const Pose2& robot_target, double max_force_N) {
     throw StepAbandonedError("the simulation was asked to stop (server shutting down); the call was abandoned "
                              "between two physics steps");
   }
-  Bodies& b = *bodies_;
-  const Pose2 current = RobotPose();
-  const double inverse_dt = 1.0 / kPhysicsTimeStep_s;
-  // The motors drive frame A (the world) relative to frame B (the robot), hence the signs.
-  b.drive->setTargetVelocity(0, -(robot_target.x_m - current.x_m) * inverse_dt);
-  b.drive->setTargetVelocity(1, -(robot_target.y_m - current.y_m) * inverse_dt);
-  b.drive->setTargetVelocity(5, -HeadingDifference(current.heading_rad, robot_target.heading_rad) * inverse_dt);
-  for (int axis : {0, 1, 5}) b.drive->setMaxMotorForce(axis, max_force_N);
-  b.world.stepSimulation(kPhysicsTimeStep_s, 0);
+  bodies_->AimDrive(robot_target, 0, max_force_N);
+  bodies_->world.stepSimulation(kPhysicsTimeStep_s, 0);
 }
 
 Pose2 World::RobotPose() const {
-  const btTransform& transform = bodies_->robot->getWorldTransform();
+  const btTransform transform = bodies_->robot->getBaseWorldTransform();
   return Pose2{transform.getOrigin().x(), transform.getOrigin().y(), YawOf(transform.getRotation())};
 }
 
+double World::RobotHeight_m() const { return bodies_->robot->getBasePos().z(); }
+
 void World::SetRobotPose(const Pose2& pose) {
-  btRigidBody& robot = *bodies_->robot;
-  robot.setWorldTransform(PlanarTransform(pose.x_m, pose.y_m, 0, pose.heading_rad));
-  robot.setInterpolationWorldTransform(robot.getWorldTransform());
-  robot.setLinearVelocity(btVector3(0, 0, 0));
-  robot.setAngularVelocity(btVector3(0, 0, 0));
-  if (robot.getMotionState() == nullptr) bodies_->world.updateSingleAabb(&robot);
+  bodies_->Teleport(*bodies_->robot, PlanarTransform(pose.x_m, pose.y_m, 0, pose.heading_rad));
+  bodies_->AimDrive(pose, 0, kRobotDriveForce_N);
 }
 
 int World::num_cubes() const { return static_cast<int>(bodies_->cubes.size()); }
@@ -223,7 +388,7 @@ bool World::CubeRemoved(int index) const {
 
 BodyPose3 World::CubePose(int index) const {
   assert(index >= 0 && index < num_cubes());
-  const btTransform& transform = bodies_->cubes[index]->getWorldTransform();
+  const btTransform transform = bodies_->cubes[index]->getBaseWorldTransform();
   return BodyPose3{Pose2{transform.getOrigin().x(), transform.getOrigin().y(), YawOf(transform.getRotation())},
                    transform.getOrigin().z()};
 }
@@ -231,72 +396,84 @@ BodyPose3 World::CubePose(int index) const {
 void World::SetCubePose(int index, const Pose2& pose) {
   assert(index >= 0 && index < num_cubes());
   Bodies& b = *bodies_;
-  btRigidBody& cube = *b.cubes[index];
+  btMultiBody& cube = *b.cubes[index];
   if (b.cube_removed[index]) {
-    b.world.addRigidBody(&cube);
+    b.world.addCollisionObject(cube.getBaseCollider(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+    b.world.addMultiBody(&cube);
     b.cube_removed[index] = false;
   }
-  cube.setWorldTransform(PlanarTransform(pose.x_m, pose.y_m, kCubeWidth_m / 2, pose.heading_rad));
-  cube.setInterpolationWorldTransform(cube.getWorldTransform());
-  cube.setLinearVelocity(btVector3(0, 0, 0));
-  cube.setAngularVelocity(btVector3(0, 0, 0));
-  cube.activate(true);
-  b.world.updateSingleAabb(&cube);
+  b.Teleport(cube, PlanarTransform(pose.x_m, pose.y_m, kCubeWidth_m / 2, pose.heading_rad));
 }
 
 void World::RemoveCube(int index) {
   assert(index >= 0 && index < num_cubes());
   Bodies& b = *bodies_;
   if (b.cube_removed[index]) return;
-  b.world.removeRigidBody(b.cubes[index].get());
+  // The authors move a removed cube 1000 m below the floor, where it meets nothing again; taking
+  // it out of the world is the same to every other body and costs nothing per step.
+  b.world.removeCollisionObject(b.cubes[index]->getBaseCollider());
+  b.world.removeMultiBody(b.cubes[index]);
   b.cube_removed[index] = true;
 }
 
-bool World::RobotTouchesObstacle() const {
-  const Bodies& b = *bodies_;
-  const btCollisionObject* robot = b.robot.get();
-  const int num_manifolds = b.dispatcher.getNumManifolds();
-  for (int m = 0; m < num_manifolds; ++m) {
-    const btPersistentManifold* manifold = b.dispatcher.getManifoldByIndexInternal(m);
-    const btCollisionObject* other = nullptr;
-    if (manifold->getBody0() == robot) other = manifold->getBody1();
-    if (manifold->getBody1() == robot) other = manifold->getBody0();
-    if (other == nullptr || other->getUserIndex() != kObstacleTag) continue;
-    for (int c = 0; c < manifold->getNumContacts(); ++c) {
-      if (manifold->getContactPoint(c).getDistance() < kTouchDistance_m) return true;
-    }
+int World::CubesAwake() const {
+  int awake = 0;
+  for (std::size_t i = 0; i < bodies_->cubes.size(); ++i) {
+    if (!bodies_->cube_removed[i] && bodies_->cubes[i]->isAwake()) ++awake;
   }
-  return false;
+  return awake;
 }
 
-int World::SettleUntilStill(int max_steps) {
+bool World::RobotTouchesObstacle() const { return bodies_->RobotTouches(kObstacleTag); }
+bool World::RobotTouchesCube() const { return bodies_->RobotTouches(kCubeTag); }
+
+int World::SettleUntilStill(int max_steps, Random& random) {
   Bodies& b = *bodies_;
-  const Pose2 hold = RobotPose();
-  int steps = 0;
-  // Kick-start gravity, then step until no body moved more than the threshold in one step.
-  for (; steps < 2; ++steps) Step(hold, kRobotSettleForce_N);
-  std::vector<btVector3> previous;
+  auto step_with_current_drive = [&] {
+    if (abandon_ != nullptr && abandon_->load(std::memory_order_relaxed)) {
+      throw StepAbandonedError("the simulation was asked to stop (server shutting down); the call was abandoned "
+                               "between two physics steps");
+    }
+    b.world.stepSimulation(kPhysicsTimeStep_s, 0);
+  };
   auto positions = [&] {
     std::vector<btVector3> result;
-    result.push_back(b.robot->getWorldTransform().getOrigin());
     for (std::size_t i = 0; i < b.cubes.size(); ++i) {
-      if (!b.cube_removed[i]) result.push_back(b.cubes[i]->getWorldTransform().getOrigin());
+      if (!b.cube_removed[i]) result.push_back(b.cubes[i]->getBasePos());
     }
+    result.push_back(b.robot->getBasePos());
     return result;
   };
-  previous = positions();
-  while (steps < max_steps) {
-    Step(hold, kRobotSettleForce_N);
-    ++steps;
+  // Kick-start gravity with the drive as the last action left it.
+  step_with_current_drive();
+  step_with_current_drive();
+  int steps = 0;
+  std::vector<btVector3> previous;
+  bool done = false;
+  while (!done) {
     const std::vector<btVector3> current = positions();
-    bool still = current.size() == previous.size();
-    for (std::size_t i = 0; still && i < current.size(); ++i) {
-      still = current[i].distance(previous[i]) <= kNotMovingThreshold_m;
+    if (!previous.empty()) {
+      done = true;
+      for (std::size_t i = 0; done && i < current.size(); ++i) {
+        // Bodies below the floor's top are falling out of the world and do not count.
+        if (current[i].z() > 0 && current[i].distance(previous[i]) > kNotMovingThreshold_m) done = false;
+      }
     }
-    if (still) break;
     previous = current;
+    step_with_current_drive();
+
+    Pose2 hold = RobotPose();
+    double hold_z_m = RobotHeight_m();
+    if (std::abs(hold_z_m) > kRobotHeight_m / 4) {  // on top of a cube: pull it somewhere else
+      done = false;
+      hold.x_m = random.Uniform(-b.room_length_m / 2 + kRobotRadius_m, b.room_length_m / 2 - kRobotRadius_m);
+      hold.y_m = random.Uniform(-b.room_width_m / 2 + kRobotRadius_m, b.room_width_m / 2 - kRobotRadius_m);
+      hold_z_m = 0;
+    }
+    b.AimDrive(hold, hold_z_m, kRobotSettleForce_N);
+    if (++steps > max_steps) break;
   }
-  return steps;
+  return steps + 2;
 }
 
 }  // namespace sam::sim

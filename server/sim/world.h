@@ -1,5 +1,7 @@
-// The Bullet world of one environment (SPEC §2): floor, static obstacles, cubes, and the robot,
-// driven by a force-limited constraint towards a target pose, stepped at 240 Hz.
+// The Bullet world of one environment, built as pybullet builds the authors' (docs/SIMULATION.md,
+// "Physics"): Featherstone multibodies in a btMultiBodyDynamicsWorld with pybullet's solver settings,
+// the robot held by a force-limited fixed constraint to the world that is re-aimed every physics
+// step, stepped at 240 Hz.
 #pragma once
 
 #include <atomic>
@@ -8,6 +10,7 @@
 
 #include "server/sim/geometry.h"
 #include "server/sim/layout.h"
+#include "server/sim/random.h"
 
 namespace sam::sim {
 
@@ -23,12 +26,15 @@ class World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  // One physics step of 1/240 s, driving the robot towards `target` with at most `max_force_N`.
+  // One physics step of 1/240 s with the robot's constraint aimed at `robot_target` (on the floor)
+  // with at most `max_force_N`. The constraint corrects a fifth of its error per step (Bullet's
+  // constraint ERP), so a target 5 mm ahead moves the robot 1 mm.
   // Throws StepAbandonedError (environment.h) instead when the abandon flag is raised.
   void Step(const Pose2& robot_target, double max_force_N);
   void SetAbandonFlag(const std::atomic<bool>* flag) { abandon_ = flag; }
 
   Pose2 RobotPose() const;
+  double RobotHeight_m() const;  // of the robot's origin above the floor
   // Teleports the robot (and its drive target) to `pose`; for resets and the robot bridge.
   void SetRobotPose(const Pose2& pose);
 
@@ -38,12 +44,20 @@ class World {
   void SetCubePose(int index, const Pose2& pose);  // places the cube resting on the floor
   void RemoveCube(int index);
 
-  // Whether the robot touches a wall, fillet, column or divider.
+  // Whether the last physics step left a contact point (at any distance inside Bullet's contact
+  // threshold) between the robot and a wall, fillet, column or divider: the authors' rule.
   bool RobotTouchesObstacle() const;
+  // Cubes in play that Bullet has not put to sleep (a cube at rest sleeps; a touch wakes it).
+  int CubesAwake() const;
+  // Whether the robot has a contact point with a cube.
+  bool RobotTouchesCube() const;
 
-  // Steps with the robot held where it is until nothing moves more than 0.5 mm per step
-  // (or the step limit); returns the number of physics steps taken.
-  int SettleUntilStill(int max_steps);
+  // The authors' settling: two steps with the drive as it is, then steps with the robot's
+  // constraint re-aimed at its current pose with 500 N until no cube and not the robot moved
+  // more than 0.5 mm in a step (or `max_steps` were taken). A robot that ends up on a cube (its
+  // origin above a quarter of its height) is pulled to a position drawn from `random` in the
+  // room. Returns the number of physics steps taken.
+  int SettleUntilStill(int max_steps, Random& random);
 
  private:
   struct Bodies;

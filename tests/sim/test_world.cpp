@@ -10,7 +10,7 @@
 namespace sam::sim {
 namespace {
 
-// Advances the drive target 5 mm per step along the robot's heading, as the movement primitive does.
+// Aims the drive 5 mm ahead of the robot every step, as the movement primitive does (1 mm per step).
 int DriveForward(World& world, int steps, bool stop_on_contact) {
   for (int k = 0; k < steps; ++k) {
     Pose2 target = world.RobotPose();
@@ -25,11 +25,11 @@ int DriveForward(World& world, int steps, bool stop_on_contact) {
 TEST(World, RobotDrivenAtAWallStopsAndReportsContact) {
   World world(testing::EmptyRoom(Pose2{0.2, 0.0, 0.0}, {}));
   EXPECT_FALSE(world.RobotTouchesObstacle());
-  const int steps = DriveForward(world, 200, true);
-  EXPECT_LT(steps, 200) << "the wall was never touched";
+  const int steps = DriveForward(world, 400, true);
+  EXPECT_LT(steps, 400) << "the wall was never touched";
   EXPECT_TRUE(world.RobotTouchesObstacle());
   // Keep pushing: the 10 N drive cannot move the wall, the blade stays at the wall.
-  DriveForward(world, 60, false);
+  DriveForward(world, 100, false);
   const Pose2 pose = world.RobotPose();
   EXPECT_LT(pose.x_m + kRobotFrontEdge_m, 0.5 + 0.003);
   EXPECT_GT(pose.x_m + kRobotFrontEdge_m, 0.5 - 0.01);
@@ -38,10 +38,11 @@ TEST(World, RobotDrivenAtAWallStopsAndReportsContact) {
 }
 
 TEST(World, CubeInTheWayIsPushedAndIsNoObstacle) {
+  Random random(0);
   World world(testing::EmptyRoom(Pose2{-0.3, 0.0, 0.0}, {Pose2{-0.15, 0.0, 0.3}}));
-  world.SettleUntilStill(kActionPhysicsStepLimit);
+  world.SettleUntilStill(kActionPhysicsStepLimit, random);
   const double cube_start_x = world.CubePose(0).pose.x_m;
-  DriveForward(world, 60, false);  // 0.3 m
+  DriveForward(world, 300, false);  // 0.3 m at 1 mm per step
   EXPECT_FALSE(world.RobotTouchesObstacle());
   const BodyPose3 cube = world.CubePose(0);
   EXPECT_GT(cube.pose.x_m - cube_start_x, 0.15) << "the cube was pushed ahead of the blade";
@@ -51,22 +52,50 @@ TEST(World, CubeInTheWayIsPushedAndIsNoObstacle) {
 
 TEST(World, ColumnStopsTheRobot) {
   World world(testing::EmptyRoom(Pose2{-0.3, 0.0, 0.0}, {}, {testing::Column(0.0, 0.0)}));
-  DriveForward(world, 150, false);
+  DriveForward(world, 500, false);
   EXPECT_TRUE(world.RobotTouchesObstacle());
   EXPECT_LT(world.RobotPose().x_m + kRobotFrontEdge_m, -0.05 + 0.003);
 }
 
-TEST(World, TurnsInPlaceTowardsTheTargetHeading) {
+// The authors' drive: pybullet's fixed constraint corrects a fifth of its error per physics
+// step, so a target 15 degrees or 5 mm ahead of the current pose turns the robot 3 degrees or
+// moves it 1 mm per step (measured on their environment: ../shared/anchor/probe_drive.py).
+TEST(World, ATargetFifteenDegreesAheadTurnsTheRobotThreeDegreesPerStep) {
   World world(testing::EmptyRoom(Pose2{0.0, 0.0, 0.0}, {}));
-  for (int k = 1; k <= 6; ++k) world.Step(Pose2{0.0, 0.0, k * kTurnStep_rad}, kRobotDriveForce_N);
-  world.SettleUntilStill(100);
-  const Pose2 pose = world.RobotPose();
-  EXPECT_NEAR(pose.heading_rad, 6 * kTurnStep_rad, DegreesToRadians(1.0));
-  EXPECT_NEAR(pose.x_m, 0.0, 0.003);
-  EXPECT_NEAR(pose.y_m, 0.0, 0.003);
+  for (int k = 0; k < 20; ++k) {
+    const Pose2 before = world.RobotPose();
+    world.Step(Pose2{before.x_m, before.y_m, before.heading_rad + kTurnStep_rad}, kRobotDriveForce_N);
+    const Pose2 after = world.RobotPose();
+    EXPECT_NEAR(HeadingDifference(before.heading_rad, after.heading_rad), DegreesToRadians(3.0), DegreesToRadians(0.05))
+        << "step " << k;
+    EXPECT_NEAR(Distance(before.position(), after.position()), 0.0, 0.0002) << "step " << k;
+  }
+}
+
+TEST(World, ATargetFiveMillimetresAheadMovesTheRobotOneMillimetrePerStep) {
+  World world(testing::EmptyRoom(Pose2{-0.3, 0.0, 0.0}, {}));
+  for (int k = 0; k < 50; ++k) {
+    const Pose2 before = world.RobotPose();
+    world.Step(Pose2{before.x_m + kMoveStep_m, before.y_m, 0.0}, kRobotDriveForce_N);
+    EXPECT_NEAR(world.RobotPose().x_m - before.x_m, 0.001, 0.00005) << "step " << k;
+  }
+  EXPECT_NEAR(world.RobotPose().y_m, 0.0, 1e-4);
+}
+
+TEST(World, ACubeAtRestSleepsAndWakesWhenPushed) {
+  Random random(0);
+  World world(testing::EmptyRoom(Pose2{-0.3, 0.0, 0.0}, {Pose2{0.0, 0.0, 0.0}}));
+  world.SettleUntilStill(kActionPhysicsStepLimit, random);
+  const Pose2 hold = world.RobotPose();
+  for (int k = 0; k < 60; ++k) world.Step(hold, kRobotDriveForce_N);
+  EXPECT_EQ(world.CubesAwake(), 0) << "a cube at rest for 0.25 s sleeps";
+  const double cube_start_x = world.CubePose(0).pose.x_m;
+  DriveForward(world, 350, false);
+  EXPECT_GT(world.CubePose(0).pose.x_m - cube_start_x, 0.05) << "the robot woke the sleeping cube and pushed it";
 }
 
 TEST(World, SetAndRemoveCubes) {
+  Random random(0);
   World world(testing::EmptyRoom(Pose2{-0.3, 0.0, 0.0}, {Pose2{0.1, 0.1, 0.0}, Pose2{0.2, -0.1, 0.0}}));
   ASSERT_EQ(world.num_cubes(), 2);
   world.SetCubePose(1, Pose2{0.3, 0.15, 0.5});
@@ -75,13 +104,14 @@ TEST(World, SetAndRemoveCubes) {
   world.RemoveCube(0);
   EXPECT_TRUE(world.CubeRemoved(0));
   EXPECT_FALSE(world.CubeRemoved(1));
-  world.SettleUntilStill(kActionPhysicsStepLimit);
+  world.SettleUntilStill(kActionPhysicsStepLimit, random);
   EXPECT_NEAR(world.CubePose(1).pose.x_m, 0.3, 1e-3);
 }
 
 TEST(World, SettlingStopsOnceEverythingIsStill) {
+  Random random(0);
   World world(testing::EmptyRoom(Pose2{-0.3, 0.0, 0.0}, {Pose2{0.1, 0.1, 0.0}}));
-  const int steps = world.SettleUntilStill(kActionPhysicsStepLimit);
+  const int steps = world.SettleUntilStill(kActionPhysicsStepLimit, random);
   EXPECT_LT(steps, 50);
 }
 

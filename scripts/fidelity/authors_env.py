@@ -1,0 +1,225 @@
+#!/usr/bin/python3
+"""Runs the authors' environment (their environment.py, unmodified, with pybullet built from the
+bullet3 sources: see ../shared/anchor or docs/SIMULATION.md) and writes one JSON line per action.
+
+  authors_env.py --anchor DIR random --env SmallEmpty --n 3000 --seed 0 > steps.jsonl
+  authors_env.py --anchor DIR cases --env SmallEmpty --layouts 20 --actions 30 --seed 0 > cases.jsonl
+
+`random`: uniformly random actions with the paper's config of the room; a record per action
+(fidelity_records.py names the fields). `cases`: for each layout, the scene after their reset and
+before every action (obstacles, robot and cube poses) is written with the action and what it did,
+so that our simulation can replay each action from exactly the same state.
+
+The simulation is only observed: pybullet.stepSimulation and getContactPoints are wrapped to
+count physics steps and see the collision flag, and poses are read; nothing is changed.
+Everything pybullet prints goes to stderr; stdout carries only the JSON lines.
+"""
+import argparse
+import json
+import math
+import os
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+import fidelity_records  # noqa: E402
+
+ENVS = {'SmallEmpty': 'small_empty', 'SmallColumns': 'small_columns', 'LargeColumns': 'large_columns',
+        'LargeDivider': 'large_divider'}
+# The keyword arguments the authors' utils.get_env_from_cfg passes from an experiment file.
+KWARGS = ['room_length', 'room_width', 'num_cubes', 'obstacle_config', 'use_distance_to_receptacle_channel',
+          'distance_to_receptacle_channel_scale', 'use_shortest_path_to_receptacle_channel',
+          'use_shortest_path_channel', 'shortest_path_channel_scale', 'use_position_channel',
+          'position_channel_scale', 'partial_rewards_scale', 'use_shortest_path_partial_rewards',
+          'collision_penalty', 'nonmovement_penalty', 'use_shortest_path_movement', 'fixed_step_size',
+          'use_steering_commands', 'steering_commands_num_turns', 'ministep_size', 'inactivity_cutoff',
+          'random_seed']
+
+
+def load_authors(anchor):
+    for sub in ['env', 'spfa', 'build/examples/pybullet']:
+        sys.path.insert(0, str(Path(anchor) / sub))
+    sys.stdout.flush()
+    out = os.fdopen(os.dup(1), 'w', buffering=1)
+    os.dup2(2, 1)  # pybullet and the environment print to stdout
+    import warnings
+    warnings.filterwarnings('ignore')
+    import yaml
+    import pybullet
+    import environment
+    return out, yaml, pybullet, environment
+
+
+class Observer:
+    """Counts physics steps and sees the authors' collision flag, by wrapping pybullet calls."""
+
+    def __init__(self, p):
+        self.p = p
+        self.env = None
+        self.steps = 0
+        self.hit = False
+        self.step_original = p.stepSimulation
+        self.contacts_original = p.getContactPoints
+        p.stepSimulation = self._step
+        p.getContactPoints = self._contacts
+
+    def _step(self, *args, **kwargs):
+        self.steps += 1
+        return self.step_original(*args, **kwargs)
+
+    def _contacts(self, *args, **kwargs):
+        points = self.contacts_original(*args, **kwargs)
+        if self.env is not None and points:
+            ids = self.env.obstacle_ids + [self.env.robot_id]
+            if any(point[2] in ids for point in points):
+                self.hit = True
+        return points
+
+
+def heading_of(p, quaternion):
+    return p.getEulerFromQuaternion(quaternion)[2]
+
+
+def robot_pose(p, env):
+    position, orientation = p.getBasePositionAndOrientation(env.robot_id)
+    return [position[0], position[1], heading_of(p, orientation)]
+
+
+def cube_poses(p, env):
+    """Every cube still in play: [index, x, y, z, yaw]."""
+    poses = []
+    for index, cube_id in enumerate(env.cube_ids):
+        if cube_id in env.removed_cube_ids_set:
+            continue
+        position, orientation = p.getBasePositionAndOrientation(cube_id)
+        poses.append([index, position[0], position[1], position[2], heading_of(p, orientation)])
+    return poses
+
+
+def obstacles(p, env):
+    """The static obstacles as our scene format names them (walls, columns and the divider are
+    boxes; corners are the rounded-corner fillet of assets/corner.obj)."""
+    result = []
+    for obstacle_id in env.obstacle_ids:
+        position, orientation = p.getBasePositionAndOrientation(obstacle_id)
+        shape = p.getCollisionShapeData(obstacle_id, -1)[0]
+        geometry = shape[2]
+        item = {'x_m': position[0], 'y_m': position[1], 'heading_rad': heading_of(p, orientation)}
+        if geometry == p.GEOM_BOX:
+            item.update({'kind': 'box', 'length_m': shape[3][0], 'width_m': shape[3][1]})
+        else:
+            item.update({'kind': 'corner'})
+        result.append(item)
+    return result
+
+
+def scene(p, env):
+    return {'room_length_m': env.room_length, 'room_width_m': env.room_width, 'obstacles': obstacles(p, env),
+            'robot': robot_pose(p, env), 'cubes': cube_poses(p, env)}
+
+
+def make_env(environment, yaml, anchor, env_name, seed, **overrides):
+    config_path = Path(anchor) / 'sam' / 'config' / 'experiments' / 'base' / (ENVS[env_name] + '.yml')
+    with open(config_path) as f:
+        config = yaml.safe_load(f)
+    kwargs = {key: config[key] for key in KWARGS}
+    kwargs['random_seed'] = seed
+    kwargs.update(overrides)
+    return environment.Environment(**kwargs)
+
+
+def step_record(p, env, observer, action):
+    """Steps once and returns the record fidelity_records.py reads (fidelity_records.STEP_FIELDS)."""
+    before_robot = robot_pose(p, env)
+    before_cubes = {c[0]: c for c in cube_poses(p, env)}
+    before_distance = env.robot_cumulative_distance
+    before_cubes_total = env.robot_cumulative_cubes
+    observer.steps, observer.hit = 0, False
+    cpu0, wall0 = time.process_time(), time.perf_counter()
+    _, reward, done, info = env.step(action)
+    wall_ms = 1000 * (time.perf_counter() - wall0)
+    cpu_ms = 1000 * (time.process_time() - cpu0)
+    after_robot = robot_pose(p, env)
+    after_cubes = {c[0]: c for c in cube_poses(p, env)}
+    distance = float(info['cumulative_distance'] - before_distance)
+    turn = math.remainder(after_robot[2] - before_robot[2], 2 * math.pi)
+    return {
+        'action': action,
+        'collision': bool(observer.hit),
+        'distance_m': distance,
+        'physics_steps': observer.steps,
+        'cube_displacement_m': sum(math.hypot(after_cubes[i][1] - c[1], after_cubes[i][2] - c[2])
+                                   for i, c in before_cubes.items() if i in after_cubes),
+        'cubes': int(info['cumulative_cubes'] - before_cubes_total),
+        'nonmovement': bool(distance < 0.005 and abs(turn) < math.radians(1)),
+        'reward': float(reward),
+        'done': bool(done),
+        'step_ms': wall_ms,
+        'step_cpu_ms': cpu_ms,
+        'robot_after': after_robot,
+    }
+
+
+
+def run_random(args, out, yaml, p, environment, observer):
+    import numpy as np
+    env = make_env(environment, yaml, args.anchor, args.env, args.seed)
+    observer.env = env
+    rng = np.random.RandomState(args.seed)
+    env.reset()
+    for _ in range(args.n):
+        record = step_record(p, env, observer, int(rng.randint(env.get_action_space())))
+        record['env'] = args.env
+        fidelity_records.check_step_record(record)
+        out.write(json.dumps(record) + '\n')
+        if record['done']:
+            env.reset()
+
+
+def run_cases(args, out, yaml, p, environment, observer):
+    import numpy as np
+    rng = np.random.RandomState(args.seed)
+    overrides = {}
+    if args.straight:
+        overrides['use_shortest_path_movement'] = False
+    for layout in range(args.layouts):
+        env = make_env(environment, yaml, args.anchor, args.env, args.seed + layout, **overrides)
+        observer.env = env
+        env.reset()
+        for index in range(args.actions):
+            start = scene(p, env)
+            record = step_record(p, env, observer, int(rng.randint(env.get_action_space())))
+            record.update({'env': args.env, 'layout': layout, 'index': index, 'scene': start,
+                           'cubes_after': cube_poses(p, env)})
+            fidelity_records.check_step_record(record)
+            out.write(json.dumps(record) + '\n')
+            if record['done']:
+                break
+        env.close()  # the next Environment connects to pybullet again
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument('--anchor', required=True, help="folder where ../shared/anchor/build.sh built their environment")
+    sub = parser.add_subparsers(dest='mode', required=True)
+    random_parser = sub.add_parser('random')
+    random_parser.add_argument('--env', required=True, choices=sorted(ENVS))
+    random_parser.add_argument('--n', type=int, default=3000)
+    random_parser.add_argument('--seed', type=int, default=0)
+    cases_parser = sub.add_parser('cases')
+    cases_parser.add_argument('--env', required=True, choices=sorted(ENVS))
+    cases_parser.add_argument('--layouts', type=int, default=20)
+    cases_parser.add_argument('--actions', type=int, default=30)
+    cases_parser.add_argument('--seed', type=int, default=0)
+    cases_parser.add_argument('--straight', action='store_true', help='straight-line movement (no shortest paths)')
+    args = parser.parse_args()
+    if not (Path(args.anchor) / 'env' / 'environment.py').exists():
+        parser.error(f'--anchor {args.anchor}: no env/environment.py there; build it with ../shared/anchor/build.sh')
+    out, yaml, p, environment = load_authors(args.anchor)
+    (run_random if args.mode == 'random' else run_cases)(args, out, yaml, p, environment, Observer(p))
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,217 @@
+#!/usr/bin/python3
+"""Our simulation against the authors', side by side on this machine (issue #8).
+
+  /usr/bin/python3 scripts/fidelity/compare.py --anchor ~/sam-anchor [--rooms SmallEmpty,...]
+      [--n 3000] [--layouts 20] [--actions 30] [--out fidelity-out] [--reuse]
+
+--anchor is a folder where ../shared/anchor/build.sh built the authors' environment (their
+environment.py, unmodified, with pybullet from the bullet3 sources). Two comparisons, each run
+for every room, the authors' side through authors_env.py and ours through sam_fidelity_probe:
+
+1. Trajectories: the authors' environment plays --actions uniformly random actions in each of
+   --layouts layouts (straight-line movement, so that the plan does not depend on what the robot
+   has mapped); before every action their scene (obstacles, robot and cube poses) is recorded,
+   and ours plays the same action from exactly that scene. Per action: the difference of the
+   robot's end pose and of the physics steps taken.
+2. Statistics: --n uniformly random actions with each room's paper config on each side (their
+   layouts and ours are drawn independently); the table of fidelity_records.summarize().
+
+Prints Markdown (the tables that go into docs/SIMULATION.md) and writes every record under --out.
+--reuse keeps record files that already exist there (the authors' side is slow: ~0.1 s a step).
+"""
+import argparse
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+import fidelity_records  # noqa: E402
+
+ROOMS = ['SmallEmpty', 'SmallColumns', 'LargeColumns', 'LargeDivider']
+# Done-when thresholds of issue #8.
+POSE_TOLERANCE_M = 0.003
+HEADING_TOLERANCE_RAD = math.radians(1)
+PHYSICS_STEPS_TOLERANCE = 0.10
+STATISTIC_TOLERANCE = 0.10
+NO_CUBE_CONTACT_M = 1e-4  # an action moved no cube by more than this in the authors' run
+
+
+def run_to_file(command, path, reuse):
+    if reuse and path.exists() and path.stat().st_size > 0:
+        return
+    tmp = path.with_suffix('.partial')
+    with open(tmp, 'w') as out:
+        result = subprocess.run(command, stdout=out, stderr=subprocess.PIPE, text=True)
+    if result.returncode != 0:
+        sys.exit(f'compare.py: {" ".join(map(str, command))} failed ({result.returncode}):\n{result.stderr[-2000:]}')
+    os.replace(tmp, path)
+
+
+def read_records(path):
+    with open(path) as f:
+        return [json.loads(line) for line in f if line.strip()]
+
+
+def our_scene(authors_scene):
+    pose = lambda x, y, h: {'x_m': x, 'y_m': y, 'heading_rad': h}  # noqa: E731
+    obstacles = []
+    for item in authors_scene['obstacles']:
+        obstacle = dict(pose(item['x_m'], item['y_m'], item['heading_rad']), kind=item['kind'])
+        if item['kind'] == 'box':
+            obstacle.update(length_m=item['length_m'], width_m=item['width_m'])
+        obstacles.append(obstacle)
+    return {'room_length_m': authors_scene['room_length_m'], 'room_width_m': authors_scene['room_width_m'],
+            'obstacles': obstacles, 'robot': pose(*authors_scene['robot']),
+            'cubes': [pose(c[1], c[2], c[4]) for c in authors_scene['cubes']]}
+
+
+def compare_trajectories(authors, ours):
+    by_key = {(r['layout'], r['index']): r for r in ours}
+    rows = []
+    for theirs in authors:
+        mine = by_key[(theirs['layout'], theirs['index'])]
+        (x0, y0, h0), (x1, y1, h1) = theirs['robot_after'], mine['robot_after']
+        rows.append({
+            'position_error_m': math.hypot(x1 - x0, y1 - y0),
+            'heading_error_rad': abs(math.remainder(h1 - h0, 2 * math.pi)),
+            'physics_steps': (theirs['physics_steps'], mine['physics_steps']),
+            'no_cube_contact': theirs['cube_displacement_m'] < NO_CUBE_CONTACT_M,
+            'collision': (theirs['collision'], mine['collision']),
+        })
+    return rows
+
+
+def trajectory_summary(rows):
+    free = [r for r in rows if r['no_cube_contact']]
+
+    def within(r):
+        return r['position_error_m'] <= POSE_TOLERANCE_M and r['heading_error_rad'] <= HEADING_TOLERANCE_RAD
+
+    def steps_within(r):
+        theirs, mine = r['physics_steps']
+        return abs(mine - theirs) <= PHYSICS_STEPS_TOLERANCE * theirs
+
+    return {
+        'actions': len(rows),
+        'no_cube_contact': len(free),
+        'pose_within': sum(map(within, free)) / max(1, len(free)),
+        'steps_within': sum(map(steps_within, free)) / max(1, len(free)),
+        'median_position_error_mm_free': 1000 * statistics.median(r['position_error_m'] for r in free) if free else float('nan'),
+        'p90_position_error_mm_free': 1000 * fidelity_records.percentile([r['position_error_m'] for r in free], 90),
+        'median_position_error_mm_all': 1000 * statistics.median(r['position_error_m'] for r in rows),
+        'median_heading_error_deg_all': math.degrees(statistics.median(r['heading_error_rad'] for r in rows)),
+        'collision_agreement': sum(a == b for a, b in (r['collision'] for r in rows)) / len(rows),
+    }
+
+
+def ratio_ok(ours, theirs):
+    return theirs != 0 and abs(ours - theirs) <= STATISTIC_TOLERANCE * abs(theirs)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument('--anchor', required=True)
+    parser.add_argument('--rooms', default=','.join(ROOMS))
+    parser.add_argument('--n', type=int, default=3000)
+    parser.add_argument('--layouts', type=int, default=20)
+    parser.add_argument('--actions', type=int, default=30)
+    parser.add_argument('--seed', type=int, default=0)
+    parser.add_argument('--probe', default=str(HERE.parent.parent / 'build' / 'server' / 'tools' / 'sam_fidelity_probe'))
+    parser.add_argument('--out', default='fidelity-out')
+    parser.add_argument('--reuse', action='store_true')
+    parser.add_argument('--skip-statistics', action='store_true')
+    args = parser.parse_args()
+    rooms = args.rooms.split(',')
+    unknown = [room for room in rooms if room not in ROOMS]
+    if unknown:
+        parser.error(f'--rooms: {unknown} unknown; the rooms are {ROOMS}')
+    if not Path(args.probe).exists():
+        parser.error(f'--probe {args.probe} does not exist; build it (ninja -C build sam_fidelity_probe)')
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    authors_env = [sys.executable, str(HERE / 'authors_env.py'), '--anchor', args.anchor]
+
+    print('## Trajectories: the same scene and action on both sides\n')
+    print(f'{args.layouts} layouts x {args.actions} random actions per room, straight-line movement. '
+          f'"No cube contact": the action moved no cube in the authors\' run. Tolerances: '
+          f'{1000 * POSE_TOLERANCE_M:g} mm and {math.degrees(HEADING_TOLERANCE_RAD):g} degree, physics steps within '
+          f'{100 * PHYSICS_STEPS_TOLERANCE:g}%.\n')
+    print('| room | actions (no cube contact) | end pose within tolerance | physics steps within 10% | '
+          'median / p90 position error, no contact | median position / heading error, all | same collision flag |')
+    print('| --- | --- | --- | --- | --- | --- | --- |')
+    for room in rooms:
+        authors_path = out / f'authors_cases_{room}.jsonl'
+        run_to_file(authors_env + ['cases', '--env', room, '--layouts', str(args.layouts), '--actions', str(args.actions),
+                                   '--seed', str(args.seed), '--straight'], authors_path, args.reuse)
+        authors = read_records(authors_path)
+        cases_path = out / f'our_cases_input_{room}.jsonl'
+        with open(cases_path, 'w') as f:
+            for record in authors:
+                f.write(json.dumps({'env': room, 'layout': record['layout'], 'index': record['index'],
+                                    'action': record['action'], 'scene': our_scene(record['scene'])}) + '\n')
+        ours_path = out / f'our_cases_{room}.jsonl'
+        run_to_file([args.probe, 'cases', '--cases', str(cases_path), '--straight'], ours_path, False)
+        s = trajectory_summary(compare_trajectories(authors, read_records(ours_path)))
+        print(f"| {room} | {s['actions']} ({s['no_cube_contact']}) | {100 * s['pose_within']:.1f}% | "
+              f"{100 * s['steps_within']:.1f}% | {s['median_position_error_mm_free']:.2f} / "
+              f"{s['p90_position_error_mm_free']:.2f} mm | {s['median_position_error_mm_all']:.2f} mm / "
+              f"{s['median_heading_error_deg_all']:.2f} deg | {100 * s['collision_agreement']:.1f}% |", flush=True)
+    if args.skip_statistics:
+        return
+
+    print(f'\n## Statistics: {args.n} uniformly random actions per room, paper configs\n')
+    summaries = {}
+    for room in rooms:
+        authors_path = out / f'authors_random_{room}.jsonl'
+        run_to_file(authors_env + ['random', '--env', room, '--n', str(args.n), '--seed', str(args.seed)], authors_path,
+                    args.reuse)
+        ours_path = out / f'our_random_{room}.jsonl'
+        run_to_file([args.probe, 'random', '--env', room, '--n', str(args.n), '--seed', str(args.seed)], ours_path, False)
+        summaries[room] = (fidelity_records.summarize(read_records(ours_path)),
+                           fidelity_records.summarize(read_records(authors_path)))
+    rows = [
+        ('collision rate', 'collision_rate', '{:.3f}'),
+        ('distance per step without collision (m)', 'distance_per_free_step_m', '{:.3f}'),
+        ('physics steps per action, mean', 'physics_steps_mean', '{:.0f}'),
+        ('physics steps per action, median', 'physics_steps_median', '{:.0f}'),
+        ('physics steps per action, p90', 'physics_steps_p90', '{:.0f}'),
+        ('cube displacement per step (m)', 'cube_displacement_per_step_m', '{:.4f}'),
+        ('cubes delivered per 100 steps', 'cubes_per_100_steps', '{:.2f}'),
+        ('non-movement rate', 'nonmovement_rate', '{:.3f}'),
+        ('median step, wall (ms)', 'median_step_ms', '{:.2f}'),
+        ('median step, CPU (ms)', 'median_step_cpu_ms', '{:.2f}'),
+    ]
+    print('| ours / authors\' | ' + ' | '.join(rooms) + ' |')
+    print('| --- |' + ' --- |' * len(rooms))
+    failures = []
+    for label, key, fmt in rows:
+        cells = []
+        for room in rooms:
+            ours, theirs = summaries[room]
+            cell = f'{fmt.format(ours[key])} / {fmt.format(theirs[key])}'
+            if key == 'cubes_per_100_steps':
+                # within two standard errors of theirs
+                ok = abs(ours[key] - theirs[key]) <= 2 * theirs['cubes_per_100_steps_se']
+            elif key.startswith('median_step'):
+                ok = True
+            else:
+                ok = ratio_ok(ours[key], theirs[key])
+            if not ok:
+                cell += ' **x**'
+                failures.append(f'{room} {label}')
+            cells.append(cell)
+        print(f'| {label} | ' + ' | '.join(cells) + ' |')
+    speedups = ' | '.join(f"{summaries[r][1]['median_step_cpu_ms'] / summaries[r][0]['median_step_cpu_ms']:.0f}x"
+                          for r in rooms)
+    print(f'| speed-up of the median step (CPU) | {speedups} |')
+    print('\n**x**: outside ±10% of the authors\' figure (cubes per 100 steps: outside two standard errors).')
+    print('Failures: ' + (', '.join(failures) if failures else 'none'))
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,155 @@
+// Our side of the fidelity comparison with the authors' environment (scripts/fidelity/): writes
+// one JSON line per action with the fields of scripts/fidelity/fidelity_records.py.
+//   sam_fidelity_probe random --env SmallEmpty --n 3000 --seed 0 > steps.jsonl
+//       uniformly random actions with the room's paper config (an episode that ends is reset)
+//   sam_fidelity_probe cases --cases cases.jsonl [--straight] > results.jsonl
+//       each input line {"env", "scene" (explicit_scene.h's JSON), "action", ...} is played from
+//       exactly that scene; the input's other fields are passed through
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "server/sim/environment.h"
+#include "server/sim/explicit_scene.h"
+#include "server/sim/geometry.h"
+
+namespace {
+
+using Json = nlohmann::json;
+using sam::sim::Environment;
+
+double ThreadCpuMs() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return now.tv_sec * 1e3 + now.tv_nsec / 1e6;
+}
+
+// Steps once and describes the step as fidelity_records.py's STEP_FIELDS.
+Json StepRecord(Environment& env, int action) {
+  const sam::sim::SceneSnapshot before = env.Scene();
+  const double cpu_start_ms = ThreadCpuMs();
+  const auto wall_start = std::chrono::steady_clock::now();
+  const sam::sim::StepResult result = env.Step(action);
+  const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count();
+  const double cpu_ms = ThreadCpuMs() - cpu_start_ms;
+  const sam::sim::SceneSnapshot after = env.Scene();
+  double displacement_m = 0.0;
+  Json cubes_after = Json::array();
+  for (std::size_t c = 0; c < after.cubes.size(); ++c) {
+    if (after.cubes[c].removed) continue;
+    const sam::sim::Pose2& pose = after.cubes[c].pose;
+    cubes_after.push_back({static_cast<int>(c), pose.x_m, pose.y_m, after.cubes[c].z_m, pose.heading_rad});
+    if (!before.cubes[c].removed) displacement_m += sam::sim::Distance(before.cubes[c].pose.position(), pose.position());
+  }
+  const sam::sim::StepInfo& info = result.info;
+  return Json{{"action", action},
+              {"collision", info.collision},
+              {"distance_m", info.distance_m},
+              {"physics_steps", info.physics_steps},
+              {"cube_displacement_m", displacement_m},
+              {"cubes", info.cubes},
+              {"nonmovement", info.nonmovement},
+              {"reward", info.reward},
+              {"done", info.done},
+              {"step_ms", wall_ms},
+              {"step_cpu_ms", cpu_ms},
+              {"robot_after", {after.robot.x_m, after.robot.y_m, after.robot.heading_rad}},
+              {"cubes_after", cubes_after}};
+}
+
+int RunRandom(const std::string& env_name, int n, std::uint64_t seed) {
+  Environment env(sam::sim::PresetConfig(env_name));
+  std::mt19937_64 random(seed);
+  std::uniform_int_distribution<int> random_action(0, env.spec().num_actions - 1);
+  env.Reset(seed);
+  for (int s = 0; s < n; ++s) {
+    Json record = StepRecord(env, random_action(random));
+    record["env"] = env_name;
+    std::cout << record.dump() << '\n';
+    if (record["done"].get<bool>()) env.Reset();
+  }
+  return 0;
+}
+
+int RunCases(const std::string& cases_path, bool straight) {
+  std::ifstream cases(cases_path);
+  if (!cases) {
+    std::cerr << "sam_fidelity_probe: cannot read --cases " << cases_path << "\n";
+    return 2;
+  }
+  std::map<std::string, std::unique_ptr<Environment>> envs;
+  std::string line;
+  int line_number = 0;
+  while (std::getline(cases, line)) {
+    ++line_number;
+    if (line.empty()) continue;
+    const std::string where = cases_path + ":" + std::to_string(line_number);
+    Json input;
+    try {
+      input = Json::parse(line);
+    } catch (const Json::parse_error& error) {
+      std::cerr << "sam_fidelity_probe: " << where << " is not JSON: " << error.what() << "\n";
+      return 2;
+    }
+    if (!input.contains("env") || !input["env"].is_string() || !input.contains("scene") ||
+        !input.contains("action") || !input["action"].is_number_integer()) {
+      std::cerr << "sam_fidelity_probe: " << where << " needs \"env\" (a preset), \"scene\" and \"action\"\n";
+      return 2;
+    }
+    const std::string env_name = input["env"].get<std::string>();
+    auto& env = envs[env_name];
+    if (!env) {
+      sam::sim::EnvConfig config = sam::sim::PresetConfig(env_name);
+      if (straight) config.use_shortest_path_movement = false;
+      env = std::make_unique<Environment>(config);
+    }
+    env->ResetToScene(sam::sim::ParseExplicitScene(input["scene"].dump()));
+    const int action = input["action"].get<int>();
+    if (action < 0 || action >= env->spec().num_actions) {
+      std::cerr << "sam_fidelity_probe: " << where << ": action " << action << " is outside [0, "
+                << env->spec().num_actions << ")\n";
+      return 2;
+    }
+    Json record = StepRecord(*env, action);
+    for (const auto& [key, value] : input.items()) {
+      if (key != "scene" && !record.contains(key)) record[key] = value;
+    }
+    std::cout << record.dump() << '\n';
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"sam_fidelity_probe: per-action records of our simulation for scripts/fidelity"};
+  app.require_subcommand(1);
+  std::string env_name = "SmallEmpty";
+  int n = 3000;
+  std::uint64_t seed = 0;
+  auto* random = app.add_subcommand("random", "uniformly random actions with the room's paper config");
+  random->add_option("--env", env_name, "environment preset")->check(CLI::IsMember(sam::sim::PresetNames()));
+  random->add_option("--n", n, "actions")->check(CLI::PositiveNumber);
+  random->add_option("--seed", seed, "seed of the layouts and of the actions");
+  std::string cases_path;
+  bool straight = false;
+  auto* cases = app.add_subcommand("cases", "replay each case's action from its scene");
+  cases->add_option("--cases", cases_path, "JSON lines with env, scene and action")->required();
+  cases->add_flag("--straight", straight, "straight-line movement (no shortest paths), as the cases were recorded");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return random->parsed() ? RunRandom(env_name, n, seed) : RunCases(cases_path, straight);
+  } catch (const sam::sim::ConfigError& error) {
+    std::cerr << "sam_fidelity_probe: " << error.what() << "\n";
+    return 2;
+  }
+}
