@@ -1,0 +1,3 @@
+# The robot bridge: each part in its own folder.
+add_subdirectory(robots)
+add_subdirectory(control)

@@ -1,0 +1,1 @@
+# The closed-loop waypoint controller: tracked poses in, wheel speeds out.
