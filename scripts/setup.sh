@@ -28,7 +28,7 @@ while [ $# -gt 0 ]; do
 done
 
 build_packages=(
-  build-essential cmake ninja-build pkg-config git openssl
+  build-essential cmake ninja-build pkg-config git openssl libssl-dev
   libbullet-dev
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
   libtorch-dev libopenblas0-openmp

@@ -1,0 +1,149 @@
+#include "robot_bridge/robots/vector_driver.h"
+
+#include <chrono>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "tests/robot_bridge/robots/fake_vector_server.h"
+
+namespace sam::bridge {
+namespace {
+
+using testing::CertificateAndKey;
+using testing::FakeVectorServer;
+using testing::MakeSelfSignedCertificate;
+namespace vector_api = Anki::Vector::external_interface;
+
+constexpr char kName[] = "Vector-T3ST";
+constexpr char kGuid[] = "Zm9vYmFyMTIzNDU2Nzg5MA==";
+
+const RobotLimits kLimits{.max_wheel_speed_m_per_s = 0.15, .max_turn_rate_rad_per_s = 2.0,
+                          .max_wheel_acceleration_m_per_s2 = 0.5, .track_width_m = 0.048};
+
+VectorEndpoint EndpointFor(const FakeVectorServer& server, const std::string& cert_pem, std::string guid = kGuid,
+                           std::string name = kName) {
+  return {std::move(name), server.address(), cert_pem, "the test certificate", std::move(guid)};
+}
+
+VectorDriverOptions FastOptions() { return {.connect_timeout_s = 2.0, .control_grant_timeout_s = 2.0, .call_timeout_s = 1.0}; }
+
+std::string ConnectError(const VectorEndpoint& endpoint, const VectorDriverOptions& options) {
+  try {
+    VectorDriver driver(endpoint, kLimits, options);
+  } catch (const RobotError& error) {
+    return error.what();
+  }
+  return "connected";
+}
+
+class VectorDriverTest : public ::testing::Test {
+ protected:
+  const CertificateAndKey tls_ = MakeSelfSignedCertificate(kName);
+};
+
+TEST_F(VectorDriverTest, HoldsControlAndSendsWheelSpeedsInMillimetresWithTheToken) {
+  FakeVectorServer server(tls_, kGuid);
+  VectorDriver driver(EndpointFor(server, tls_.cert_pem), kLimits, FastOptions());
+  FakeVectorServer::Record record = server.record();
+  ASSERT_EQ(record.control_requests.size(), 1u);
+  EXPECT_EQ(record.control_requests[0], vector_api::ControlRequest::DEFAULT);
+  EXPECT_TRUE(record.control_stream_open);
+  EXPECT_FALSE(driver.Fault().has_value());
+
+  EXPECT_TRUE(driver.SetWheelSpeeds(0.1, -0.05));
+  EXPECT_TRUE(driver.SetWheelSpeeds(0.5, -0.4));  // beyond the 0.15 m/s limit
+  record = server.record();
+  ASSERT_EQ(record.drives.size(), 2u);
+  EXPECT_FLOAT_EQ(record.drives[0].left_wheel_mmps(), 100.0f);
+  EXPECT_FLOAT_EQ(record.drives[0].right_wheel_mmps(), -50.0f);
+  EXPECT_FLOAT_EQ(record.drives[0].left_wheel_mmps2(), 500.0f);
+  EXPECT_FLOAT_EQ(record.drives[0].right_wheel_mmps2(), 500.0f);
+  EXPECT_FLOAT_EQ(record.drives[1].left_wheel_mmps(), 150.0f);
+  EXPECT_FLOAT_EQ(record.drives[1].right_wheel_mmps(), -150.0f);
+  EXPECT_EQ(record.unauthenticated_calls, 0);
+}
+
+TEST_F(VectorDriverTest, StopZeroesTheWheelsAndClosingReleasesControl) {
+  FakeVectorServer server(tls_, kGuid);
+  {
+    VectorDriver driver(EndpointFor(server, tls_.cert_pem), kLimits, FastOptions());
+    driver.SetWheelSpeeds(0.1, 0.1);
+    driver.Stop("test stop");
+    FakeVectorServer::Record record = server.record();
+    ASSERT_EQ(record.drives.size(), 2u);
+    EXPECT_FLOAT_EQ(record.drives[1].left_wheel_mmps(), 0.0f);
+    EXPECT_FLOAT_EQ(record.drives[1].right_wheel_mmps(), 0.0f);
+    EXPECT_EQ(record.stop_all_motors, 1);
+    EXPECT_FALSE(driver.SetWheelSpeeds(0.1, 0.1));  // latched
+    EXPECT_EQ(server.record().drives.size(), 2u);
+    driver.Resume();
+    EXPECT_TRUE(driver.SetWheelSpeeds(0.1, 0.1));
+  }
+  EXPECT_TRUE(server.WaitFor([](const FakeVectorServer::Record& r) { return !r.control_stream_open; }));
+  const FakeVectorServer::Record record = server.record();
+  EXPECT_EQ(record.control_releases, 1);
+  EXPECT_EQ(record.stop_all_motors, 2);  // the stop on closing
+  EXPECT_FLOAT_EQ(record.drives.back().left_wheel_mmps(), 0.0f);
+  EXPECT_FLOAT_EQ(record.drives.back().right_wheel_mmps(), 0.0f);
+}
+
+TEST_F(VectorDriverTest, AWrongGuidIsRefusedWithAClearError) {
+  FakeVectorServer server(tls_, kGuid);
+  const std::string error = ConnectError(EndpointFor(server, tls_.cert_pem, "not-the-guid"), FastOptions());
+  EXPECT_NE(error.find("refused the guid"), std::string::npos) << error;
+  EXPECT_NE(error.find(kName), std::string::npos) << error;
+  EXPECT_GE(server.record().unauthenticated_calls, 1);
+  EXPECT_TRUE(server.record().control_requests.empty());
+}
+
+TEST_F(VectorDriverTest, ADriverPinnedToAnotherCertificateDoesNotConnect) {
+  FakeVectorServer server(tls_, kGuid);
+  const CertificateAndKey other = MakeSelfSignedCertificate(kName);  // same name, another key
+  VectorDriverOptions options = FastOptions();
+  options.connect_timeout_s = 1.0;
+  const std::string error = ConnectError(EndpointFor(server, other.cert_pem), options);
+  EXPECT_NE(error.find("no TLS connection to Vector 'Vector-T3ST' at " + server.address()), std::string::npos) << error;
+  EXPECT_EQ(server.record().unauthenticated_calls, 0);
+  EXPECT_TRUE(server.record().control_requests.empty());
+}
+
+TEST_F(VectorDriverTest, TheTargetNameMustBeTheNameInTheCertificate) {
+  FakeVectorServer server(tls_, kGuid);
+  VectorDriverOptions options = FastOptions();
+  options.connect_timeout_s = 1.0;
+  const std::string error = ConnectError(EndpointFor(server, tls_.cert_pem, kGuid, "Vector-0THR"), options);
+  EXPECT_NE(error.find("no TLS connection"), std::string::npos) << error;
+  EXPECT_TRUE(server.record().control_requests.empty());
+}
+
+TEST_F(VectorDriverTest, ControlNotGrantedInTimeIsAnError) {
+  FakeVectorServer server(tls_, kGuid, /*grants_control=*/false);
+  VectorDriverOptions options = FastOptions();
+  options.control_grant_timeout_s = 0.3;
+  const auto start = std::chrono::steady_clock::now();
+  const std::string error = ConnectError(EndpointFor(server, tls_.cert_pem), options);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+  EXPECT_NE(error.find("did not grant behavior control within 0.3"), std::string::npos) << error;
+  EXPECT_EQ(server.record().control_requests.size(), 1u);
+  EXPECT_TRUE(server.WaitFor([](const FakeVectorServer::Record& r) { return !r.control_stream_open; }));
+}
+
+TEST_F(VectorDriverTest, LosingControlIsReportedAndRefusesToDrive) {
+  FakeVectorServer server(tls_, kGuid);
+  VectorDriver driver(EndpointFor(server, tls_.cert_pem), kLimits, FastOptions());
+  server.LoseControl();
+  for (int i = 0; i < 200 && !driver.Fault(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(driver.Fault().has_value());
+  EXPECT_NE(driver.Fault()->find("took behavior control back"), std::string::npos) << *driver.Fault();
+  try {
+    driver.SetWheelSpeeds(0.1, 0.1);
+    ADD_FAILURE() << "drove without control";
+  } catch (const RobotError& error) {
+    EXPECT_NE(std::string(error.what()).find("cannot be driven"), std::string::npos) << error.what();
+  }
+  EXPECT_TRUE(server.record().drives.empty());
+}
+
+}  // namespace
+}  // namespace sam::bridge
