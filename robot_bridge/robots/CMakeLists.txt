@@ -19,8 +19,10 @@ protobuf_generate(TARGET sam_vector_proto LANGUAGE grpc APPEND_PATH
 
 add_library(sam_bridge_robots
   ini_file.cpp
+  kinematic_plant.cpp
   robot_config.cpp
   robot_driver.cpp
+  simulated_diff_drive_robot.cpp
   vector_driver.cpp
   vector_sdk_config.cpp
 )

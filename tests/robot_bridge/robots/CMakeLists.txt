@@ -7,6 +7,7 @@ add_executable(sam_bridge_robots_tests
   robot_config_test.cpp
   robot_driver_test.cpp
   self_signed_certificate.cpp
+  simulated_diff_drive_robot_test.cpp
   vector_driver_test.cpp
   vector_sdk_config_test.cpp
 )
