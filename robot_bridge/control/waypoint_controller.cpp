@@ -13,6 +13,8 @@ double Dot(sim::Vec2 a, sim::Vec2 b) { return a.x_m * b.x_m + a.y_m * b.y_m; }
 sim::Vec2 Minus(sim::Vec2 a, sim::Vec2 b) { return {a.x_m - b.x_m, a.y_m - b.y_m}; }
 double Bearing(sim::Vec2 from, sim::Vec2 to) { return std::atan2(to.y_m - from.y_m, to.x_m - from.x_m); }
 
+constexpr double kOdometryStep_m = 0.005;
+
 }  // namespace
 
 std::string_view ControlOutcomeName(ControlOutcome outcome) {
@@ -38,7 +40,7 @@ void WaypointController::Start(const std::vector<sim::Vec2>& waypoints_m, bool b
   phase_ = ControlPhase::kTurning;
   outcome_ = ControlOutcome::kActive;
   stop_requested_ = false;
-  last_pose_.reset();
+  odometry_anchor_.reset();
   distance_driven_m_ = 0.0;
   commanded_history_.clear();
 }
@@ -57,8 +59,12 @@ ControlCommand WaypointController::Update(const sim::Pose2& robot, double pose_s
     commanded_history_.clear();
     return {WheelSpeeds{}, ControlOutcome::kActive, true};
   }
-  if (last_pose_) distance_driven_m_ += sim::Distance(last_pose_->position(), robot.position());
-  last_pose_ = robot;
+  // Counted in steps of a few millimetres, so that tracking jitter does not add up to distance.
+  if (!odometry_anchor_) odometry_anchor_ = robot.position();
+  if (sim::Distance(*odometry_anchor_, robot.position()) >= kOdometryStep_m) {
+    distance_driven_m_ += sim::Distance(*odometry_anchor_, robot.position());
+    odometry_anchor_ = robot.position();
+  }
 
   const std::size_t last = waypoints_m_.size() - 1;
   while (true) {
@@ -94,14 +100,25 @@ ControlCommand WaypointController::Update(const sim::Pose2& robot, double pose_s
     const double min_rate = std::min(options_.min_turn_rate_rad_per_s, limits_.max_turn_rate_rad_per_s);
     wheels = Wheels(0.0, std::abs(turn_rad_per_s) < min_rate ? std::copysign(min_rate, error_rad) : turn_rad_per_s);
   } else {
-    double fraction = 1.0;
-    if (target_ == last) {
-      fraction = std::clamp(distance_m / options_.slow_down_distance_m, options_.min_speed_fraction, 1.0);
-    }
+    const double fraction =
+        std::clamp(DistanceToNextStop_m(robot.position()) / options_.slow_down_distance_m, options_.min_speed_fraction, 1.0);
     wheels = Wheels(direction * fraction * limits_.max_wheel_speed_m_per_s, turn_rad_per_s);
   }
   if (Blocked(robot, now_s)) return Finish(ControlOutcome::kBlocked);
   return {wheels, ControlOutcome::kActive, false};
+}
+
+// Along the path to the last waypoint or, before it, to the first waypoint where the path turns
+// so sharply that the robot will stop there and turn in place.
+double WaypointController::DistanceToNextStop_m(sim::Vec2 robot) const {
+  double distance_m = sim::Distance(robot, waypoints_m_[target_]);
+  for (std::size_t k = target_; k + 1 < waypoints_m_.size(); ++k) {
+    const double turn_rad = std::abs(sim::HeadingDifference(Bearing(waypoints_m_[k - 1], waypoints_m_[k]),
+                                                            Bearing(waypoints_m_[k], waypoints_m_[k + 1])));
+    if (turn_rad > options_.return_heading_rad) break;
+    distance_m += sim::Distance(waypoints_m_[k], waypoints_m_[k + 1]);
+  }
+  return distance_m;
 }
 
 // Wheel speeds for a body velocity; the turn keeps its rate and the forward speed gives way when a
@@ -122,9 +139,15 @@ bool WaypointController::Blocked(const sim::Pose2& robot, double now_s) {
   }
   const Sample& oldest = commanded_history_.front();
   if (now_s - oldest.time_s < options_.blocked_after_s) return false;
-  const bool moved = sim::Distance(oldest.pose.position(), robot.position()) > options_.progress_distance_m ||
-                     std::abs(sim::HeadingDifference(oldest.pose.heading_rad, robot.heading_rad)) > options_.progress_turn_rad;
-  return !moved;
+  // Progress is leaving the neighbourhood of where the window began at any time in it: a robot
+  // that turned one way and then back has made progress although it ends where it began.
+  for (const Sample& sample : commanded_history_) {
+    if (sim::Distance(oldest.pose.position(), sample.pose.position()) > options_.progress_distance_m ||
+        std::abs(sim::HeadingDifference(oldest.pose.heading_rad, sample.pose.heading_rad)) > options_.progress_turn_rad) {
+      return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace sam::bridge

@@ -26,12 +26,12 @@ struct WaypointControllerOptions {
   double return_heading_rad = 0.524;        // driving stops and turns in place again past 30°
   double heading_gain_per_s = 3.0;          // turn rate per radian of heading error
   double min_turn_rate_rad_per_s = 0.3;     // turning in place no slower than this
-  double slow_down_distance_m = 0.08;       // within this of the last waypoint the speed falls linearly
+  double slow_down_distance_m = 0.08;       // within this of a stop (the last waypoint or a sharp turn) the speed falls linearly
   double min_speed_fraction = 0.1;          // ... down to this fraction of the top speed
   double reverse_near_goal_m = 0.03;        // this close to the goal, back up to it rather than turn round
   double blocked_after_s = 1.5;             // commanded for this long with no progress: blocked
-  double progress_distance_m = 0.01;        // progress is moving this far ...
-  double progress_turn_rad = 0.1;           // ... or turning this much within blocked_after_s
+  double progress_distance_m = 0.01;        // progress is getting this far from where the window began ...
+  double progress_turn_rad = 0.1;           // ... or turning this far from it, within blocked_after_s
   double timeout_s = 30.0;                  // the whole action
   double pose_timeout_s = 0.5;              // an older pose stops the wheels until a fresh one comes
 };
@@ -65,12 +65,13 @@ class WaypointController {
   ControlOutcome outcome() const { return outcome_; }
   ControlPhase phase() const { return phase_; }
   std::size_t target_index() const { return target_; }  // the waypoint driven to now
-  double distance_driven_m() const { return distance_driven_m_; }
+  double distance_driven_m() const { return distance_driven_m_; }  // from tracked poses, to 5 mm
   double elapsed_s(double now_s) const { return now_s - start_s_; }
 
  private:
   ControlCommand Finish(ControlOutcome outcome);
   WheelSpeeds Wheels(double forward_m_per_s, double turn_rad_per_s) const;
+  double DistanceToNextStop_m(sim::Vec2 robot) const;
   bool Blocked(const sim::Pose2& robot, double now_s);
 
   const RobotLimits limits_;
@@ -82,7 +83,7 @@ class WaypointController {
   ControlPhase phase_ = ControlPhase::kTurning;
   ControlOutcome outcome_ = ControlOutcome::kStopped;
   std::atomic<bool> stop_requested_ = false;
-  std::optional<sim::Pose2> last_pose_;
+  std::optional<sim::Vec2> odometry_anchor_;
   double distance_driven_m_ = 0.0;
   struct Sample {
     double time_s;

@@ -32,7 +32,9 @@ VectorEndpoint EndpointFromSdkEntry(const VectorSdkEntry& entry, int port = 443)
 struct VectorDriverOptions {
   double connect_timeout_s = 10.0;
   double control_grant_timeout_s = 10.0;
-  double call_timeout_s = 1.0;  // each DriveWheels / StopAllMotors
+  // Each DriveWheels / StopAllMotors. Short: a stop from another thread waits for a drive call
+  // in flight, and every safety stop must reach the wheels within 0.5 s.
+  double call_timeout_s = 0.25;
 };
 
 class VectorDriver : public RobotDriver {
