@@ -5,6 +5,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include <spdlog/spdlog.h>
+
 namespace sam::bridge {
 
 namespace {
@@ -43,6 +45,7 @@ void WaypointController::Start(const std::vector<sim::Vec2>& waypoints_m, bool b
   odometry_anchor_.reset();
   distance_driven_m_ = 0.0;
   commanded_history_.clear();
+  waiting_for_pose_ = false;
 }
 
 ControlCommand WaypointController::Finish(ControlOutcome outcome) {
@@ -55,10 +58,17 @@ ControlCommand WaypointController::Update(const sim::Pose2& robot, double pose_s
   if (stop_requested_) return Finish(ControlOutcome::kStopped);
   if (now_s - start_s_ > options_.timeout_s) return Finish(ControlOutcome::kTimedOut);
   if (now_s - pose_stamp_s > options_.pose_timeout_s) {
+    if (!waiting_for_pose_) {
+      spdlog::warn("waypoint controller: stopping the wheels: the robot's pose is {:.2f} s old (more than {} s)",
+                   now_s - pose_stamp_s, options_.pose_timeout_s);
+    }
+    waiting_for_pose_ = true;
     // Not commanded while waiting: the wait is no lack of progress.
     commanded_history_.clear();
     return {WheelSpeeds{}, ControlOutcome::kActive, true};
   }
+  if (waiting_for_pose_) spdlog::info("waypoint controller: fresh robot poses again, driving on");
+  waiting_for_pose_ = false;
   // Counted in steps of a few millimetres, so that tracking jitter does not add up to distance.
   if (!odometry_anchor_) odometry_anchor_ = robot.position();
   if (sim::Distance(*odometry_anchor_, robot.position()) >= kOdometryStep_m) {

@@ -15,6 +15,7 @@
 
 #include "robot_bridge/robots/robot_driver.h"
 #include "robot_bridge/robots/robot_limits.h"
+#include "server/sim/environment.h"
 #include "server/sim/geometry.h"
 
 namespace sam::bridge {
@@ -55,8 +56,12 @@ class WaypointController {
   // was when planned), `backs_up_to_last_waypoint` as its flag (the last segment is driven
   // backwards). Throws std::invalid_argument for an empty list.
   void Start(const std::vector<sim::Vec2>& waypoints_m, bool backs_up_to_last_waypoint, double now_s);
+  // The same for what the mirror planned (sim::Environment's ActionPlan).
+  void Start(const sim::ActionPlan& plan, double now_s) { Start(plan.waypoints_m, plan.backs_up_to_last_waypoint, now_s); }
 
-  // One control step from the robot's tracked pose, seen at `pose_stamp_s`.
+  // One control step from the robot's tracked pose, seen at `pose_stamp_s`. A pose older than
+  // pose_timeout_s gives zero speeds (logged once, with the ages, when the wait begins); the
+  // action goes on when fresh poses come back, within its timeout.
   ControlCommand Update(const sim::Pose2& robot, double pose_stamp_s, double now_s);
 
   // Ends the action at the next Update with kStopped. Safe from any thread.
@@ -89,7 +94,8 @@ class WaypointController {
     double time_s;
     sim::Pose2 pose;
   };
-  std::deque<Sample> commanded_history_;  // poses while commanded, over the last blocked_after_s
+  std::deque<Sample> commanded_history_;
+  bool waiting_for_pose_ = false;  // poses while commanded, over the last blocked_after_s
 };
 
 }  // namespace sam::bridge

@@ -225,6 +225,18 @@ TEST(WaypointControllerTest, AStalePoseStopsTheWheelsUntilAFreshOneComes) {
   EXPECT_EQ(loop.controller().outcome(), ControlOutcome::kReached);
 }
 
+TEST(WaypointControllerTest, StartsFromTheMirrorsActionPlan) {
+  sim::ActionPlan plan;
+  plan.waypoints_m = {{0.0, 0.0}, {-0.03, 0.0}};
+  plan.backs_up_to_last_waypoint = true;
+  Loop loop({0.0, 0.0, 0.0}, 9);
+  loop.controller().Start(plan, loop.now_s());
+  while (loop.Step().outcome == ControlOutcome::kActive) {
+  }
+  EXPECT_EQ(loop.controller().outcome(), ControlOutcome::kReached);
+  EXPECT_LT(std::abs(loop.pose().heading_rad), 0.2);  // backed up, facing as before
+}
+
 TEST(WaypointControllerTest, ASingleWaypointIsReachedAtOnceAndNoneIsAnError) {
   WaypointController controller(kLimits);
   controller.Start({{0.1, 0.1}}, false, 0.0);

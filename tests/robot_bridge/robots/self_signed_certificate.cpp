@@ -24,7 +24,7 @@ std::string BioText(BIO* bio) {
 
 }  // namespace
 
-CertificateAndKey MakeSelfSignedCertificate(const std::string& name) {
+CertificateAndKey MakeSelfSignedCertificate(const std::string& name, bool name_in_common_name_only) {
   std::unique_ptr<EVP_PKEY, decltype(&EVP_PKEY_free)> key(EVP_EC_gen("P-256"), EVP_PKEY_free);
   Check(key != nullptr, "EVP_EC_gen");
   std::unique_ptr<X509, decltype(&X509_free)> cert(X509_new(), X509_free);
@@ -46,6 +46,7 @@ CertificateAndKey MakeSelfSignedCertificate(const std::string& name) {
   X509V3_set_ctx(&context, cert.get(), cert.get(), nullptr, nullptr, 0);
   const std::string extensions[][2] = {{"subjectAltName", "DNS:" + name}, {"basicConstraints", "critical,CA:TRUE"}};
   for (const auto& [extension_name, value] : extensions) {
+    if (name_in_common_name_only) break;
     X509_EXTENSION* extension = X509V3_EXT_conf(nullptr, &context, extension_name.c_str(), value.c_str());
     Check(extension != nullptr, "X509V3_EXT_conf");
     Check(X509_add_ext(cert.get(), extension, -1) == 1, "X509_add_ext");

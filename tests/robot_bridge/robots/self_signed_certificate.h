@@ -1,5 +1,6 @@
 // A self-signed TLS certificate made in memory for a test server: an EC P-256 key and a
-// certificate whose subject CN and DNS subject-alternative name are `name`.
+// certificate whose subject CN is `name`, with `name` also as its DNS subject-alternative name
+// and marked as a CA unless `name_in_common_name_only` (a bare self-signed leaf).
 #pragma once
 
 #include <string>
@@ -11,6 +12,6 @@ struct CertificateAndKey {
   std::string key_pem;
 };
 
-CertificateAndKey MakeSelfSignedCertificate(const std::string& name);
+CertificateAndKey MakeSelfSignedCertificate(const std::string& name, bool name_in_common_name_only = false);
 
 }  // namespace sam::bridge::testing

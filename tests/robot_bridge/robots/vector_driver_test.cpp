@@ -64,6 +64,14 @@ TEST_F(VectorDriverTest, HoldsControlAndSendsWheelSpeedsInMillimetresWithTheToke
   EXPECT_EQ(record.unauthenticated_calls, 0);
 }
 
+TEST_F(VectorDriverTest, ABareSelfSignedCertificateWithTheNameAsCommonNameIsPinnedToo) {
+  const CertificateAndKey bare = MakeSelfSignedCertificate(kName, /*name_in_common_name_only=*/true);
+  FakeVectorServer server(bare, kGuid);
+  VectorDriver driver(EndpointFor(server, bare.cert_pem), kLimits, FastOptions());
+  EXPECT_TRUE(driver.SetWheelSpeeds(0.02, 0.02));
+  EXPECT_EQ(server.record().drives.size(), 1u);
+}
+
 TEST_F(VectorDriverTest, StopZeroesTheWheelsAndClosingReleasesControl) {
   FakeVectorServer server(tls_, kGuid);
   {
