@@ -1,7 +1,9 @@
 #include "robot_bridge/robots/robot_driver.h"
 
 #include <cmath>
+#include <atomic>
 #include <limits>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -16,10 +18,14 @@ class RecordingDriver : public RobotDriver {
   RecordingDriver() : RobotDriver("recorder", RobotLimits{.max_wheel_speed_m_per_s = 0.1}) {}
   std::vector<WheelSpeeds> sent;
   int stops = 0;
+  std::size_t sent_before_stop = 0;
 
  protected:
   void SendWheelSpeeds(const WheelSpeeds& speeds) override { sent.push_back(speeds); }
-  void SendStop() override { ++stops; }
+  void SendStop() override {
+    ++stops;
+    sent_before_stop = sent.size();
+  }
 };
 
 TEST(RobotDriverTest, ClampsEachWheelToTheLimit) {
@@ -51,6 +57,21 @@ TEST(RobotDriverTest, StopLogsItsCauseAndLatchesUntilResume) {
   EXPECT_FALSE(driver.stopped());
   EXPECT_TRUE(driver.SetWheelSpeeds(0.05, 0.05));
   EXPECT_EQ(driver.sent.size(), 1u);
+}
+
+TEST(RobotDriverTest, AStopFromAnotherThreadIsNotUndoneByTheControlLoop) {
+  RecordingDriver driver;
+  std::atomic<bool> stopped = false;
+  std::thread control_loop([&] {
+    for (int i = 0; i < 100000 && !(stopped && i % 100 == 0 && driver.stopped()); ++i) driver.SetWheelSpeeds(0.05, 0.05);
+    for (int i = 0; i < 1000; ++i) driver.SetWheelSpeeds(0.05, 0.05);  // a loop that has not seen the stop
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  driver.Stop("SIGTERM");
+  stopped = true;
+  control_loop.join();
+  EXPECT_EQ(driver.stops, 1);
+  EXPECT_EQ(driver.sent.size(), driver.sent_before_stop);  // nothing sent after the stop
 }
 
 }  // namespace
