@@ -110,8 +110,12 @@ TEST(WaypointControllerTest, TurnsInPlaceFirstThenDrives) {
     if (command.outcome != ControlOutcome::kActive) break;
     EXPECT_LT(std::abs(loop.pose().x_m), 0.02);  // along the segment
     const double forward_m_per_s = (command.wheels.left_m_per_s + command.wheels.right_m_per_s) / 2;
-    if (to_goal_m < 0.02) EXPECT_LT(forward_m_per_s, 0.15 * 0.3) << "slower near the goal";
-    if (to_goal_m > 0.1) EXPECT_NEAR(forward_m_per_s, 0.15, 0.03) << "top speed away from it";
+    if (to_goal_m < 0.02) {
+      EXPECT_LT(forward_m_per_s, 0.15 * 0.3) << "slower near the goal";
+    }
+    if (to_goal_m > 0.1) {
+      EXPECT_NEAR(forward_m_per_s, 0.15, 0.03) << "top speed away from it";
+    }
   }
   EXPECT_EQ(loop.controller().outcome(), ControlOutcome::kReached);
   EXPECT_NEAR(loop.controller().distance_driven_m(), 0.3, 0.03);
