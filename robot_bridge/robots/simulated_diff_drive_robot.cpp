@@ -9,7 +9,6 @@ namespace sam::bridge {
 
 namespace {
 
-constexpr double kSubstep_s = 0.005;
 constexpr double kNoiseInterval_s = 0.01;
 
 double Approach(double value, double target, double max_change) {
@@ -43,9 +42,11 @@ void SimulatedDiffDriveRobot::Advance(double dt_s) {
   assert(dt_s >= 0);
   std::lock_guard lock(mutex_);
   const double end_s = time_s_ + dt_s;
+  const double substep_s = plant_.step_s();
+  assert(substep_s > 0);
   while (time_s_ < end_s) {
-    const bool last_step = end_s - time_s_ <= kSubstep_s;
-    const double step_s = last_step ? end_s - time_s_ : kSubstep_s;
+    const bool last_step = end_s - time_s_ <= substep_s;
+    const double step_s = last_step ? end_s - time_s_ : substep_s;
     while (!pending_.empty() && pending_.front().effective_s <= time_s_ + 1e-12) {
       target_ = pending_.front().speeds;
       pending_.pop_front();
