@@ -32,6 +32,9 @@ inline constexpr double kRobotCylinderOffset_m = -0.0135;
 inline constexpr double kRobotMass_kg = 0.1;
 inline constexpr double kRobotDriveForce_N = 10.0;
 inline constexpr double kRobotSettleForce_N = 500.0;
+// The fraction of its pose error the drive's constraint corrects per physics step (Bullet's
+// constraint ERP, which pybullet keeps): a target 5 mm ahead moves the robot 1 mm.
+inline constexpr double kDriveCorrectionPerStep = 0.2;
 
 // Movement
 inline constexpr double kMoveStep_m = 0.005;

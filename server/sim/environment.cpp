@@ -14,6 +14,7 @@
 #include "server/sim/rewards.h"
 #include "server/sim/shortest_path_field.h"
 #include "server/sim/state.h"
+#include "server/sim/text_values.h"
 #include "server/sim/world.h"
 
 namespace sam::sim {
@@ -244,6 +245,27 @@ class Environment::Impl {
     return observation_;
   }
 
+  void DriveRobotWithVelocity(double forward_m_per_s, double turn_rad_per_s, double duration_s) {
+    RequireWorld("DriveRobotWithVelocity");
+    if (!std::isfinite(forward_m_per_s) || !std::isfinite(turn_rad_per_s) || !std::isfinite(duration_s) ||
+        duration_s <= 0 || duration_s > 10) {
+      throw std::invalid_argument("Environment::DriveRobotWithVelocity: forward " + FormatDoubleText(forward_m_per_s) +
+                                  " m/s, turn " + FormatDoubleText(turn_rad_per_s) + " rad/s, duration " +
+                                  FormatDoubleText(duration_s) + " s: velocities must be finite and the duration in (0, 10] s");
+    }
+    const int steps = std::max(1, static_cast<int>(std::lround(duration_s / kPhysicsTimeStep_s)));
+    // The drive closes a fixed fraction of its error per step, so the target leads by 1/fraction steps.
+    const double lead = kPhysicsTimeStep_s / kDriveCorrectionPerStep;
+    for (int k = 0; k < steps; ++k) {
+      const Pose2 pose = world_->RobotPose();
+      const double heading = pose.heading_rad + turn_rad_per_s * kPhysicsTimeStep_s / 2;
+      const Pose2 target{pose.x_m + forward_m_per_s * lead * std::cos(heading),
+                         pose.y_m + forward_m_per_s * lead * std::sin(heading),
+                         WrapHeading(pose.heading_rad + turn_rad_per_s * lead)};
+      world_->Step(target, kRobotDriveForce_N);
+    }
+  }
+
   SceneSnapshot Scene() const {
     SceneSnapshot scene;
     scene.room_length_m = config_.room_length;
@@ -429,6 +451,9 @@ void Environment::RemoveCube(int cube_index) {
   impl_->world_->RemoveCube(cube_index);
 }
 const Observation& Environment::UpdateMapsFromCurrentPoses() { return impl_->UpdateMapsFromCurrentPoses(); }
+void Environment::DriveRobotWithVelocity(double forward_m_per_s, double turn_rad_per_s, double duration_s) {
+  impl_->DriveRobotWithVelocity(forward_m_per_s, turn_rad_per_s, duration_s);
+}
 ActionPlan Environment::PlanAction(int action) const { return impl_->PlanAction(action); }
 
 }  // namespace sam::sim

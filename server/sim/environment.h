@@ -166,6 +166,12 @@ class Environment {
   void RemoveCube(int cube_index);
   // Renders the camera from the current poses and updates the maps and the observation.
   const Observation& UpdateMapsFromCurrentPoses();
+  // For a world that stands in for a real one (the robot bridge's fake world): drives the robot
+  // at the given velocities for `duration_s` (whole physics steps, at least one) under physics,
+  // with the same 10 N drive as an action, so walls stop it and cubes are pushed; then lets
+  // nothing settle and updates no map. Throws std::invalid_argument for a non-finite value or a
+  // duration outside (0, 10] s, EpisodeStateError before the first Reset.
+  void DriveRobotWithVelocity(double forward_m_per_s, double turn_rad_per_s, double duration_s);
   // The target and waypoints `action` would use from the current state; moves nothing.
   ActionPlan PlanAction(int action) const;
 
