@@ -14,6 +14,7 @@
 #include "server/sim/rewards.h"
 #include "server/sim/shortest_path_field.h"
 #include "server/sim/state.h"
+#include "server/sim/text_values.h"
 #include "server/sim/world.h"
 
 namespace sam::sim {
@@ -69,13 +70,23 @@ class Environment::Impl {
     timings_ = StepTimings{};
     const auto start = Clock::now();
     if (seed) random_.Seed(*seed);
-    layout_ = GenerateRoomLayout(config_, random_);
+    return StartEpisode(GenerateRoomLayout(config_, random_), /*settle=*/true, start);
+  }
+
+  const Observation& ResetToScene(const ExplicitScene& scene) {
+    timings_ = StepTimings{};
+    const auto start = Clock::now();
+    return StartEpisode(LayoutFromScene(scene, config_), /*settle=*/false, start);
+  }
+
+  const Observation& StartEpisode(RoomLayout layout, bool settle, Clock::time_point start) {
+    layout_ = std::move(layout);
     {
       ScopedTimer timer(timings_.physics_ms);
       active_ = false;
       world_ = std::make_unique<World>(layout_);
       world_->SetAbandonFlag(abandon_);
-      world_->SettleUntilStill(kActionPhysicsStepLimit);
+      if (settle) world_->SettleUntilStill(kActionPhysicsStepLimit, random_);
     }
     {
       ScopedTimer timer(timings_.render_ms);
@@ -137,7 +148,7 @@ class Environment::Impl {
     try {
       Execute(plan, distance_m, physics_steps, info.collision);
       ScopedTimer timer(timings_.physics_ms);
-      physics_steps += world_->SettleUntilStill(kActionPhysicsStepLimit);
+      physics_steps += world_->SettleUntilStill(kActionPhysicsStepLimit, random_);
     } catch (const StepAbandonedError&) {
       active_ = false;
       throw;
@@ -232,6 +243,27 @@ class Environment::Impl {
     Observe();
     RefreshFieldsAndState();
     return observation_;
+  }
+
+  void DriveRobotWithVelocity(double forward_m_per_s, double turn_rad_per_s, double duration_s) {
+    RequireWorld("DriveRobotWithVelocity");
+    if (!std::isfinite(forward_m_per_s) || !std::isfinite(turn_rad_per_s) || !std::isfinite(duration_s) ||
+        duration_s <= 0 || duration_s > 10) {
+      throw std::invalid_argument("Environment::DriveRobotWithVelocity: forward " + FormatDoubleText(forward_m_per_s) +
+                                  " m/s, turn " + FormatDoubleText(turn_rad_per_s) + " rad/s, duration " +
+                                  FormatDoubleText(duration_s) + " s: velocities must be finite and the duration in (0, 10] s");
+    }
+    const int steps = std::max(1, static_cast<int>(std::lround(duration_s / kPhysicsTimeStep_s)));
+    // The drive closes a fixed fraction of its error per step, so the target leads by 1/fraction steps.
+    const double lead = kPhysicsTimeStep_s / kDriveCorrectionPerStep;
+    for (int k = 0; k < steps; ++k) {
+      const Pose2 pose = world_->RobotPose();
+      const double heading = pose.heading_rad + turn_rad_per_s * kPhysicsTimeStep_s / 2;
+      const Pose2 target{pose.x_m + forward_m_per_s * lead * std::cos(heading),
+                         pose.y_m + forward_m_per_s * lead * std::sin(heading),
+                         WrapHeading(pose.heading_rad + turn_rad_per_s * lead)};
+      world_->Step(target, kRobotDriveForce_N);
+    }
   }
 
   SceneSnapshot Scene() const {
@@ -357,7 +389,7 @@ class Environment::Impl {
         if (index == last) break;
         ++index;
       }
-      if (steps >= kActionPhysicsStepLimit) {
+      if (steps > kActionPhysicsStepLimit) {  // the authors' count: the 801st step ends it
         distance_m += Distance(w[index - 1], pose.position());
         break;
       }
@@ -389,6 +421,7 @@ Environment::~Environment() = default;
 const EnvConfig& Environment::config() const { return impl_->config_; }
 const EnvSpec& Environment::spec() const { return impl_->spec_; }
 const Observation& Environment::Reset(std::optional<std::uint64_t> seed) { return impl_->Reset(seed); }
+const Observation& Environment::ResetToScene(const ExplicitScene& scene) { return impl_->ResetToScene(scene); }
 StepResult Environment::Step(int action) { return impl_->Step(action); }
 void Environment::SetAbandonFlag(const std::atomic<bool>* flag) {
   impl_->abandon_ = flag;
@@ -418,6 +451,9 @@ void Environment::RemoveCube(int cube_index) {
   impl_->world_->RemoveCube(cube_index);
 }
 const Observation& Environment::UpdateMapsFromCurrentPoses() { return impl_->UpdateMapsFromCurrentPoses(); }
+void Environment::DriveRobotWithVelocity(double forward_m_per_s, double turn_rad_per_s, double duration_s) {
+  impl_->DriveRobotWithVelocity(forward_m_per_s, turn_rad_per_s, duration_s);
+}
 ActionPlan Environment::PlanAction(int action) const { return impl_->PlanAction(action); }
 
 }  // namespace sam::sim

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "server/sim/config.h"
+#include "server/sim/explicit_scene.h"
 #include "server/sim/geometry.h"
 
 namespace sam::sim {
@@ -138,6 +139,10 @@ class Environment {
   // Starts a new episode with a new layout drawn from the environment's generator. With a seed,
   // the generator is reseeded first, so Reset(s) gives the same episode whatever came before.
   const Observation& Reset(std::optional<std::uint64_t> seed = std::nullopt);
+  // Starts an episode in `scene` instead of a drawn room: bodies are placed at rest where the
+  // scene puts them, without settling (a recorded or measured scene is already still). The
+  // generator is left as it is. Throws ConfigError when the scene does not fit the config.
+  const Observation& ResetToScene(const ExplicitScene& scene);
 
   // Throws InvalidActionError for an action outside [0, num_actions) and EpisodeStateError before
   // the first Reset or after the episode ended; the environment is unchanged in both cases.
@@ -161,6 +166,12 @@ class Environment {
   void RemoveCube(int cube_index);
   // Renders the camera from the current poses and updates the maps and the observation.
   const Observation& UpdateMapsFromCurrentPoses();
+  // For a world that stands in for a real one (the robot bridge's fake world): drives the robot
+  // at the given velocities for `duration_s` (whole physics steps, at least one) under physics,
+  // with the same 10 N drive as an action, so walls stop it and cubes are pushed; then lets
+  // nothing settle and updates no map. Throws std::invalid_argument for a non-finite value or a
+  // duration outside (0, 10] s, EpisodeStateError before the first Reset.
+  void DriveRobotWithVelocity(double forward_m_per_s, double turn_rad_per_s, double duration_s);
   // The target and waypoints `action` would use from the current state; moves nothing.
   ActionPlan PlanAction(int action) const;
 
