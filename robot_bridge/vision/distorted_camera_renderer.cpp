@@ -12,6 +12,7 @@ namespace {
 
 constexpr int kMapGridStep_px = 8;  // the undistortion is smooth: solve it on a grid, interpolate between
 constexpr int kDrawShiftBits = 4;
+constexpr int kNoiseSlack_px = 97;  // odd, so that consecutive windows rarely line up
 
 }  // namespace
 
@@ -134,7 +135,7 @@ void DistortedCameraRenderer::DrawTexture(const cv::Mat& texture, const cv::Poin
   cv::warpPerspective(enlarged, target, cv::Mat(homography), roi.size(), cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
 }
 
-cv::Mat DistortedCameraRenderer::Finish(double blur_sigma_px, double noise_std, cv::RNG& rng) const {
+cv::Mat DistortedCameraRenderer::Finish(double blur_sigma_px, double noise_std, cv::RNG& rng) {
   cv::Mat small;
   if (supersample_ > 1) {
     cv::resize(canvas_, small, canvas_size_ / supersample_, 0, 0, cv::INTER_AREA);
@@ -145,10 +146,14 @@ cv::Mat DistortedCameraRenderer::Finish(double blur_sigma_px, double noise_std, 
   cv::remap(small, image, distort_map1_, distort_map2_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
   if (blur_sigma_px > 0) cv::GaussianBlur(image, image, cv::Size(), blur_sigma_px);
   if (noise_std > 0) {
-    cv::Mat noise(image.size(), CV_16SC3);
-    rng.fill(noise, cv::RNG::NORMAL, 0.0, noise_std);
+    if (noise_field_.empty() || noise_field_std_ != noise_std) {
+      noise_field_.create(image.rows + kNoiseSlack_px, image.cols + kNoiseSlack_px, CV_16SC3);
+      rng.fill(noise_field_, cv::RNG::NORMAL, 0.0, noise_std);
+      noise_field_std_ = noise_std;
+    }
+    const cv::Rect window(rng.uniform(0, kNoiseSlack_px), rng.uniform(0, kNoiseSlack_px), image.cols, image.rows);
     cv::Mat noisy;
-    cv::add(image, noise, noisy, cv::noArray(), CV_8U);
+    cv::add(image, noise_field_(window), noisy, cv::noArray(), CV_8U);
     image = noisy;
   }
   return image;

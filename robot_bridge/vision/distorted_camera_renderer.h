@@ -29,8 +29,10 @@ class DistortedCameraRenderer {
   // kept sharp: the texture is enlarged by whole texels to about the canvas's resolution first.
   void DrawTexture(const cv::Mat& texture, const cv::Point3d& origin_m, const cv::Vec3d& column_step_m,
                    const cv::Vec3d& row_step_m);
-  // The finished camera image (CV_8UC3, the calibrated size); `noise_std` in grey levels.
-  cv::Mat Finish(double blur_sigma_px, double noise_std, cv::RNG& rng) const;
+  // The finished camera image (CV_8UC3, the calibrated size); `noise_std` in grey levels. The noise
+  // is a window, at an offset drawn from `rng`, of a noise field drawn once per standard deviation
+  // (drawing millions of normal samples per frame would cost more than the rest of the picture).
+  cv::Mat Finish(double blur_sigma_px, double noise_std, cv::RNG& rng);
 
   // Where a room point appears in the (distorted) camera image, for the pose of the last Begin.
   cv::Point2d ProjectToImage(const cv::Point3d& room_m) const;
@@ -46,6 +48,8 @@ class DistortedCameraRenderer {
   cv::Mat distort_map1_, distort_map2_;
   CameraPose pose_;
   cv::Mat canvas_;
+  double noise_field_std_ = 0.0;
+  cv::Mat noise_field_;  // CV_16SC3, larger than the image by kNoiseSlack_px each way
 };
 
 }  // namespace sam::bridge

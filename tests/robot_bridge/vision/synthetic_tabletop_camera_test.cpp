@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
+#include <ctime>
 
 #include "tests/robot_bridge/vision/synthetic_scene.h"
 
@@ -42,20 +42,20 @@ TEST(SyntheticTabletopCameraTest, DrawsTheReceptacleTintAndTheThingsWhereTheyAre
   EXPECT_NE(floor, cube_top);
 }
 
-// The fake world renders every frame: it must stay cheap.
+// The fake world renders every frame: it must stay cheap. Measured in processor time (all
+// threads), which other work on a shared machine does not inflate the way it does wall time.
 TEST(SyntheticTabletopCameraTest, RendersA720pFrameInTensOfMilliseconds) {
   const TagLayout layout = testing_scene::Layout();
   SyntheticTabletopCamera camera(testing_scene::Intrinsics(), testing_scene::Pose(), testing_scene::Room(), layout);
   std::map<int, sim::Pose2> cubes;
   for (int id = 20; id < 30; ++id) cubes.emplace(id, sim::Pose2{-0.35 + 0.07 * (id - 20), 0.1, 0.1 * id});
   camera.Render(sim::Pose2{}, cubes);
-  const auto start = std::chrono::steady_clock::now();
+  const std::clock_t start = std::clock();
   constexpr int kFrames = 5;
   for (int i = 0; i < kFrames; ++i) camera.Render(sim::Pose2{0.01 * i, 0, 0}, cubes);
-  const double per_frame_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / kFrames;
-  std::printf("%.1f ms per 1280x720 frame\n", per_frame_ms);
-  EXPECT_LT(per_frame_ms, 150.0);  // a loaded 2-core machine; about 20 ms when idle
+  const double per_frame_ms = 1000.0 * static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC / kFrames;
+  std::printf("%.1f ms of processor time per 1280x720 frame\n", per_frame_ms);
+  EXPECT_LT(per_frame_ms, 80.0);  // about 17 ms
 }
 
 }  // namespace
