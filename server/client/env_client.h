@@ -149,21 +149,21 @@ class EnvClient {
 };
 
 // One instance on one server, closed (best effort, errors logged not thrown) on destruction.
-class RemoteEnvironment {
+class RemoteEnvironment : public sim::EnvironmentInterface {
  public:
   RemoteEnvironment(std::shared_ptr<EnvClient> client, const EnvRequest& request);
-  ~RemoteEnvironment();
+  ~RemoteEnvironment() override;
   RemoteEnvironment(const RemoteEnvironment&) = delete;
   RemoteEnvironment& operator=(const RemoteEnvironment&) = delete;
 
   const std::string& env_id() const { return env_id_; }
-  const sim::EnvSpec& spec() const { return spec_; }
+  const sim::EnvSpec& spec() const override { return spec_; }
   const std::string& address() const;
 
-  const sim::Observation& Reset(std::optional<std::uint64_t> seed = std::nullopt);
+  const sim::Observation& Reset(std::optional<std::uint64_t> seed = std::nullopt) override;
   // Throws EnvClientError: INVALID_ARGUMENT for a bad action, FAILED_PRECONDITION before the
   // first Reset or after done.
-  sim::StepResult Step(int action);
+  sim::StepResult Step(int action) override;
   const sim::Observation& observation() const { return observation_; }
   void Close();  // idempotent
 

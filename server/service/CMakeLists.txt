@@ -1,4 +1,5 @@
-# sam_env_service: the sam.v1.Environment service library; sam_env_server: its binary;
+# sam_env_service: the sam.v1.Environment service library (the host of instances, the simulation
+# instances, what a host's main shares); sam_env_server: its binary;
 # sam_bench_grpc: gRPC vs in-process step latency and throughput.
 find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
@@ -8,16 +9,19 @@ add_library(sam_env_service STATIC
   config_from_proto.cpp
   env_server.cpp
   environment_service.cpp
+  host_main.cpp
   instance_registry.cpp
   log_rate_limiter.cpp
   pinned_worker_pool.cpp
   server_process.cpp
+  simulation_instances.cpp
   status_from_exception.cpp
   step_stream_reactor.cpp)
 target_include_directories(sam_env_service PUBLIC ${SAM_SOURCE_ROOT})
 target_compile_definitions(sam_env_service PRIVATE SAM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sam_env_service
-  PUBLIC sam_proto sam_wire sam_sim sam_concurrency gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog Threads::Threads)
+  PUBLIC sam_proto sam_wire sam_sim sam_concurrency gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog CLI11::CLI11
+         Threads::Threads)
 
 add_executable(sam_env_server env_server_main.cpp)
 target_link_libraries(sam_env_server PRIVATE sam_env_service CLI11::CLI11)

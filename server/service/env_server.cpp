@@ -10,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "server/service/simulation_instances.h"
+
 namespace sam::service {
 
 namespace {
@@ -44,7 +46,10 @@ std::string JoinHostPort(const std::string& host, int port) {
 
 }  // namespace
 
-EnvServer::EnvServer(const EnvServerOptions& options) : options_(options) {
+EnvServer::EnvServer(const EnvServerOptions& options)
+    : EnvServer(options, std::make_shared<SimulationInstanceFactory>()) {}
+
+EnvServer::EnvServer(const EnvServerOptions& options, std::shared_ptr<InstanceFactory> factory) : options_(options) {
   if (options.port < 0 || options.port > 65535) {
     throw std::runtime_error("port must be in [0, 65535] (0 = any free port); got " + std::to_string(options.port));
   }
@@ -57,7 +62,7 @@ EnvServer::EnvServer(const EnvServerOptions& options) : options_(options) {
     throw std::runtime_error("max_calls_per_connection must be >= 1; got " +
                              std::to_string(options.max_calls_per_connection));
   }
-  service_ = std::make_unique<EnvironmentService>(options.service);
+  service_ = std::make_unique<EnvironmentService>(options.service, std::move(factory));
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -67,7 +72,7 @@ EnvServer::EnvServer(const EnvServerOptions& options) : options_(options) {
   builder.RegisterService(service_.get());
   builder.SetMaxReceiveMessageSize(4 * 1024 * 1024);
   builder.SetMaxSendMessageSize(64 * 1024 * 1024);
-  grpc::ResourceQuota quota("sam_env_server");
+  grpc::ResourceQuota quota(options.server_name);
   quota.SetMaxThreads(max_threads);
   builder.SetResourceQuota(quota);
   builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, options.max_calls_per_connection);
@@ -79,8 +84,8 @@ EnvServer::EnvServer(const EnvServerOptions& options) : options_(options) {
     throw std::runtime_error("cannot listen on " + listen_address + " (in use, or not an address of this machine)");
   }
   server_->GetHealthCheckService()->SetServingStatus(true);
-  spdlog::info("sam_env_server {} listening on {} ({}), default env {}, {} workers, at most {} instances{}{}",
-               ServerVersion(), address(), options.tls_cert_path.empty() ? "plaintext" : "TLS",
+  spdlog::info("{} {} listening on {} ({}), default env {}, {} workers, at most {} instances{}{}",
+               options.server_name, ServerVersion(), address(), options.tls_cert_path.empty() ? "plaintext" : "TLS",
                options.service.default_env_name, service_->num_workers(), options.service.max_envs,
                service_->tokens().empty()
                    ? std::string()
@@ -96,7 +101,7 @@ EnvServer::~EnvServer() { Shutdown(); }
 
 std::string EnvServer::address() const { return JoinHostPort(options_.host, port_); }
 
-void EnvServer::Shutdown(std::chrono::milliseconds grace) {
+void EnvServer::Shutdown(std::chrono::milliseconds grace, const std::string& cause) {
   {
     std::lock_guard lock(mutex_);
     if (shut_down_) return;
@@ -104,8 +109,9 @@ void EnvServer::Shutdown(std::chrono::milliseconds grace) {
     stopping_ = true;
     wake_.notify_all();
   }
+  service_->StopAll(cause);
   if (housekeeping_.joinable()) housekeeping_.join();
-  spdlog::info("shutting down: no new work, finishing the steps in flight");
+  spdlog::info("shutting down ({}): no new work, finishing the steps in flight", cause);
   server_->GetHealthCheckService()->SetServingStatus(false);
   if (!service_->DrainWork(grace)) {
     spdlog::warn("work still running after the {} ms grace period; abandoning it at its next physics step",
@@ -119,7 +125,7 @@ void EnvServer::Shutdown(std::chrono::milliseconds grace) {
   // connections and open streams are closed instead of waiting for their clients.
   server_->Shutdown(std::chrono::system_clock::now() + std::chrono::milliseconds(250));
   server_->Wait();
-  const int closed = service_->CloseAll();
+  const int closed = service_->CloseAll(cause);
   spdlog::info("shut down after {} steps; closed {} instances", service_->steps_total(), closed);
 }
 

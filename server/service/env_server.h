@@ -1,6 +1,7 @@
-// A running sam_env_server: the Environment service plus the standard health and reflection
-// services on one listening port, TLS when asked, and a housekeeping thread that closes idle
-// instances and logs throughput. Used by the sam_env_server binary and in-process by tests.
+// A running Environment host: the Environment service over the instances of one factory, plus
+// the standard health and reflection services on one listening port, TLS when asked, and a
+// housekeeping thread that closes idle instances and logs throughput. sam_env_server hosts
+// simulations (simulation_instances.h), sam_robot_bridge tracked robots; tests run it in-process.
 #pragma once
 
 #include <chrono>
@@ -17,6 +18,7 @@
 namespace sam::service {
 
 struct EnvServerOptions {
+  std::string server_name = "sam_env_server";  // in its log lines
   std::string host = "127.0.0.1";
   int port = 50051;  // 0 = any free port (see EnvServer::port())
   EnvServiceOptions service;
@@ -35,8 +37,11 @@ struct EnvServerOptions {
 
 class EnvServer {
  public:
-  // Binds and starts serving. Throws std::runtime_error naming the address when it cannot
-  // bind, or a TLS file that cannot be read; sim::ConfigError for a bad default env.
+  // Binds and starts serving the instances `factory` makes. Throws std::runtime_error naming
+  // the address when it cannot bind, or a TLS file that cannot be read; sim::ConfigError for a
+  // default env the factory does not serve.
+  EnvServer(const EnvServerOptions& options, std::shared_ptr<InstanceFactory> factory);
+  // A server of simulations (SimulationInstanceFactory).
   explicit EnvServer(const EnvServerOptions& options);
   ~EnvServer();  // Shutdown()
   EnvServer(const EnvServer&) = delete;
@@ -46,11 +51,13 @@ class EnvServer {
   std::string address() const;  // host:port as clients dial it
   EnvironmentService& service() { return *service_; }
 
-  // Refuses new work (UNAVAILABLE), lets the work in flight finish (at most `grace`), abandons
+  // Stops every instance (HostedInstance::Stop with `cause`: a robot's wheels stop now),
+  // refuses new work (UNAVAILABLE), lets the work in flight finish (at most `grace`), abandons
   // what is still running at its next physics step (its clients get UNAVAILABLE), stops the gRPC
   // server (closing idle connections and open streams), then closes every instance. Returns
   // within about grace + 0.5 s. Idempotent and thread-safe.
-  void Shutdown(std::chrono::milliseconds grace = std::chrono::milliseconds(5000));
+  void Shutdown(std::chrono::milliseconds grace = std::chrono::milliseconds(5000),
+                const std::string& cause = "shutdown");
 
  private:
   void Housekeeping();

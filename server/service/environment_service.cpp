@@ -3,11 +3,12 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
+#include <future>
 #include <thread>
 
 #include "server/client/proto_convert.h"
-#include "server/service/config_from_proto.h"
 #include "server/service/service_errors.h"
 #include "server/service/status_from_exception.h"
 #include "server/service/step_stream_reactor.h"
@@ -31,9 +32,12 @@ int ResolveThreads(int threads) {
   return std::max(1u, std::thread::hardware_concurrency());
 }
 
-const std::string& CheckedDefaultEnvName(const std::string& name) {
-  sim::PresetConfig(name);  // throws ConfigError listing the presets
-  return name;
+void CheckDefaultEnvName(const std::string& name, const InstanceFactory& factory) {
+  const std::vector<std::string> names = factory.EnvNames();
+  if (std::find(names.begin(), names.end(), name) != names.end()) return;
+  std::string allowed;
+  for (const auto& known : names) allowed += (allowed.empty() ? "" : ", ") + known;
+  throw sim::ConfigError("default env name '" + name + "' is not one this server serves; allowed: " + allowed);
 }
 
 AccessTokens MakeTokens(const EnvServiceOptions& options) {
@@ -63,40 +67,48 @@ const char* CodeName(grpc::StatusCode code) {
   }
 }
 
-// The preset an instance was built from, as reported back: the one named, or, when the request
-// named none, the preset its resolved config equals (any seed), else the default it started
-// from. (A client that sends every knob as a typed field and no name gets the preset its
-// knobs describe, not the server's --env.)
-std::string BuiltFromName(const v1::EnvConfig& request, const sim::EnvConfig& resolved, const std::string& default_name) {
-  if (!request.env_name().empty()) return request.env_name();
-  for (const std::string& name : sim::PresetNames()) {
-    sim::EnvConfig preset = sim::PresetConfig(name);
-    preset.random_seed = resolved.random_seed;
-    if (preset == resolved) return name;
-  }
-  return default_name;
-}
-
 // Whether the client of a unary call has stopped waiting for its answer.
 bool ClientGaveUp(const grpc::ServerContext& context) {
   return context.IsCancelled() || context.deadline() <= std::chrono::system_clock::now();
 }
 
+UnknownEnvError ClosedError(const EnvInstance& instance) {
+  return UnknownEnvError("env_id '" + instance.env_id + "' was closed");
+}
+
+// On the instance's worker, before a Reset or Step: the instance, cleared of earlier stops;
+// UnknownEnvError once it is being closed, ShuttingDownError once every instance was stopped.
+HostedInstance& BeginCall(EnvInstance& instance, const std::atomic<bool>& all_stopped) {
+  std::lock_guard lock(instance.stop_mutex);
+  if (!instance.environment || instance.closing) throw ClosedError(instance);
+  if (all_stopped.load()) throw ShuttingDownError("the server is shutting down and takes no new work; use another server");
+  instance.environment->ClearStop();
+  return *instance.environment;
+}
+
+void StopInstance(EnvInstance& instance, const std::string& cause, bool closing) {
+  std::lock_guard lock(instance.stop_mutex);
+  if (closing) instance.closing = true;
+  if (instance.environment) instance.environment->Stop(cause);
+}
+
 }  // namespace
 
-EnvironmentService::EnvironmentService(const EnvServiceOptions& options)
+EnvironmentService::EnvironmentService(const EnvServiceOptions& options, std::shared_ptr<InstanceFactory> factory)
     : options_(options),
+      factory_(std::move(factory)),
       tokens_(MakeTokens(options)),
       pool_(ResolveThreads(options.threads)),
       registry_(options.max_envs, pool_.num_workers()),
       log_limiter_(10, std::chrono::seconds(10)) {
-  CheckedDefaultEnvName(options_.default_env_name);
+  assert(factory_);
+  CheckDefaultEnvName(options_.default_env_name, *factory_);
   if (options.max_streams < 1) {
     throw std::invalid_argument("max_streams must be >= 1; got " + std::to_string(options.max_streams));
   }
 }
 
-EnvironmentService::~EnvironmentService() { CloseAll(); }
+EnvironmentService::~EnvironmentService() { CloseAll("service destroyed"); }
 
 std::string EnvironmentService::Authenticate(const grpc::ServerContextBase& context) const {
   if (tokens_.empty()) return "";
@@ -148,7 +160,7 @@ grpc::Status EnvironmentService::GetServerInfo(grpc::ServerContext* context, con
   return Handle("GetServerInfo", context, [&](const std::string&) {
     response->set_server_version(ServerVersion());
     response->set_protocol_version(kProtocolVersion);
-    for (const std::string& name : sim::PresetNames()) response->add_env_names(name);
+    for (const std::string& name : factory_->EnvNames()) response->add_env_names(name);
     response->set_default_env_name(options_.default_env_name);
     response->set_max_envs(static_cast<std::uint32_t>(registry_.max_envs()));
     response->set_envs_in_use(static_cast<std::uint32_t>(registry_.size()));
@@ -167,7 +179,7 @@ grpc::Status EnvironmentService::Reset(grpc::ServerContext* context, const v1::R
                                        v1::ResetResponse* response) {
   return Handle("Reset", context, [&](const std::string& caller) {
     WorkGuard work(*this);
-    DoReset(caller, *request, response);
+    DoReset(*context, caller, *request, response);
   });
 }
 
@@ -175,7 +187,7 @@ grpc::Status EnvironmentService::Step(grpc::ServerContext* context, const v1::St
                                       v1::StepResponse* response) {
   return Handle("Step", context, [&](const std::string& caller) {
     WorkGuard work(*this);
-    DoStep(caller, *request, response);
+    DoStep(*context, caller, *request, response);
   });
 }
 
@@ -195,11 +207,7 @@ grpc::Status EnvironmentService::GetScene(grpc::ServerContext* context, const v1
     const auto lease = registry_.Acquire(request->env_id(), caller);
     EnvInstance& instance = **lease;
     pool_.Submit(instance.worker_index, [&instance, response] {
-           if (!instance.environment) throw UnknownEnvError("env_id '" + instance.env_id + "' was closed");
-           if (!instance.environment->episode_started()) {
-             throw sim::EpisodeStateError("GetScene: env_id '" + instance.env_id +
-                                          "' has not been Reset yet, so it has no scene");
-           }
+           if (!instance.environment) throw ClosedError(instance);
            wire::SceneToProto(instance.environment->Scene(), response);
          }).get();
   });
@@ -251,30 +259,28 @@ void EnvironmentService::CloseStream() { streams_open_.fetch_sub(1); }
 
 void EnvironmentService::DoCreate(const grpc::ServerContext& context, const std::string& caller,
                                   const v1::CreateEnvRequest& request, v1::CreateEnvResponse* response) {
-  const std::optional<std::uint64_t> seed =
-      request.has_seed() ? std::optional<std::uint64_t>(request.seed()) : std::nullopt;
-  const sim::EnvConfig config = BuildEnvConfig(request.config(), seed, options_.default_env_name);
-  const std::string env_name = BuiltFromName(request.config(), config, options_.default_env_name);
-
   const int worker_index = registry_.Reserve();
   auto instance = std::make_shared<EnvInstance>();
   instance->worker_index = worker_index;
-  instance->env_name = env_name;
   instance->owner = caller;
   // Everything that can fail happens before the instance is registered, so a refused or
   // abandoned create never holds capacity.
   v1::CreateEnvResponse built;
+  std::string description;
   try {
     pool_.Submit(worker_index, [&] {
            // Queued behind other work: a client that gave up meanwhile gets nothing built.
            if (ClientGaveUp(context)) throw ClientGoneError("CreateEnv: the client gave up before the instance was built");
-           instance->environment = std::make_unique<sim::Environment>(config);
-           instance->environment->SetAbandonFlag(&abandon_);
+           BuiltInstance made = factory_->Create(InstanceRequest{request, options_.default_env_name, &abandon_});
+           assert(made.instance);
+           instance->environment = std::move(made.instance);
            instance->spec = instance->environment->spec();
+           instance->env_name = made.env_name;
+           built.mutable_config()->Swap(&made.config);
+           description = made.description;
          }).get();
     wire::SpecToProto(instance->spec, built.mutable_spec());
-    EnvConfigToProto(config, built.mutable_config());
-    built.mutable_config()->set_env_name(env_name);
+    built.mutable_config()->set_env_name(instance->env_name);
     if (ClientGaveUp(context)) throw ClientGoneError("CreateEnv: the client gave up while the instance was built");
   } catch (...) {
     registry_.CancelReservation(worker_index);
@@ -284,26 +290,25 @@ void EnvironmentService::DoCreate(const grpc::ServerContext& context, const std:
   registry_.Insert(instance);
   built.set_env_id(instance->env_id);
   response->Swap(&built);
-  spdlog::info("created {} ({}, seed {}, {} actions) for {} on worker {}; {} of {} instances in use",
-               instance->env_id, env_name,
-               config.random_seed ? std::to_string(*config.random_seed) : std::string("default"),
-               instance->spec.num_actions, caller.empty() ? "anyone" : "token '" + caller + "'", worker_index,
-               registry_.size(), registry_.max_envs());
+  spdlog::info("created {} ({}, {}, {} actions) for {} on worker {}; {} of {} instances in use",
+               instance->env_id, instance->env_name, description, instance->spec.num_actions,
+               caller.empty() ? "anyone" : "token '" + caller + "'", worker_index, registry_.size(),
+               registry_.max_envs());
 }
 
-void EnvironmentService::DoReset(const std::string& caller, const v1::ResetRequest& request,
+void EnvironmentService::DoReset(const grpc::ServerContext& context, const std::string& caller,
+                                 const v1::ResetRequest& request,
                                  v1::ResetResponse* response) {
   RequireEnvId(request.env_id(), "Reset");
   const auto lease = registry_.Acquire(request.env_id(), caller);
   EnvInstance& instance = **lease;
   const std::optional<std::uint64_t> seed =
       request.has_seed() ? std::optional<std::uint64_t>(request.seed()) : std::nullopt;
-  pool_.Submit(instance.worker_index, [&instance, seed, response] {
-         if (!instance.environment) throw UnknownEnvError("env_id '" + instance.env_id + "' was closed");
-         const sim::Observation& observation = instance.environment->Reset(seed);
-         wire::ObservationToProto(observation, response->mutable_observation());
-         wire::StepInfoToProto(sim::StepInfo{}, response->mutable_info());
-       }).get();
+  RunWatchingClient(context, "Reset", instance, [this, &instance, seed, response] {
+    const sim::Observation& observation = BeginCall(instance, all_stopped_).Reset(seed);
+    wire::ObservationToProto(observation, response->mutable_observation());
+    wire::StepInfoToProto(sim::StepInfo{}, response->mutable_info());
+  });
 }
 
 namespace {
@@ -317,10 +322,11 @@ void CheckAction(const EnvInstance& instance, std::int64_t action) {
 }
 
 // On the instance's worker.
-void RunStep(EnvInstance& instance, std::int64_t action, v1::StepResponse* response) {
-  if (!instance.environment) throw UnknownEnvError("env_id '" + instance.env_id + "' was closed");
+void RunStep(EnvInstance& instance, const std::atomic<bool>& all_stopped, std::int64_t action,
+             v1::StepResponse* response) {
+  HostedInstance& hosted = BeginCall(instance, all_stopped);
   const auto start = std::chrono::steady_clock::now();
-  const sim::StepResult result = instance.environment->Step(static_cast<int>(action));
+  const sim::StepResult result = hosted.Step(static_cast<int>(action));
   response->set_server_step_ms(
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   wire::StepResultToProto(result, response);
@@ -328,15 +334,16 @@ void RunStep(EnvInstance& instance, std::int64_t action, v1::StepResponse* respo
 
 }  // namespace
 
-void EnvironmentService::DoStep(const std::string& caller, const v1::StepRequest& request,
+void EnvironmentService::DoStep(const grpc::ServerContext& context, const std::string& caller,
+                                const v1::StepRequest& request,
                                 v1::StepResponse* response) {
   RequireEnvId(request.env_id(), "Step");
   const auto lease = registry_.Acquire(request.env_id(), caller);
   EnvInstance& instance = **lease;
   CheckAction(instance, request.action());
-  pool_.Submit(instance.worker_index, [&instance, &request, response] {
-         RunStep(instance, request.action(), response);
-       }).get();
+  RunWatchingClient(context, "Step", instance, [this, &instance, &request, response] {
+    RunStep(instance, all_stopped_, request.action(), response);
+  });
   steps_total_.fetch_add(1, std::memory_order_relaxed);
 }
 
@@ -352,7 +359,7 @@ void EnvironmentService::StepAsync(const v1::StepRequest& request, const std::st
     pool_.Submit(worker_index, [this, work, lease, action, response, done = std::move(done)]() mutable {
       grpc::Status status;
       try {
-        RunStep(**lease, action, response);
+        RunStep(**lease, all_stopped_, action, response);
         steps_total_.fetch_add(1, std::memory_order_relaxed);
       } catch (...) {
         status = StatusFromCurrentException();
@@ -369,6 +376,7 @@ void EnvironmentService::StepAsync(const v1::StepRequest& request, const std::st
 void EnvironmentService::DoClose(const std::string& caller, const v1::CloseEnvRequest& request) {
   RequireEnvId(request.env_id(), "CloseEnv");
   const std::shared_ptr<EnvInstance> instance = registry_.Remove(request.env_id(), caller);
+  StopInstance(*instance, "CloseEnv", true);
   DestroyOnWorker(instance);
   spdlog::info("closed {} ({}); {} of {} instances in use", instance->env_id, instance->env_name,
                registry_.size(), registry_.max_envs());
@@ -376,12 +384,35 @@ void EnvironmentService::DoClose(const std::string& caller, const v1::CloseEnvRe
 
 void EnvironmentService::DestroyOnWorker(const std::shared_ptr<EnvInstance>& instance) {
   // Queued behind the instance's in-flight work, on the thread that built it.
-  pool_.Submit(instance->worker_index, [instance] { instance->environment.reset(); }).get();
+  pool_.Submit(instance->worker_index, [instance] {
+         std::unique_ptr<HostedInstance> destroyed;
+         {
+           std::lock_guard lock(instance->stop_mutex);
+           destroyed = std::move(instance->environment);
+         }
+       }).get();
+}
+
+void EnvironmentService::RunWatchingClient(const grpc::ServerContext& context, const char* rpc, EnvInstance& instance,
+                                           std::function<void()> work) {
+  std::future<void> done = pool_.Submit(instance.worker_index, std::move(work));
+  // Often enough that a robot stops well within half a second of its client going away.
+  constexpr auto kPollPeriod = std::chrono::milliseconds(20);
+  bool stopped = false;
+  while (done.wait_for(kPollPeriod) != std::future_status::ready) {
+    if (!stopped && ClientGaveUp(context)) {
+      StopInstance(instance, std::string("client gone mid-") + rpc + " (" + sim::ExcerptForMessage(context.peer()) + ")",
+                   false);
+      stopped = true;
+    }
+  }
+  done.get();
 }
 
 int EnvironmentService::CloseIdle(std::chrono::steady_clock::duration idle_timeout) {
   const auto removed = registry_.RemoveIdle(idle_timeout);
   for (const auto& instance : removed) {
+    StopInstance(*instance, "idle timeout", true);
     DestroyOnWorker(instance);
     spdlog::info("closed {} ({}) after {:.1f} s idle; {} of {} instances in use", instance->env_id,
                  instance->env_name, std::chrono::duration<double>(idle_timeout).count(),
@@ -390,13 +421,23 @@ int EnvironmentService::CloseIdle(std::chrono::steady_clock::duration idle_timeo
   return static_cast<int>(removed.size());
 }
 
-int EnvironmentService::CloseAll() {
+int EnvironmentService::CloseAll(const std::string& cause) {
   const auto removed = registry_.RemoveAll();
   for (const auto& instance : removed) {
+    StopInstance(*instance, cause, true);
     DestroyOnWorker(instance);
-    spdlog::info("closed {} ({}) at shutdown", instance->env_id, instance->env_name);
+    spdlog::info("closed {} ({}): {}", instance->env_id, instance->env_name, cause);
   }
   return static_cast<int>(removed.size());
+}
+
+void EnvironmentService::StopAll(const std::string& cause) {
+  all_stopped_.store(true);
+  for (const auto& instance : registry_.All()) StopInstance(*instance, cause, false);
+}
+
+void EnvironmentService::StopForCaller(const std::string& env_id, const std::string& caller, const std::string& cause) {
+  if (auto instance = registry_.Find(env_id, caller)) StopInstance(*instance, cause, false);
 }
 
 }  // namespace sam::service

@@ -1,5 +1,6 @@
-// The sam.v1.Environment service: hosts isolated simulation instances, each pinned to one
-// worker of a pool, and maps every error to a status code (status_from_exception.h).
+// The sam.v1.Environment service: hosts isolated instances made by an InstanceFactory
+// (hosted_instance.h: simulations, tracked robots), each pinned to one worker of a pool, and
+// maps every error to a status code (status_from_exception.h).
 // The unary handlers are plain methods, so tests and the fuzz driver can call them directly;
 // StepStream is a callback-API reactor (step_stream_reactor.h), so an open stream that sends
 // nothing holds no thread.
@@ -17,6 +18,7 @@
 
 #include "sam/v1/environment.grpc.pb.h"
 #include "server/service/access_tokens.h"
+#include "server/service/hosted_instance.h"
 #include "server/service/instance_registry.h"
 #include "server/service/log_rate_limiter.h"
 #include "server/service/pinned_worker_pool.h"
@@ -30,7 +32,7 @@ const char* ServerVersion();
 inline constexpr std::size_t kMaxStatusMessageChars = 1024;
 
 struct EnvServiceOptions {
-  std::string default_env_name = "SmallEmpty";  // what an empty config means
+  std::string default_env_name = "SmallEmpty";  // what an empty config means: one of the factory's EnvNames
   int max_envs = 64;
   int threads = 0;  // worker threads; 0 = one per core
   // Access: with `token` and/or `named_tokens`, calls need "authorization: Bearer <token>" and
@@ -43,9 +45,9 @@ struct EnvServiceOptions {
 class EnvironmentService final
     : public v1::Environment::WithRawCallbackMethod_StepStream<v1::Environment::Service> {
  public:
-  // Throws sim::ConfigError for an unknown default env name, std::invalid_argument for a bad
-  // capacity, thread count, stream limit or token set.
-  explicit EnvironmentService(const EnvServiceOptions& options);
+  // Throws sim::ConfigError for a default env name the factory does not serve,
+  // std::invalid_argument for a bad capacity, thread count, stream limit or token set.
+  EnvironmentService(const EnvServiceOptions& options, std::shared_ptr<InstanceFactory> factory);
   ~EnvironmentService() override;  // closes every instance
 
   grpc::Status GetServerInfo(grpc::ServerContext* context, const v1::GetServerInfoRequest* request,
@@ -63,9 +65,13 @@ class EnvironmentService final
   grpc::Status GetScene(grpc::ServerContext* context, const v1::GetSceneRequest* request,
                         v1::GetSceneResponse* response) override;
 
-  // Closes the instances unused for at least `idle_timeout`; returns how many.
+  // Closes the instances unused for at least `idle_timeout` (stopping each, cause "idle
+  // timeout"); returns how many.
   int CloseIdle(std::chrono::steady_clock::duration idle_timeout);
-  int CloseAll();
+  int CloseAll(const std::string& cause = "shutdown");
+  // Stops every instance now (HostedInstance::Stop) and lets no Reset or Step start after it
+  // (UNAVAILABLE), closing none: a shutdown's first act. Irreversible.
+  void StopAll(const std::string& cause);
 
   // Shutdown, first half: from now on new work is refused with UNAVAILABLE; waits until the
   // work already running (creating, resetting, stepping, closing) has finished or `grace`
@@ -92,6 +98,8 @@ class EnvironmentService final
   // with the status (the response filled when OK). Never throws: every failure goes to `done`.
   void StepAsync(const v1::StepRequest& request, const std::string& caller, v1::StepResponse* response,
                  std::function<void(const grpc::Status&)> done);
+  // Stops the instance `env_id` of `caller` when there is one (a stream's client went away).
+  void StopForCaller(const std::string& env_id, const std::string& caller, const std::string& cause);
   // Logs a failed call (rate-limited per RPC and code) and returns `status` with its message
   // bounded to kMaxStatusMessageChars.
   grpc::Status Failed(const char* rpc, const std::string& peer, const grpc::Status& status);
@@ -102,9 +110,15 @@ class EnvironmentService final
 
   void DoCreate(const grpc::ServerContext& context, const std::string& caller, const v1::CreateEnvRequest& request,
                 v1::CreateEnvResponse* response);
-  void DoReset(const std::string& caller, const v1::ResetRequest& request, v1::ResetResponse* response);
-  void DoStep(const std::string& caller, const v1::StepRequest& request, v1::StepResponse* response);
+  void DoReset(const grpc::ServerContext& context, const std::string& caller, const v1::ResetRequest& request,
+               v1::ResetResponse* response);
+  void DoStep(const grpc::ServerContext& context, const std::string& caller, const v1::StepRequest& request,
+              v1::StepResponse* response);
   void DoClose(const std::string& caller, const v1::CloseEnvRequest& request);
+  // Runs `work` on the instance's worker and waits for it; while it runs, a client that gives
+  // up stops the instance (cause "client gone mid-<rpc>").
+  void RunWatchingClient(const grpc::ServerContext& context, const char* rpc, EnvInstance& instance,
+                         std::function<void()> work);
   void DestroyOnWorker(const std::shared_ptr<EnvInstance>& instance);
 
  public:
@@ -122,12 +136,14 @@ class EnvironmentService final
 
  private:
   EnvServiceOptions options_;
+  std::shared_ptr<InstanceFactory> factory_;
   AccessTokens tokens_;
   PinnedWorkerPool pool_;
   InstanceRegistry registry_;
   std::atomic<std::uint64_t> steps_total_{0};
   std::atomic<int> streams_open_{0};
   std::atomic<bool> abandon_{false};  // read by every environment between physics steps
+  std::atomic<bool> all_stopped_{false};  // StopAll ran
   LogRateLimiter log_limiter_;
 
   mutable std::mutex work_mutex_;

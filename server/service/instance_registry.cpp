@@ -146,4 +146,18 @@ std::vector<std::shared_ptr<EnvInstance>> InstanceRegistry::RemoveAll() {
   return removed;
 }
 
+std::shared_ptr<EnvInstance> InstanceRegistry::Find(const std::string& env_id, const std::string& caller) const {
+  std::lock_guard lock(mutex_);
+  auto found = entries_.find(env_id);
+  if (found == entries_.end() || found->second.instance->owner != caller) return nullptr;
+  return found->second.instance;
+}
+
+std::vector<std::shared_ptr<EnvInstance>> InstanceRegistry::All() const {
+  std::lock_guard lock(mutex_);
+  std::vector<std::shared_ptr<EnvInstance>> all;
+  for (const auto& [id, entry] : entries_) all.push_back(entry.instance);
+  return all;
+}
+
 }  // namespace sam::service

@@ -11,18 +11,21 @@
 #include <string>
 #include <vector>
 
-#include "server/sim/environment.h"
+#include "server/service/hosted_instance.h"
 
 namespace sam::service {
 
 struct EnvInstance {
   std::string env_id;    // "env-" and 128 random bits in hex: unguessable
   int worker_index = 0;
-  std::string env_name;  // preset it was built from
+  std::string env_name;  // what it was built from (a preset, a station's room)
   std::string owner;     // name of the token that created it ("" on a server without tokens)
   sim::EnvSpec spec;
-  // Touched only on the worker thread `worker_index`; null once the instance is closed.
-  std::unique_ptr<sim::Environment> environment;
+  // Built, stepped and destroyed only on the worker thread `worker_index`; null once closed.
+  // `stop_mutex` guards the pointer against Stop from other threads, and `closing`.
+  std::unique_ptr<HostedInstance> environment;
+  std::mutex stop_mutex;
+  bool closing = false;  // removed from the registry: no Reset or Step may start
 };
 
 class InstanceRegistry {
@@ -64,6 +67,9 @@ class InstanceRegistry {
   // Forgets every instance without a call in flight and unused for at least `idle_timeout`.
   std::vector<std::shared_ptr<EnvInstance>> RemoveIdle(Clock::duration idle_timeout);
   std::vector<std::shared_ptr<EnvInstance>> RemoveAll();
+  // The instance `env_id` when `caller` owns it, else null; it stays registered (no lease).
+  std::shared_ptr<EnvInstance> Find(const std::string& env_id, const std::string& caller) const;
+  std::vector<std::shared_ptr<EnvInstance>> All() const;
 
  private:
   struct Entry {

@@ -53,7 +53,7 @@ ServerProcess::ServerProcess(const std::string& binary, const std::vector<std::s
     throw std::runtime_error("cannot start '" + binary + "': error " + std::to_string(spawned));
   }
 
-  const std::string marker = "sam_env_server ready on ";
+  const std::string marker = binary.substr(binary.rfind('/') + 1) + " ready on ";
   std::string output;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (std::chrono::steady_clock::now() < deadline) {

@@ -1,5 +1,5 @@
-// Starts a real sam_env_server process on a free loopback port and stops it with SIGTERM:
-// for the benchmark and the end-to-end tests.
+// Starts a real host process (sam_env_server, sam_robot_bridge) on a free loopback port and
+// stops it with SIGTERM: for the benchmark and the end-to-end tests.
 #pragma once
 
 #include <sys/types.h>
@@ -12,7 +12,7 @@ namespace sam::service {
 class ServerProcess {
  public:
   // Runs `binary --host 127.0.0.1 --port 0 <extra_args>` and waits (up to 60 s) for its
-  // "sam_env_server ready on <address>" line. Throws std::runtime_error with its output otherwise.
+  // "<binary's file name> ready on <address>" line. Throws std::runtime_error with its output otherwise.
   ServerProcess(const std::string& binary, const std::vector<std::string>& extra_args);
   ~ServerProcess();  // Stop() when still running
   ServerProcess(const ServerProcess&) = delete;

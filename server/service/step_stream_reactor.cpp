@@ -35,14 +35,17 @@ void StepStreamReactor::OnReadDone(bool ok) {
                                                  " does not parse as a sam.v1.StepRequest; the stream is ended"});
     return;
   }
+  std::unique_lock bound_lock(bound_mutex_);
   if (bound_env_id_.empty()) {
     bound_env_id_ = request_.env_id();
   } else if (request_.env_id() != bound_env_id_) {
+    bound_lock.unlock();
     End({grpc::StatusCode::INVALID_ARGUMENT,
          "StepStream drives one instance: this stream is bound to env_id '" + bound_env_id_ +
              "' but a request names '" + sim::ExcerptForMessage(request_.env_id()) + "'"});
     return;
   }
+  bound_lock.unlock();
   StepParsed();
 }
 
@@ -74,6 +77,15 @@ void StepStreamReactor::OnWriteDone(bool ok) {
 }
 
 void StepStreamReactor::End(const grpc::Status& status) { Finish(service_.Failed("StepStream", peer_, status)); }
+
+void StepStreamReactor::OnCancel() {
+  std::string env_id;
+  {
+    std::lock_guard lock(bound_mutex_);
+    env_id = bound_env_id_;
+  }
+  if (!env_id.empty()) service_.StopForCaller(env_id, caller_, "client gone mid-StepStream (" + peer_ + ")");
+}
 
 void StepStreamReactor::OnDone() {
   if (counted_) service_.CloseStream();

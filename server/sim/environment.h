@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "server/sim/config.h"
+#include "server/sim/environment_interface.h"
 #include "server/sim/geometry.h"
 
 namespace sam::sim {
@@ -38,53 +39,6 @@ class StepAbandonedError : public std::runtime_error {
 class EpisodeStateError : public std::logic_error {
  public:
   using std::logic_error::logic_error;
-};
-
-// State tensor, float32 in C-H-W order.
-struct Observation {
-  int channels = 0;
-  int height = 0;
-  int width = 0;
-  std::vector<float> data;
-
-  float at(int channel, int row, int col) const {
-    return data[(static_cast<std::size_t>(channel) * height + row) * width + col];
-  }
-};
-
-enum class ActionKind { kSpatialMap, kSteeringCommands };
-
-// Everything a client needs to know about an environment's observations and actions.
-struct EnvSpec {
-  int channels = 0;
-  int height = 0;
-  int width = 0;
-  std::vector<std::string> channel_names;  // in channel order
-  int num_actions = 0;
-  ActionKind action_kind = ActionKind::kSpatialMap;
-};
-
-struct StepInfo {
-  double reward = 0.0;
-  bool done = false;
-  bool truncated = false;       // ended by the inactivity cutoff, not by clearing every cube
-  double ministeps = 0.0;       // distance_m / ministep_size; the learner discounts by 0.99^ministeps
-  double distance_m = 0.0;      // whole path driven this step, including before a collision
-  int cubes = 0;                // delivered this step
-  int cubes_out_of_play = 0;    // knocked out of play this step (no reward)
-  int cumulative_cubes = 0;
-  double cumulative_distance_m = 0.0;
-  double cumulative_reward = 0.0;
-  bool collision = false;
-  bool nonmovement = false;
-  int inactivity = 0;           // steps in a row without a delivered cube
-  int physics_steps = 0;        // physics steps this action took, settling included
-  int steps = 0;                // steps taken this episode, this one included
-};
-
-struct StepResult {
-  Observation observation;  // also returned when the step ends the episode
-  StepInfo info;
 };
 
 // What an action would do, computed without moving anything (for the robot bridge and tools).
@@ -124,24 +78,24 @@ struct SceneSnapshot {
   std::vector<ObstacleFootprint> obstacles;  // walls, corner fillets, columns, divider
 };
 
-class Environment {
+class Environment : public EnvironmentInterface {
  public:
   // Throws ConfigError for an impossible config.
   explicit Environment(const EnvConfig& config);
-  ~Environment();
+  ~Environment() override;
   Environment(const Environment&) = delete;
   Environment& operator=(const Environment&) = delete;
 
   const EnvConfig& config() const;
-  const EnvSpec& spec() const;
+  const EnvSpec& spec() const override;
 
   // Starts a new episode with a new layout drawn from the environment's generator. With a seed,
   // the generator is reseeded first, so Reset(s) gives the same episode whatever came before.
-  const Observation& Reset(std::optional<std::uint64_t> seed = std::nullopt);
+  const Observation& Reset(std::optional<std::uint64_t> seed = std::nullopt) override;
 
   // Throws InvalidActionError for an action outside [0, num_actions) and EpisodeStateError before
   // the first Reset or after the episode ended; the environment is unchanged in both cases.
-  StepResult Step(int action);
+  StepResult Step(int action) override;
 
   // While `*flag` is true, Reset and Step throw StepAbandonedError at their next physics step.
   // The flag may be raised from any thread; it must outlive the environment (null = none).
