@@ -208,7 +208,9 @@ grpc::Status EnvironmentService::GetScene(grpc::ServerContext* context, const v1
     EnvInstance& instance = **lease;
     pool_.Submit(instance.worker_index, [&instance, response] {
            if (!instance.environment) throw ClosedError(instance);
-           wire::SceneToProto(instance.environment->Scene(), response);
+           InstanceScene scene = instance.environment->Scene();
+           wire::SceneToProto(scene.snapshot, response);
+           response->set_camera_view_png(std::move(scene.camera_view_png));
          }).get();
   });
 }

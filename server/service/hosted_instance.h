@@ -10,20 +10,23 @@
 #include <vector>
 
 #include "sam/v1/environment.pb.h"
+#include "server/sim/environment.h"
 #include "server/sim/environment_interface.h"
 
-namespace sam::sim {
-struct SceneSnapshot;
-}
-
 namespace sam::service {
+
+// What GetScene answers.
+struct InstanceScene {
+  sim::SceneSnapshot snapshot;
+  std::string camera_view_png;  // a robot bridge's camera debug view; empty for a simulation
+};
 
 // One hosted environment. Reset, Step and Scene run on the instance's worker thread, one at a
 // time; Stop may come from any thread while they run.
 class HostedInstance : public sim::EnvironmentInterface {
  public:
   // The scene for GetScene; throws sim::EpisodeStateError before the first Reset.
-  virtual sim::SceneSnapshot Scene() const = 0;
+  virtual InstanceScene Scene() const = 0;
   // Halts whatever the instance moves in the world now (a real robot's wheels) and makes the
   // running Reset or Step, and any that starts before ClearStop, return promptly. Returns
   // promptly; `cause` says why, for the log ("CloseEnv", "idle timeout", "SIGTERM", "client

@@ -30,6 +30,9 @@ class ServerProcess {
   std::string address_;
 };
 
+// A loopback port free now (bound once, then released for a server to take).
+int FreeLoopbackPort();
+
 // The directory of the running executable, to find sibling binaries.
 std::string ExecutableDirectory();
 

@@ -32,11 +32,11 @@ const sim::Observation& SimulationInstance::Reset(std::optional<std::uint64_t> s
 
 sim::StepResult SimulationInstance::Step(int action) { return environment_->Step(action); }
 
-sim::SceneSnapshot SimulationInstance::Scene() const {
+InstanceScene SimulationInstance::Scene() const {
   if (!environment_->episode_started()) {
     throw sim::EpisodeStateError("GetScene: the instance has not been Reset yet, so it has no scene");
   }
-  return environment_->Scene();
+  return InstanceScene{environment_->Scene(), ""};
 }
 
 void SimulationInstance::Stop(const std::string&) {}

@@ -93,19 +93,6 @@ TEST(RemoteTraining, ThreeHundredTransitionsAgainstARealServer) {
   EXPECT_EQ(CountLines(out / "steps.csv"), 1 + 30);
 }
 
-// A free loopback port (bound once, then released for the server to take).
-int FreePort() {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof(address));
-  socklen_t length = sizeof(address);
-  getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length);
-  close(fd);
-  return ntohs(address.sin_port);
-}
-
 // A sam_env_server on a fixed loopback port, so that a restarted one has the same address.
 class FixedPortServer {
  public:
@@ -148,7 +135,7 @@ class FixedPortServer {
 };
 
 TEST(RemoteTraining, AServerThatDiesAndRestartsIsSurvived) {
-  const int port = FreePort();
+  const int port = service::FreeLoopbackPort();
   auto doomed = std::make_unique<FixedPortServer>(port);
   service::ServerProcess steady(SAM_ENV_SERVER_BINARY, {});
   const TrainerOptions options = RemoteOptions("sam_remote_kill", {doomed->address(), steady.address()});
@@ -198,7 +185,7 @@ TEST(RemoteTraining, ResumeTrainsOnTheServersTheRunStartedOn) {
 // A server that comes back is used again within about a second: the retry delay stops doubling
 // at kMaxRetryDelay, and each attempt opens a fresh channel (gRPC's own backoff grows further).
 TEST(RemoteVectorEnv, ReconnectsWithinAboutASecondOfTheServerComingBack) {
-  const int port = FreePort();
+  const int port = service::FreeLoopbackPort();
   auto server = std::make_unique<FixedPortServer>(port);
   auto env = MakeRemoteVectorEnv(RemoteConfig(10).env, {server->address()}, 1);
   ASSERT_TRUE(env->Run({{0, SlotCommand::Kind::kReset, 0, 1}})[0].ok);

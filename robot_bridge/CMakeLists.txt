@@ -1,0 +1,9 @@
+# sam_robot_bridge and its parts; one folder per part.
+add_subdirectory(bridge)
+
+# sam_robot_bridge is sam_bridge plus a library defining BuiltInStationAssembly() from the
+# stations' parts; it is built once that library (sam_bridge_stations, added above) exists.
+if(TARGET sam_bridge_stations)
+  add_executable(sam_robot_bridge bridge/sam_robot_bridge_main.cpp)
+  target_link_libraries(sam_robot_bridge PRIVATE sam_bridge sam_bridge_stations)
+endif()

@@ -1,0 +1,61 @@
+// The bridge config file: the stations one sam_robot_bridge serves, each a room with its
+// camera, tag layout, robot and timing.
+//   stations:
+//     - name: table-1
+//       room: SmallEmpty            # the simulation preset its mirror uses
+//       camera: {source: "0", calibration: camera.yaml}
+//       tags: tags.yaml
+//       robot: {driver: vector, name: Vector-A1B2, sdk_config: ~/.anki_vector/sdk_config.ini}
+//       timing: {pose_timeout_s: 0.5, action_timeout_s: 30, still_time_s: 0.5, reset_timeout_s: 60}
+// The camera and robot sections are parsed by the vision and robot parts (ParseCameraConfig,
+// ParseRobotConfig); this file checks the rest and resolves relative paths against the
+// config file's folder.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace sam::bridge {
+
+// A config that cannot be used; the message names the file, the station and the key.
+class BridgeConfigError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+struct StationTiming {
+  double pose_timeout_s = 0.5;     // wheels stop when the newest pose is older than this
+  double action_timeout_s = 30.0;  // a Step's drive gives up after this long
+  double still_time_s = 0.5;       // the scene must not move this long before a Step returns
+  double reset_timeout_s = 60.0;   // Reset waits this long for the robot and cubes to be seen
+};
+
+struct StationConfig {
+  std::string name;
+  std::string room;  // a simulation preset (sim::PresetNames)
+  // As written, except that relative file paths are made absolute against the config's folder:
+  // camera.source when it is not a device index, camera.calibration, robot.sdk_config (a path
+  // starting with '~' is left to the robot part).
+  YAML::Node camera;
+  YAML::Node robot;
+  std::filesystem::path tags_path;  // the tag layout file, absolute
+  StationTiming timing;
+};
+
+struct BridgeConfig {
+  std::filesystem::path path;  // the file it was read from ("" when built in code)
+  std::vector<StationConfig> stations;  // at least one; names unique
+};
+
+// Throws BridgeConfigError for an unreadable file, bad YAML (with its line), an unknown or
+// missing key, a bad value, a room that is no preset (did you mean) or a repeated station name.
+BridgeConfig LoadBridgeConfig(const std::filesystem::path& path);
+// The same for YAML text; `origin` names it in messages and relative paths resolve against `base_dir`.
+BridgeConfig ParseBridgeConfig(const std::string& yaml_text, const std::string& origin,
+                               const std::filesystem::path& base_dir);
+
+}  // namespace sam::bridge

@@ -1,0 +1,35 @@
+// What a station brings besides its config: its camera, tag tracker and robot driver, and the
+// Reset/Step logic that runs them against the instance's mirror simulation. The vision, robot
+// and integration parts implement it; the bridge's host (station pool, instance, safety stops)
+// needs only this interface.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "robot_bridge/bridge/stop_signal.h"
+#include "server/sim/environment.h"
+
+namespace sam::bridge {
+
+class StationHardware {
+ public:
+  virtual ~StationHardware() = default;
+
+  // Stops the robot's wheels now. Any thread, at any time (also while Reset or Step runs);
+  // returns promptly. The caller logs `cause`; the driver may log it too.
+  virtual void StopRobot(const std::string& cause) = 0;
+
+  // One episode's calls, on the instance's worker, one at a time. `mirror` is the instance's
+  // simulation in mirror mode (its room is the station's). Both return promptly once `stop`
+  // is raised (a stopped Step throws sim::StepAbandonedError or returns the state reached).
+  // Reset waits until the robot and the cubes are seen (a person sets the table), else throws
+  // sim::EpisodeStateError naming what is missing.
+  virtual const sim::Observation& Reset(sim::Environment& mirror, const StopSignal& stop) = 0;
+  virtual sim::StepResult Step(sim::Environment& mirror, int action, const StopSignal& stop) = 0;
+  // A PNG of the camera's debug view now (detections, room frame, mirrored state), for GetScene;
+  // on the instance's worker.
+  virtual std::string CameraViewPng() const = 0;
+};
+
+}  // namespace sam::bridge

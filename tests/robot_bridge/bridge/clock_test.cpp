@@ -1,0 +1,33 @@
+// The simulated clock moves only by sleeping, at once; the system clock follows wall time.
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "robot_bridge/bridge/clock.h"
+
+namespace sam::bridge {
+namespace {
+
+TEST(Clock, SimulatedTimeMovesOnlyWhenSomeoneSleeps) {
+  SimulatedClock clock(5.0);
+  EXPECT_DOUBLE_EQ(clock.now_s(), 5.0);
+  const auto start = std::chrono::steady_clock::now();
+  clock.SleepFor(3600.0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 0.5);
+  EXPECT_DOUBLE_EQ(clock.now_s(), 3605.0);
+  clock.SleepFor(-1.0);
+  EXPECT_DOUBLE_EQ(clock.now_s(), 3605.0);
+}
+
+TEST(Clock, SystemTimeFollowsTheWall) {
+  SystemClock clock;
+  const double before_s = clock.now_s();
+  EXPECT_GE(before_s, 0.0);
+  clock.SleepFor(0.05);
+  const double slept_s = clock.now_s() - before_s;
+  EXPECT_GE(slept_s, 0.05);
+  EXPECT_LT(slept_s, 1.0);
+}
+
+}  // namespace
+}  // namespace sam::bridge
