@@ -4,7 +4,9 @@ namespace sam::bridge {
 
 BridgeInstance::BridgeInstance(StationClaim claim, std::unique_ptr<sim::Environment> mirror,
                                const std::atomic<bool>* abandon_flag)
-    : claim_(std::move(claim)), mirror_(std::move(mirror)), stop_(abandon_flag) {}
+    : claim_(std::move(claim)), mirror_(std::move(mirror)), stop_(abandon_flag) {
+  claim_.AttachStopSignal(&stop_);
+}
 
 BridgeInstance::~BridgeInstance() { claim_.Release(); }
 
@@ -31,10 +33,7 @@ service::InstanceScene BridgeInstance::Scene() const {
   return service::InstanceScene{mirror_->Scene(), claim_.hardware().CameraViewPng()};
 }
 
-void BridgeInstance::Stop(const std::string& cause) {
-  stop_.Raise(cause);
-  claim_.StopRobot(cause);
-}
+void BridgeInstance::Stop(const std::string& cause) { claim_.StopRobot(cause); }
 
 void BridgeInstance::ClearStop() { stop_.Clear(); }
 

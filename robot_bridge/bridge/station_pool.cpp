@@ -41,15 +41,22 @@ void StationClaim::StopRobot(const std::string& cause) const {
   pool_->StopRobot(index_, cause);
 }
 
+void StationClaim::AttachStopSignal(StopSignal* signal) const {
+  assert(pool_);
+  std::lock_guard lock(pool_->mutex_);
+  pool_->stop_signals_[index_] = signal;
+}
+
 void StationClaim::Release() {
   if (pool_ == nullptr) return;
+  AttachStopSignal(nullptr);
   pool_->StopRobot(index_, "station released");
   pool_->Release(index_);
   pool_ = nullptr;
 }
 
 StationPool::StationPool(std::vector<Station> stations)
-    : stations_(std::move(stations)), claimed_(stations_.size(), false) {
+    : stations_(std::move(stations)), claimed_(stations_.size(), false), stop_signals_(stations_.size(), nullptr) {
   assert(!stations_.empty());
   for ([[maybe_unused]] const Station& station : stations_) assert(station.hardware);
 }
@@ -101,6 +108,8 @@ int StationPool::free_count() const {
 void StationPool::StopRobot(std::size_t index, const std::string& cause) const {
   spdlog::info("station {}: robot stopped: {}", stations_[index].config.name, cause);
   stations_[index].hardware->StopRobot(cause);
+  std::lock_guard lock(mutex_);
+  if (stop_signals_[index] != nullptr) stop_signals_[index]->Raise(cause);
 }
 
 void StationPool::StopAllRobots(const std::string& cause) const {

@@ -1,6 +1,7 @@
 // The stations one bridge serves, and which are claimed: CreateEnv claims a free station whose
 // room matches the request; closing the instance (CloseEnv, idle timeout, shutdown) releases
-// it, stopping its robot. Every robot stop goes through here and is logged with its cause.
+// it, stopping its robot. Every robot stop goes through here, is logged with its cause, and
+// raises the stop signal of the claim's instance, so the call driving the robot ends too.
 // Thread-safe.
 #pragma once
 
@@ -11,6 +12,7 @@
 
 #include "robot_bridge/bridge/bridge_config.h"
 #include "robot_bridge/bridge/station_hardware.h"
+#include "robot_bridge/bridge/stop_signal.h"
 
 namespace sam::bridge {
 
@@ -34,6 +36,8 @@ class StationClaim {
   StationHardware& hardware() const;
   // Stops the robot and logs `cause`; any thread.
   void StopRobot(const std::string& cause) const;
+  // From now until Release, every stop of this station's robot raises `signal` (the instance's).
+  void AttachStopSignal(StopSignal* signal) const;
   // Stops the robot (cause "station released") and frees the station. Idempotent.
   void Release();
 
@@ -63,7 +67,7 @@ class StationPool {
   int free_count() const;
   const StationConfig& config(std::size_t index) const { return stations_[index].config; }
 
-  // Stops the robot of station `index` and logs `cause`.
+  // Stops the robot of station `index`, raises its claim's stop signal, and logs `cause`.
   void StopRobot(std::size_t index, const std::string& cause) const;
   // Stops every station's robot, claimed or not (an operator's stop; a process shutting down).
   void StopAllRobots(const std::string& cause) const;
@@ -75,6 +79,7 @@ class StationPool {
   std::vector<Station> stations_;  // fixed after construction
   mutable std::mutex mutex_;
   std::vector<bool> claimed_;  // guarded by mutex_
+  mutable std::vector<StopSignal*> stop_signals_;  // of the claims; guarded by mutex_
 };
 
 }  // namespace sam::bridge

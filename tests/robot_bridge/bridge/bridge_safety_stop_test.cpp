@@ -1,6 +1,7 @@
 // Every safety stop of the bridge reaches the robot, with its cause, within 0.5 s: CloseEnv
 // while the robot drives, the idle timeout, a client that goes away mid-Step (unary and
-// StepStream). (SIGTERM: bridge_contract_test and robot_bridge_host_test.)
+// StepStream), an explicit stop of every robot. (SIGTERM: bridge_contract_test and
+// robot_bridge_host_test.)
 #include <gtest/gtest.h>
 
 #include <thread>
@@ -27,6 +28,20 @@ TEST(BridgeSafetyStop, CloseEnvStopsTheDrivingRobot) {
   EXPECT_LT(SecondsBetween(start, *stopped), kStopBound_s);
   EXPECT_EQ(step_code, RpcCode::kUnavailable);
   EXPECT_EQ(bridge.pool->free_count(), 1);
+}
+
+TEST(BridgeSafetyStop, AnExplicitStopStopsTheRobotAndEndsItsStep) {
+  BridgeUnderTest bridge = StartBridge({{"table-1", "SmallEmpty"}}, BridgeServerOptions(), kLongDrive_s);
+  StepInFlight step(bridge);
+  const auto start = std::chrono::steady_clock::now();
+  bridge.pool->StopAllRobots("operator stop");
+  EXPECT_EQ(step.Finish(), RpcCode::kUnavailable);
+  EXPECT_LT(SecondsBetween(start, std::chrono::steady_clock::now()), kStopBound_s) << "the Step ended";
+  const auto stopped = bridge.stations[0]->WaitForStop("operator stop", 0.0);
+  ASSERT_TRUE(stopped.has_value());
+  EXPECT_LT(SecondsBetween(start, *stopped), kStopBound_s);
+  // The instance keeps its station (a later Step may drive again).
+  EXPECT_EQ(bridge.pool->free_count(), 0);
 }
 
 TEST(BridgeSafetyStop, TheIdleTimeoutStopsTheRobotAndFreesTheStation) {
