@@ -16,8 +16,10 @@ class BridgeInstanceFactory final : public service::InstanceFactory {
   explicit BridgeInstanceFactory(std::shared_ptr<StationPool> pool);
 
   std::vector<std::string> EnvNames() const override;  // the stations' rooms
-  // Throws sim::ConfigError for a bad config, service::BadRequestError when no station has the
-  // room, service::CapacityError when every station of the room is claimed.
+  // Throws service::BadRequestError naming the stations when none has the room, sim::ConfigError
+  // for a bad config.
+  void Check(const v1::CreateEnvRequest& request, const std::string& default_env_name) const override;
+  // Throws as Check, and service::CapacityError when every station of the room is claimed.
   service::BuiltInstance Create(const service::InstanceRequest& request) override;
 
  private:

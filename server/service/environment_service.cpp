@@ -261,6 +261,7 @@ void EnvironmentService::CloseStream() { streams_open_.fetch_sub(1); }
 
 void EnvironmentService::DoCreate(const grpc::ServerContext& context, const std::string& caller,
                                   const v1::CreateEnvRequest& request, v1::CreateEnvResponse* response) {
+  factory_->Check(request, options_.default_env_name);
   const int worker_index = registry_.Reserve();
   auto instance = std::make_shared<EnvInstance>();
   instance->worker_index = worker_index;

@@ -58,8 +58,11 @@ class InstanceFactory {
   virtual ~InstanceFactory() = default;
   // The env names CreateEnv accepts, for GetServerInfo.
   virtual std::vector<std::string> EnvNames() const = 0;
-  // Throws the errors the status mapping knows (status_from_exception.h): sim::ConfigError or
-  // BadRequestError for a config it cannot serve, CapacityError when it has nothing free.
+  // Refuses, on the calling thread and before any capacity is reserved, a request it could
+  // never serve: throws sim::ConfigError or BadRequestError (status_from_exception.h).
+  virtual void Check(const v1::CreateEnvRequest& request, const std::string& default_env_name) const = 0;
+  // Builds the instance, on its worker. Throws the errors the status mapping knows: those of
+  // Check, CapacityError when it has nothing free for the request.
   virtual BuiltInstance Create(const InstanceRequest& request) = 0;
 };
 

@@ -21,6 +21,10 @@ std::string BuiltFromName(const v1::EnvConfig& request, const sim::EnvConfig& re
   return default_name;
 }
 
+std::optional<std::uint64_t> SeedOf(const v1::CreateEnvRequest& request) {
+  return request.has_seed() ? std::optional<std::uint64_t>(request.seed()) : std::nullopt;
+}
+
 }  // namespace
 
 SimulationInstance::SimulationInstance(std::unique_ptr<sim::Environment> environment)
@@ -45,10 +49,13 @@ void SimulationInstance::ClearStop() {}
 
 std::vector<std::string> SimulationInstanceFactory::EnvNames() const { return sim::PresetNames(); }
 
+void SimulationInstanceFactory::Check(const v1::CreateEnvRequest& request, const std::string& default_env_name) const {
+  BuildEnvConfig(request.config(), SeedOf(request), default_env_name);
+}
+
 BuiltInstance SimulationInstanceFactory::Create(const InstanceRequest& request) {
   const v1::CreateEnvRequest& wire = request.request;
-  const std::optional<std::uint64_t> seed = wire.has_seed() ? std::optional<std::uint64_t>(wire.seed()) : std::nullopt;
-  const sim::EnvConfig config = BuildEnvConfig(wire.config(), seed, request.default_env_name);
+  const sim::EnvConfig config = BuildEnvConfig(wire.config(), SeedOf(wire), request.default_env_name);
   BuiltInstance built;
   built.env_name = BuiltFromName(wire.config(), config, request.default_env_name);
   auto environment = std::make_unique<sim::Environment>(config);

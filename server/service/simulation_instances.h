@@ -31,6 +31,7 @@ class SimulationInstance final : public HostedInstance {
 class SimulationInstanceFactory final : public InstanceFactory {
  public:
   std::vector<std::string> EnvNames() const override;  // the presets
+  void Check(const v1::CreateEnvRequest& request, const std::string& default_env_name) const override;
   // Preset, typed fields, overrides and seed as BuildEnvConfig; throws sim::ConfigError.
   BuiltInstance Create(const InstanceRequest& request) override;
 };
