@@ -6,4 +6,8 @@ add_subdirectory(bridge)
 if(TARGET sam_bridge_stations)
   add_executable(sam_robot_bridge bridge/sam_robot_bridge_main.cpp)
   target_link_libraries(sam_robot_bridge PRIVATE sam_bridge sam_bridge_stations)
+else()
+  # Until then its main is compiled (not linked), so it stays correct.
+  add_library(sam_robot_bridge_main_compiles OBJECT bridge/sam_robot_bridge_main.cpp)
+  target_link_libraries(sam_robot_bridge_main_compiles PRIVATE sam_bridge)
 endif()

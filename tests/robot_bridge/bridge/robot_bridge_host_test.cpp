@@ -9,6 +9,8 @@
 #include <atomic>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
+#include <sstream>
 #include <thread>
 
 #include "robot_bridge/bridge/robot_bridge_host.h"
@@ -73,6 +75,20 @@ std::shared_ptr<client::EnvClient> WaitForBridge(int port) {
   auto client = std::make_shared<client::EnvClient>(options);
   client->Connect();
   return client;
+}
+
+TEST(RobotBridgeHost, HelpExplainsTheBridgeAndTheServerFlags) {
+  RecordingAssembly recording;
+  std::ostringstream help;
+  std::streambuf* const stdout_buffer = std::cout.rdbuf(help.rdbuf());
+  const int code = RunWithFlags({"--help"}, recording.Assembly());
+  std::cout.rdbuf(stdout_buffer);
+  EXPECT_EQ(code, 0);
+  for (const char* flag : {"--config", "--fake-world", "--real-time", "--port", "--host", "--env", "--max-envs",
+                           "--idle-timeout", "--token", "--token-file", "--tls-cert", "--log-level"}) {
+    EXPECT_NE(help.str().find(flag), std::string::npos) << flag << " missing from:\n" << help.str();
+  }
+  EXPECT_NE(help.str().find("50052"), std::string::npos) << "the bridge's default port";
 }
 
 TEST(RobotBridgeHost, BadFlagsAndConfigsDoNotStart) {
