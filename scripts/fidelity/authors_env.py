@@ -165,7 +165,8 @@ def step_record(p, env, observer, action):
 
 def run_random(args, out, yaml, p, environment, observer):
     import numpy as np
-    env = make_env(environment, yaml, args.anchor, args.env, args.seed)
+    overrides = {'use_shortest_path_movement': False} if args.straight else {}
+    env = make_env(environment, yaml, args.anchor, args.env, args.seed, **overrides)
     observer.env = env
     rng = np.random.RandomState(args.seed)
     env.reset()
@@ -208,6 +209,7 @@ def main():
     random_parser.add_argument('--env', required=True, choices=sorted(ENVS))
     random_parser.add_argument('--n', type=int, default=3000)
     random_parser.add_argument('--seed', type=int, default=0)
+    random_parser.add_argument('--straight', action='store_true', help='straight-line movement (no shortest paths)')
     cases_parser = sub.add_parser('cases')
     cases_parser.add_argument('--env', required=True, choices=sorted(ENVS))
     cases_parser.add_argument('--layouts', type=int, default=20)

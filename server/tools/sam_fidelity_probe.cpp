@@ -66,8 +66,10 @@ Json StepRecord(Environment& env, int action) {
               {"cubes_after", cubes_after}};
 }
 
-int RunRandom(const std::string& env_name, int n, std::uint64_t seed) {
-  Environment env(sam::sim::PresetConfig(env_name));
+int RunRandom(const std::string& env_name, int n, std::uint64_t seed, bool straight) {
+  sam::sim::EnvConfig config = sam::sim::PresetConfig(env_name);
+  if (straight) config.use_shortest_path_movement = false;
+  Environment env(config);
   std::mt19937_64 random(seed);
   std::uniform_int_distribution<int> random_action(0, env.spec().num_actions - 1);
   env.Reset(seed);
@@ -80,7 +82,7 @@ int RunRandom(const std::string& env_name, int n, std::uint64_t seed) {
   return 0;
 }
 
-int RunCases(const std::string& cases_path, bool straight) {
+int RunCases(const std::string& cases_path, bool straight, bool free_run) {
   std::ifstream cases(cases_path);
   if (!cases) {
     std::cerr << "sam_fidelity_probe: cannot read --cases " << cases_path << "\n";
@@ -112,7 +114,12 @@ int RunCases(const std::string& cases_path, bool straight) {
       if (straight) config.use_shortest_path_movement = false;
       env = std::make_unique<Environment>(config);
     }
-    env->ResetToScene(sam::sim::ParseExplicitScene(input["scene"].dump()));
+    // Free-running, only the first case of each layout sets the scene; the rest follow on from
+    // wherever our own simulation has got to.
+    const bool first_of_layout = !input.contains("index") || input["index"] == 0;
+    if (!free_run || first_of_layout || !env->episode_active()) {
+      env->ResetToScene(sam::sim::ParseExplicitScene(input["scene"].dump()));
+    }
     const int action = input["action"].get<int>();
     if (action < 0 || action >= env->spec().num_actions) {
       std::cerr << "sam_fidelity_probe: " << where << ": action " << action << " is outside [0, "
@@ -142,12 +149,15 @@ int main(int argc, char** argv) {
   random->add_option("--seed", seed, "seed of the layouts and of the actions");
   std::string cases_path;
   bool straight = false;
+  random->add_flag("--straight", straight, "straight-line movement (no shortest paths)");
   auto* cases = app.add_subcommand("cases", "replay each case's action from its scene");
   cases->add_option("--cases", cases_path, "JSON lines with env, scene and action")->required();
   cases->add_flag("--straight", straight, "straight-line movement (no shortest paths), as the cases were recorded");
+  bool free_run = false;
+  cases->add_flag("--free-run", free_run, "set only each layout's first scene, then play its actions in sequence");
   CLI11_PARSE(app, argc, argv);
   try {
-    return random->parsed() ? RunRandom(env_name, n, seed) : RunCases(cases_path, straight);
+    return random->parsed() ? RunRandom(env_name, n, seed, straight) : RunCases(cases_path, straight, free_run);
   } catch (const sam::sim::ConfigError& error) {
     std::cerr << "sam_fidelity_probe: " << error.what() << "\n";
     return 2;
