@@ -144,9 +144,10 @@ class Environment::Impl {
 
     // Drive along the waypoints. An abandoned step leaves the world mid-action: the episode ends.
     double distance_m = 0.0;
+    double completed_segments_m = 0.0;
     int physics_steps = 0;
     try {
-      Execute(plan, distance_m, physics_steps, info.collision);
+      Execute(plan, distance_m, completed_segments_m, physics_steps, info.collision);
       ScopedTimer timer(timings_.physics_ms);
       physics_steps += world_->SettleUntilStill(kActionPhysicsStepLimit, random_);
     } catch (const StepAbandonedError&) {
@@ -187,7 +188,9 @@ class Environment::Impl {
     const Pose2 final_pose = world_->RobotPose();
     const double turn_rad = HeadingDifference(initial.heading_rad, final_pose.heading_rad);
     inactivity_ = info.cubes > 0 ? 0 : inactivity_ + 1;
-    info.nonmovement = distance_m < kNonmovementDistance_m && std::abs(turn_rad) < kNonmovementTurn_rad;
+    // Not moving is judged on the completed segments, as the authors credit distance: an action
+    // that a collision (or the step limit) cut short before its first waypoint did not move.
+    info.nonmovement = completed_segments_m < kNonmovementDistance_m && std::abs(turn_rad) < kNonmovementTurn_rad;
     if (info.collision) reward -= config_.collision_penalty;
     if (info.nonmovement) reward -= config_.nonmovement_penalty;
     int remaining = 0;
@@ -348,7 +351,10 @@ class Environment::Impl {
   }
 
   // Turns, then advances, towards each waypoint in turn (SPEC §5).
-  void Execute(const Waypoints& plan, double& distance_m, int& physics_steps, bool& collision) {
+  // `distance_m` is every segment driven, the last one up to where the robot stopped;
+  // `completed_segments_m` leaves out a segment that a collision or the step limit cut short.
+  void Execute(const Waypoints& plan, double& distance_m, double& completed_segments_m, int& physics_steps,
+               bool& collision) {
     const std::vector<Vec2>& w = plan.positions;
     const std::size_t last = w.size() - 1;
     std::size_t index = 1;
@@ -386,6 +392,7 @@ class Environment::Impl {
       if (Distance(pose.position(), previous.position()) < kNotMovingThreshold_m &&
           std::abs(HeadingDifference(previous.heading_rad, pose.heading_rad)) < kNotTurningThreshold_rad) {
         distance_m += Distance(w[index - 1], pose.position());
+        completed_segments_m += Distance(w[index - 1], pose.position());
         if (index == last) break;
         ++index;
       }

@@ -170,8 +170,11 @@ TEST(Environment, CollisionAndNonmovementPenalties) {
   Arrange(env, Pose2{0.0, -0.1, -std::numbers::pi / 4}, {Pose2{-0.4, 0.2, 0.0}});
   const StepResult into_wall = env.Step(PixelAction(0.45, 0.0));
   EXPECT_TRUE(into_wall.info.collision);
-  EXPECT_NEAR(into_wall.info.reward, -0.25, 1e-9);
-  EXPECT_GT(into_wall.info.distance_m, 0.05) << "the path before the collision counts";
+  EXPECT_GT(into_wall.info.distance_m, 0.05) << "the path before the collision counts as driven";
+  // As in the authors' environment, the collision cut the only segment short, so the step also
+  // counts as not moving (no segment completed, no turn): both penalties.
+  EXPECT_TRUE(into_wall.info.nonmovement);
+  EXPECT_NEAR(into_wall.info.reward, -0.5, 1e-9);
   // A target where the blade already is: the robot neither moves 5 mm nor turns 1 degree.
   Arrange(env, Pose2{0.0, 0.0, 0.0}, {Pose2{-0.4, 0.2, 0.0}});
   const StepResult idle = env.Step(PixelAction(kRobotRadius_m, 0.0));
