@@ -4,6 +4,7 @@ add_subdirectory(robots)
 add_subdirectory(control)
 add_subdirectory(vision)
 add_subdirectory(tools)
+add_subdirectory(stations)
 
 # sam_robot_bridge is sam_bridge plus a library defining BuiltInStationAssembly() from the
 # stations' parts; it is built once that library (sam_bridge_stations, added above) exists.

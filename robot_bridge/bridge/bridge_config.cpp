@@ -97,7 +97,7 @@ StationConfig ParseStation(const YAML::Node& node, std::size_t index, const std:
   StationConfig station;
   station.name = RequiredText(node, "name", place);
   place.station = "'" + sim::ExcerptForMessage(station.name) + "'";
-  RequireOnlyKeys(node, {"name", "room", "camera", "tags", "robot", "timing"}, place, "");
+  RequireOnlyKeys(node, {"name", "room", "camera", "tags", "robot", "timing", "tracking"}, place, "");
 
   station.room = RequiredText(node, "room", place);
   const std::vector<std::string> presets = sim::PresetNames();
@@ -119,6 +119,10 @@ StationConfig ParseStation(const YAML::Node& node, std::size_t index, const std:
   ResolvePathKey(station.robot, "sdk_config", base_dir, place, "robot.");
 
   station.tags_path = Resolved(RequiredText(node, "tags", place), base_dir);
+  if (const YAML::Node tracking = node["tracking"]) {
+    if (!tracking.IsMap()) place.Fail("tracking", "must be a map of tracker settings, got " + Quoted(tracking));
+    station.tracking = YAML::Clone(tracking);
+  }
 
   if (const YAML::Node timing = node["timing"]) {
     if (!timing.IsMap()) place.Fail("timing", "must be a map of seconds, got " + Quoted(timing));

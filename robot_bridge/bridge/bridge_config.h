@@ -7,8 +7,9 @@
 //       tags: tags.yaml
 //       robot: {driver: vector, name: Vector-A1B2, sdk_config: ~/.anki_vector/sdk_config.ini}
 //       timing: {pose_timeout_s: 0.5, action_timeout_s: 30, still_time_s: 0.5, reset_timeout_s: 60}
-// The camera and robot sections are parsed by the vision and robot parts (ParseCameraConfig,
-// ParseRobotConfig); this file checks the rest and resolves relative paths against the
+//       tracking: {decimate: 2}     # optional tracker tuning
+// The camera, robot and tracking sections are parsed by the vision and robot parts (ParseCameraConfig,
+// ParseRobotConfig, ParseTrackerOptions); this file checks the rest and resolves relative paths against the
 // config file's folder.
 #pragma once
 
@@ -42,6 +43,7 @@ struct StationConfig {
   // starting with '~' is left to the robot part).
   YAML::Node camera;
   YAML::Node robot;
+  YAML::Node tracking;  // the optional tracker tuning (the vision part parses it); null when absent
   std::filesystem::path tags_path;  // the tag layout file, absolute
   StationTiming timing;
 };

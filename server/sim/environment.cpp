@@ -238,6 +238,14 @@ class Environment::Impl {
     return result;
   }
 
+  std::optional<double> PartialRewardDistance_m(int cube_index) {
+    RequireCube("PartialRewardDistance_m", cube_index);
+    const bool shortest_path = config_.use_shortest_path_partial_rewards;
+    if (shortest_path) EnsureReceptacleField();
+    return CubeDistanceToReceptacle_m(config_, world_->CubePose(cube_index).pose.position(), receptacle_,
+                                      shortest_path ? &cspace_ : nullptr, &receptacle_field_);
+  }
+
   const Observation& UpdateMapsFromCurrentPoses() {
     RequireWorld("UpdateMapsFromCurrentPoses");
     Observe();
@@ -455,5 +463,8 @@ void Environment::DriveRobotWithVelocity(double forward_m_per_s, double turn_rad
   impl_->DriveRobotWithVelocity(forward_m_per_s, turn_rad_per_s, duration_s);
 }
 ActionPlan Environment::PlanAction(int action) const { return impl_->PlanAction(action); }
+std::optional<double> Environment::PartialRewardDistance_m(int cube_index) {
+  return impl_->PartialRewardDistance_m(cube_index);
+}
 
 }  // namespace sam::sim

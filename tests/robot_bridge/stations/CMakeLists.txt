@@ -1,0 +1,23 @@
+# The stations: Reset/Step of a fake-world station in process, and sam_robot_bridge --fake-world
+# as a real process played by a scripted gRPC client.
+add_library(sam_bridge_stations_test_support STATIC push_script.cpp)
+target_include_directories(sam_bridge_stations_test_support PUBLIC ${SAM_SOURCE_ROOT})
+target_link_libraries(sam_bridge_stations_test_support PUBLIC sam_sim)
+
+add_executable(sam_bridge_stations_tests
+  fake_world_test.cpp
+  mirror_table_test.cpp
+  tracked_station_test.cpp)
+target_link_libraries(sam_bridge_stations_tests PRIVATE sam_bridge_stations sam_bridge_stations_test_support
+                                                GTest::gtest_main)
+gtest_discover_tests(sam_bridge_stations_tests TEST_PREFIX "robot_bridge.stations." DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 120 LABELS robot_bridge)
+
+add_executable(sam_robot_bridge_process_tests sam_robot_bridge_process_test.cpp)
+target_link_libraries(sam_robot_bridge_process_tests PRIVATE sam_bridge_stations_test_support sam_env_service
+                                                     sam_env_client GTest::gtest_main)
+target_compile_definitions(sam_robot_bridge_process_tests PRIVATE
+  SAM_ROBOT_BRIDGE_BINARY="$<TARGET_FILE:sam_robot_bridge>")
+add_dependencies(sam_robot_bridge_process_tests sam_robot_bridge)
+gtest_discover_tests(sam_robot_bridge_process_tests TEST_PREFIX "robot_bridge.stations." DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 300 LABELS robot_bridge)

@@ -1,0 +1,61 @@
+// sam_robot_bridge --fake-world as a real process, played over gRPC by a scripted client that
+// pushes cubes into the receptacle from the mirror's scene (GetScene): a whole episode through
+// camera -> tags -> mirror -> action -> controller -> wheels delivers a cube.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <memory>
+
+#include "server/client/env_client.h"
+#include "server/service/server_process.h"
+#include "server/sim/config.h"
+#include "tests/robot_bridge/stations/push_script.h"
+
+namespace sam::testing {
+namespace {
+
+TEST(RobotBridgeProcess, AScriptedClientDeliversACubeInTheFakeWorld) {
+  service::ServerProcess bridge(SAM_ROBOT_BRIDGE_BINARY, {"--fake-world"});
+  client::EnvClientOptions options;
+  options.address = bridge.address();
+  client::EnvClient client(options);
+  const client::ServerInfo info = client.GetServerInfo();
+  ASSERT_EQ(info.env_names, std::vector<std::string>{"SmallEmpty"});
+  EXPECT_EQ(info.max_envs, 1);
+
+  const client::CreatedEnv env = client.CreateEnv(client::EnvRequest{"SmallEmpty", {}, std::nullopt});
+  const sim::EnvConfig config = sim::PresetConfig("SmallEmpty");
+  const sim::Observation first = client.Reset(env.env_id);
+  EXPECT_EQ(first.channels, env.spec.channels);
+
+  std::string camera_view_png;
+  sim::SceneSnapshot scene = client.GetScene(env.env_id, &camera_view_png);
+  ASSERT_GT(camera_view_png.size(), 8u);
+  EXPECT_EQ(camera_view_png.substr(1, 3), "PNG");
+  const int cubes_at_start = static_cast<int>(scene.cubes.size());
+  EXPECT_GE(cubes_at_start, 1);
+
+  const auto start = std::chrono::steady_clock::now();
+  sim::StepInfo last;
+  int steps = 0;
+  for (; steps < 40 && last.cumulative_cubes == 0 && !last.done; ++steps) {
+    const int action = NextPushAction(config, scene);
+    ASSERT_GE(action, 0);
+    last = client.Step(env.env_id, action).info;
+    EXPECT_EQ(last.steps, steps + 1);
+    scene = client.GetScene(env.env_id);
+  }
+  const double seconds_per_step =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / std::max(steps, 1);
+  RecordProperty("steps", steps);
+  RecordProperty("wall_ms_per_step", static_cast<int>(1000 * seconds_per_step));
+  EXPECT_GE(last.cumulative_cubes, 1) << "after " << steps << " steps";
+  int removed = 0;
+  for (const sim::CubeState& cube : scene.cubes) removed += cube.removed ? 1 : 0;
+  EXPECT_GE(removed, last.cumulative_cubes);
+  client.CloseEnv(env.env_id);
+  EXPECT_EQ(bridge.Stop(), 0);
+}
+
+}  // namespace
+}  // namespace sam::testing
