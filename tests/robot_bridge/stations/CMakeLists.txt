@@ -5,19 +5,34 @@ target_include_directories(sam_bridge_stations_test_support PUBLIC ${SAM_SOURCE_
 target_link_libraries(sam_bridge_stations_test_support PUBLIC sam_sim)
 
 add_executable(sam_bridge_stations_tests
+  example_config_test.cpp
   fake_world_test.cpp
   mirror_table_test.cpp
   tracked_station_test.cpp)
 target_link_libraries(sam_bridge_stations_tests PRIVATE sam_bridge_stations sam_bridge_stations_test_support
                                                 GTest::gtest_main)
+target_compile_definitions(sam_bridge_stations_tests PRIVATE
+  SAM_BRIDGE_EXAMPLES="${SAM_SOURCE_ROOT}/robot_bridge/examples")
 gtest_discover_tests(sam_bridge_stations_tests TEST_PREFIX "robot_bridge.stations." DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 120 LABELS robot_bridge)
 
 add_executable(sam_robot_bridge_process_tests sam_robot_bridge_process_test.cpp)
 target_link_libraries(sam_robot_bridge_process_tests PRIVATE sam_bridge_stations_test_support sam_env_service
-                                                     sam_env_client GTest::gtest_main)
+                                                     sam_env_client sam_pictures opencv_imgcodecs opencv_imgproc
+                                                     GTest::gtest_main)
 target_compile_definitions(sam_robot_bridge_process_tests PRIVATE
   SAM_ROBOT_BRIDGE_BINARY="$<TARGET_FILE:sam_robot_bridge>")
 add_dependencies(sam_robot_bridge_process_tests sam_robot_bridge)
 gtest_discover_tests(sam_robot_bridge_process_tests TEST_PREFIX "robot_bridge.stations." DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 300 LABELS robot_bridge)
+
+# sam_eval through the bridge: only with the learner.
+if(TARGET sam_eval)
+  add_executable(sam_eval_through_bridge_tests sam_eval_through_bridge_test.cpp)
+  target_link_libraries(sam_eval_through_bridge_tests PRIVATE sam_env_service GTest::gtest_main)
+  target_compile_definitions(sam_eval_through_bridge_tests PRIVATE
+    SAM_ROBOT_BRIDGE_BINARY="$<TARGET_FILE:sam_robot_bridge>" SAM_EVAL_BINARY="$<TARGET_FILE:sam_eval>")
+  add_dependencies(sam_eval_through_bridge_tests sam_robot_bridge sam_eval)
+  gtest_discover_tests(sam_eval_through_bridge_tests TEST_PREFIX "robot_bridge.stations." DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 300 LABELS robot_bridge)
+endif()
