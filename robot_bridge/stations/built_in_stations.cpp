@@ -49,7 +49,8 @@ TrackedStationParts RealStationParts(const StationConfig& station, Clock& clock)
   }
   std::unique_ptr<RobotDriver> driver = ConnectVector(robot);
   std::unique_ptr<CameraSource> source = OpenCameraSource(camera, [&clock] { return clock.now_s(); });
-  parts.devices = std::make_unique<CameraStationDevices>(std::move(source), std::move(driver), clock);
+  parts.devices =
+      std::make_unique<CameraStationDevices>(std::move(source), std::move(driver), clock, station.timing.pose_timeout_s);
   return parts;
 }
 
@@ -81,7 +82,13 @@ std::unique_ptr<TrackedStation> MakeTrackedStation(const StationConfig& station,
       FakeWorldOptions world;
       world.frames_per_s = kFakeWorldFramesPerSecond;
       world.robot = FakeWorldRobot(station);
-      auto made = std::make_unique<TrackedStation>(FakeWorldStationParts(station, world, clock), clock);
+      // On simulated time, each fake world keeps its own (the stations run side by side).
+      std::unique_ptr<Clock> own_clock;
+      if (dynamic_cast<SimulatedClock*>(&clock) != nullptr) own_clock = std::make_unique<SimulatedClock>(clock.now_s());
+      Clock& station_clock = own_clock ? *own_clock : clock;
+      TrackedStationParts parts = FakeWorldStationParts(station, world, station_clock);
+      parts.own_clock = std::move(own_clock);
+      auto made = std::make_unique<TrackedStation>(std::move(parts), clock);
       spdlog::info("station {}: {}", station.name, made->devices().Describe());
       return made;
     }

@@ -1,15 +1,68 @@
 #include "robot_bridge/stations/camera_station_devices.h"
 
 #include "robot_bridge/vision/vision_errors.h"
+#include "server/sim/text_values.h"
 
 namespace sam::bridge {
 
+namespace {
+constexpr std::chrono::milliseconds kWatchInterval{10};
+}  // namespace
+
 CameraStationDevices::CameraStationDevices(std::unique_ptr<CameraSource> camera, std::unique_ptr<RobotDriver> robot,
-                                           Clock& clock)
-    : camera_(std::move(camera)), robot_(std::move(robot)), clock_(clock) {}
+                                           Clock& clock, double pose_timeout_s)
+    : camera_(std::move(camera)),
+      robot_(std::move(robot)),
+      clock_(clock),
+      pose_timeout_(pose_timeout_s),
+      watchdog_([this] { Watch(); }) {}
+
+CameraStationDevices::~CameraStationDevices() {
+  {
+    std::lock_guard lock(mutex_);
+    closing_ = true;
+  }
+  changed_.notify_all();
+  watchdog_.join();
+}
+
+void CameraStationDevices::Watch() {
+  std::unique_lock lock(mutex_);
+  while (!closing_) {
+    changed_.wait_for(lock, kWatchInterval);
+    if (!reading_since_ || stalled_) continue;
+    const std::chrono::duration<double> waited = std::chrono::steady_clock::now() - *reading_since_;
+    if (waited > pose_timeout_) {
+      stalled_ = true;
+      lock.unlock();
+      robot_->Stop("camera " + camera_->Describe() + " gave no frame for " + sim::FormatDoubleText(waited.count()) +
+                   " s (timing.pose_timeout_s)");
+      lock.lock();
+    }
+  }
+}
 
 CameraFrame CameraStationDevices::NextFrame() {
-  std::optional<CameraFrame> frame = camera_->Read();
+  {
+    std::lock_guard lock(mutex_);
+    reading_since_ = std::chrono::steady_clock::now();
+    stalled_ = false;
+  }
+  std::optional<CameraFrame> frame;
+  try {
+    frame = camera_->Read();
+  } catch (...) {
+    std::lock_guard lock(mutex_);
+    reading_since_.reset();
+    throw;
+  }
+  bool stalled = false;
+  {
+    std::lock_guard lock(mutex_);
+    reading_since_.reset();
+    stalled = stalled_;
+  }
+  if (stalled) throw CameraError("camera " + camera_->Describe() + " stalled: the robot was stopped");
   if (!frame) throw CameraError("camera " + camera_->Describe() + " has no more frames");
   frame->stamp_s = clock_.now_s();
   return std::move(*frame);

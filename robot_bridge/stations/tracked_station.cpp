@@ -10,6 +10,7 @@
 #include "robot_bridge/stations/mirror_table.h"
 #include "robot_bridge/stations/stillness_watch.h"
 #include "robot_bridge/vision/tracking_view.h"
+#include "robot_bridge/vision/vision_errors.h"
 #include "server/sim/constants.h"
 #include "server/sim/environment.h"
 #include "server/sim/text_values.h"
@@ -47,7 +48,8 @@ TrackedStation::TrackedStation(TrackedStationParts parts, Clock& clock)
       timing_(parts.timing),
       max_still_wait_s_(parts.max_still_wait_s),
       reset_confirm_frames_(parts.reset_confirm_frames),
-      clock_(clock),
+      own_clock_(std::move(parts.own_clock)),
+      clock_(own_clock_ ? *own_clock_ : clock),
       devices_(std::move(parts.devices)),
       tracker_(parts.layout, parts.intrinsics, WithReceptacle(parts.tracking, parts.room)),
       controller_(devices_->robot().limits(), WithTiming(parts.control, parts.timing, parts.frame_period_s)) {}
@@ -86,7 +88,15 @@ void TrackedStation::StopWheels() {
 }
 
 const TrackedScene& TrackedStation::TrackNextFrame() {
-  CameraFrame frame = devices_->NextFrame();
+  CameraFrame frame;
+  try {
+    frame = devices_->NextFrame();
+  } catch (const CameraError& error) {
+    episode_active_ = false;
+    StopWheels();
+    throw sim::StepAbandonedError("station '" + name_ + "': " + error.what() +
+                                  "; the robot is halted and the episode is over");
+  }
   scene_ = tracker_.Update(frame.bgr, frame.stamp_s);
   frame_bgr_ = std::move(frame.bgr);
   if (scene_.robot) {

@@ -45,6 +45,9 @@ struct TrackedStationParts {
   CameraIntrinsics intrinsics;
   TrackerOptions tracking;  // its receptacle is set from the room when unset
   std::unique_ptr<StationDevices> devices;
+  // The station's own clock, used instead of the one the constructor is given when set: each fake
+  // world keeps its own simulated time, so stations advancing theirs do not age each other's poses.
+  std::unique_ptr<Clock> own_clock;
   WaypointControllerOptions control;  // its timeout and pose timeout are taken from `timing`
   // The camera's frame interval. Poses are checked once a frame, so the wheels stop at the first
   // frame whose pose would be older than timing.pose_timeout_s by the next one.
@@ -87,6 +90,7 @@ class TrackedStation final : public StationHardware {
   const StationTiming timing_;
   const double max_still_wait_s_;
   const int reset_confirm_frames_;
+  std::unique_ptr<Clock> own_clock_;
   Clock& clock_;
   std::unique_ptr<StationDevices> devices_;
   SceneTracker tracker_;
