@@ -43,7 +43,7 @@ struct StationConfig {
   // starting with '~' is left to the robot part).
   YAML::Node camera;
   YAML::Node robot;
-  YAML::Node tracking;  // the optional tracker tuning (the vision part parses it); null when absent
+  YAML::Node tracking;  // the optional tracker tuning (the vision part parses it); IsNull() when absent
   std::filesystem::path tags_path;  // the tag layout file, absolute
   StationTiming timing;
 };

@@ -65,11 +65,7 @@ TrackedStationParts FakeWorldStationParts(const StationConfig& station, const Fa
   auto world = std::make_unique<FakeWorld>(parts.room, options, clock);
   parts.layout = world->station().layout;
   parts.intrinsics = world->station().intrinsics;
-  if (station.tracking) {
-    parts.tracking = ParseTrackerOptions(station.tracking);
-  } else {
-    parts.tracking.detector.decimate = kFakeWorldDecimate;
-  }
+  parts.tracking = ParseTrackerOptions(station.tracking);
   parts.tracking.receptacle = world->station().receptacle;
   parts.devices = std::move(world);
   return parts;

@@ -15,9 +15,6 @@ namespace sam::bridge {
 
 // Frames per second of the fake world's camera (of its clock's time): one control tick each.
 inline constexpr double kFakeWorldFramesPerSecond = 5.0;
-// The fake world's tag detector looks for tags at a third of its camera's resolution (corners are
-// still refined at full size): a frame costs half as much, the poses stay within millimetres.
-inline constexpr double kFakeWorldDecimate = 3.0;
 
 // Throws BridgeConfigError naming the station and what it cannot open or use (a camera, a file,
 // a robot that does not answer, a simulated robot without --fake-world).

@@ -62,6 +62,14 @@ TEST(BridgeConfig, StationsParseWithPathsAgainstTheConfigFolder) {
   EXPECT_EQ(second.robot["sdk_config"].as<std::string>(), "/srv/bridge/robots/sdk_config.ini");
 }
 
+TEST(BridgeConfig, TheOptionalTrackingSectionIsKeptForTheVisionPart) {
+  const BridgeConfig config = ParseBridgeConfig(Station("    tracking: {decimate: 3}\n"), "stations.yaml", "/srv/bridge");
+  EXPECT_EQ(config.stations[0].tracking["decimate"].as<double>(), 3.0);
+  EXPECT_TRUE(ParseBridgeConfig(Station(""), "stations.yaml", "/srv/bridge").stations[0].tracking.IsNull());
+  const std::string error = ErrorOf(Station("    tracking: fast\n"));
+  EXPECT_NE(error.find("key 'tracking': must be a map"), std::string::npos) << error;
+}
+
 TEST(BridgeConfig, LoadReadsAFileAndResolvesAgainstItsFolder) {
   const char* tmp = std::getenv("TMPDIR");
   const std::string folder = std::string(tmp != nullptr ? tmp : "/tmp");
