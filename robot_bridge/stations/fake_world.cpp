@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -25,6 +26,7 @@ const FakeWorldOptions& Checked(const FakeWorldOptions& options) {
 }
 
 constexpr int kMaxTableDraws = 1000;
+constexpr double kMaxAdvance_s = 0.5;
 
 }  // namespace
 
@@ -56,7 +58,9 @@ FakeWorld::FakeWorld(const sim::EnvConfig& room, const FakeWorldOptions& options
       world_(room),
       station_(FakeWorldStation(room)),
       camera_(station_.intrinsics, station_.pose, station_.room, station_.layout, options.camera),
-      plant_(world_) {
+      plant_(world_),
+      world_time_s_(clock.now_s()),
+      next_frame_s_(clock.now_s() + 1.0 / options_.frames_per_s) {
   RobotConfig robot = options.robot;
   if (robot.name.empty()) robot.name = "simulated robot";
   robot_ = std::make_unique<SimulatedDiffDriveRobot>(robot, plant_);
@@ -98,10 +102,15 @@ cv::Mat FakeWorld::Render() {
 
 CameraFrame FakeWorld::NextFrame() {
   const double period_s = 1.0 / options_.frames_per_s;
-  robot_->Advance(period_s);
-  clock_.SleepFor(period_s);
-  if (person_) person_(*this, clock_.now_s());
-  return CameraFrame{Render(), clock_.now_s()};
+  clock_.SleepFor(next_frame_s_ - clock_.now_s());
+  const double now_s = clock_.now_s();
+  // The world keeps up with the clock (on the system clock a frame may come late); after an idle
+  // wait, the robot's wheels stopped, it need not simulate all of it.
+  robot_->Advance(std::clamp(now_s - world_time_s_, 0.0, kMaxAdvance_s));
+  world_time_s_ = now_s;
+  next_frame_s_ = std::max(next_frame_s_ + period_s, now_s);
+  if (person_) person_(*this, now_s);
+  return CameraFrame{Render(), now_s};
 }
 
 void FakeWorld::EndAction() {

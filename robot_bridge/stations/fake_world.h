@@ -43,7 +43,8 @@ class FakeWorld final : public StationDevices {
   // bad room, std::invalid_argument for frames_per_s outside (0, 1000].
   FakeWorld(const sim::EnvConfig& room, const FakeWorldOptions& options, Clock& clock);
 
-  // Advances the world one frame period (the robot obeys its wheels), then renders it.
+  // Waits until the next frame is due (one frame period after the last), advances the world to
+  // the clock's time (the robot obeys its wheels), then renders it.
   CameraFrame NextFrame() override;
   RobotDriver& robot() override { return *robot_; }
   // Lays the next seeded table (or the one given to SetNextTable); what is hidden stays hidden.
@@ -81,6 +82,8 @@ class FakeWorld final : public StationDevices {
   SyntheticTabletopCamera camera_;
   PhysicsPlant plant_;
   std::unique_ptr<SimulatedDiffDriveRobot> robot_;
+  double world_time_s_;  // the clock's time the world has been advanced to
+  double next_frame_s_;  // when the next frame is due
   std::uint64_t episodes_ = 0;
   std::optional<sim::ExplicitScene> next_table_;
   std::set<int> hidden_cubes_;
