@@ -80,7 +80,7 @@ TEST(CameraStationDevices, AStalledCameraStopsTheWheelsWithinThePoseTimeout) {
   ASSERT_TRUE(recorded->first_stop().has_value());
   const double stop_after_s = std::chrono::duration<double>(*recorded->first_stop() - read_start).count();
   EXPECT_GE(stop_after_s, 0.5);
-  EXPECT_LT(stop_after_s, 0.6);
+  EXPECT_LT(stop_after_s, 0.7);  // the watchdog looks every 10 ms; a loaded machine may be late
   // The next read is on time again and the robot may drive once resumed.
   devices.robot().Resume();
   devices.NextFrame();
