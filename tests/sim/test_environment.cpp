@@ -153,6 +153,29 @@ TEST_P(PartialRewards, TowardsTheReceptacleIsPositiveAndAwayNegative) {
   EXPECT_LT(away.info.reward, -0.2);
 }
 
+// A mirror scores a real step from the distances before and after, both measured over the
+// step's start (before UpdateMapsFromCurrentPoses): the same reward as the simulator's step.
+TEST_P(PartialRewards, AMirrorMeasuringBothEndsGetsTheStepsPartialReward) {
+  EnvConfig config = PresetConfig("SmallEmpty");
+  config.use_shortest_path_partial_rewards = GetParam();
+  Environment simulated(config), mirror(config);
+  const Pose2 robot{-0.25, 0.0, 0.0};
+  const std::vector<Pose2> cubes{Pose2{-0.15, 0.0, 0.0}};
+  Arrange(simulated, robot, cubes);
+  Arrange(mirror, robot, cubes);
+  const std::optional<double> before = mirror.PartialRewardDistance_m(0);
+  ASSERT_TRUE(before.has_value());
+  if (!GetParam()) EXPECT_NEAR(*before, Distance({-0.15, 0.0}, mirror.Scene().receptacle_center_m), 1e-12);
+  const StepInfo info = simulated.Step(PixelAction(0.25, 0.0)).info;
+  ASSERT_FALSE(info.collision || info.nonmovement || info.cubes > 0);
+  mirror.SetRobotPose(simulated.Scene().robot);
+  mirror.SetCubePose(0, simulated.Scene().cubes[0].pose);
+  const std::optional<double> after = mirror.PartialRewardDistance_m(0);
+  ASSERT_TRUE(after.has_value());
+  EXPECT_NEAR(info.reward, config.partial_rewards_scale * (*before - *after), 1e-9);
+  EXPECT_THROW(mirror.PartialRewardDistance_m(mirror.num_cubes()), EpisodeStateError);
+}
+
 INSTANTIATE_TEST_SUITE_P(ShortestPathAndEuclidean, PartialRewards, ::testing::Bool());
 
 TEST(Environment, NoPartialRewardsMode) {
