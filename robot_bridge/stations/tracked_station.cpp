@@ -13,6 +13,7 @@
 #include "robot_bridge/vision/vision_errors.h"
 #include "server/sim/constants.h"
 #include "server/sim/environment.h"
+#include "server/sim/step_bookkeeping.h"
 #include "server/sim/text_values.h"
 
 namespace sam::bridge {
@@ -290,30 +291,19 @@ sim::StepResult TrackedStation::Step(sim::Environment& mirror, int action, const
   sim::StepResult result{mirror.UpdateMapsFromCurrentPoses(), {}};
 
   const sim::SceneSnapshot end = mirror.Scene();
-  const double turn_rad = sim::HeadingDifference(start.robot.heading_rad, end.robot.heading_rad);
-  inactivity_ = info.cubes > 0 ? 0 : inactivity_ + 1;
-  info.nonmovement = distance_m < sim::kNonmovementDistance_m && std::abs(turn_rad) < sim::kNonmovementTurn_rad;
-  if (info.collision) reward -= config.collision_penalty;
-  if (info.nonmovement) reward -= config.nonmovement_penalty;
-  int remaining = 0;
-  for (const sim::CubeState& cube : end.cubes) remaining += cube.removed ? 0 : 1;
-  const bool cleared = remaining == 0;
-  info.done = cleared || inactivity_ >= config.inactivity_cutoff;
-  info.truncated = info.done && !cleared;
-  info.reward = reward;
-  info.distance_m = distance_m;
-  info.ministeps = distance_m / config.ministep_size;
+  sim::StepEnd step_end;
+  step_end.cube_reward = reward;
+  step_end.distance_m = distance_m;
+  step_end.turn_rad = sim::HeadingDifference(start.robot.heading_rad, end.robot.heading_rad);
+  for (const sim::CubeState& cube : end.cubes) step_end.remaining_cubes += cube.removed ? 0 : 1;
+  sim::FinishStepInfo(config, last_info_, step_end, inactivity_, info);
   info.physics_steps = ticks;
-  info.inactivity = inactivity_;
-  info.cumulative_cubes = last_info_.cumulative_cubes + info.cubes;
-  info.cumulative_distance_m = last_info_.cumulative_distance_m + distance_m;
-  info.cumulative_reward = last_info_.cumulative_reward + reward;
   last_info_ = info;
   episode_active_ = !info.done;
   result.info = info;
   spdlog::info("station {}: step {}: {} after {:.2f} m in {:.1f} s ({} frames), reward {:.3f}, {} delivered, {} left",
-               name_, info.steps, ControlOutcomeName(outcome), distance_m, clock_.now_s() - start_s, ticks, reward,
-               info.cubes, remaining);
+               name_, info.steps, ControlOutcomeName(outcome), distance_m, clock_.now_s() - start_s, ticks, info.reward,
+               info.cubes, step_end.remaining_cubes);
   return result;
 }
 

@@ -11,6 +11,7 @@ add_library(sam_sim
   overhead_map.cpp
   path_simplification.cpp
   rewards.cpp
+  step_bookkeeping.cpp
   shortest_path_field.cpp
   state.cpp
   world.cpp

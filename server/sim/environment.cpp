@@ -14,6 +14,7 @@
 #include "server/sim/rewards.h"
 #include "server/sim/shortest_path_field.h"
 #include "server/sim/state.h"
+#include "server/sim/step_bookkeeping.h"
 #include "server/sim/text_values.h"
 #include "server/sim/world.h"
 
@@ -184,25 +185,13 @@ class Environment::Impl {
     RefreshFieldsAndState();
 
     // Bookkeeping.
-    const Pose2 final_pose = world_->RobotPose();
-    const double turn_rad = HeadingDifference(initial.heading_rad, final_pose.heading_rad);
-    inactivity_ = info.cubes > 0 ? 0 : inactivity_ + 1;
-    info.nonmovement = distance_m < kNonmovementDistance_m && std::abs(turn_rad) < kNonmovementTurn_rad;
-    if (info.collision) reward -= config_.collision_penalty;
-    if (info.nonmovement) reward -= config_.nonmovement_penalty;
-    int remaining = 0;
-    for (int c = 0; c < world_->num_cubes(); ++c) remaining += world_->CubeRemoved(c) ? 0 : 1;
-    const bool cleared = remaining == 0;
-    info.done = cleared || inactivity_ >= config_.inactivity_cutoff;
-    info.truncated = info.done && !cleared;
-    info.reward = reward;
-    info.distance_m = distance_m;
-    info.ministeps = distance_m / config_.ministep_size;
+    StepEnd end;
+    end.cube_reward = reward;
+    end.distance_m = distance_m;
+    end.turn_rad = HeadingDifference(initial.heading_rad, world_->RobotPose().heading_rad);
+    for (int c = 0; c < world_->num_cubes(); ++c) end.remaining_cubes += world_->CubeRemoved(c) ? 0 : 1;
+    FinishStepInfo(config_, info_, end, inactivity_, info);
     info.physics_steps = physics_steps;
-    info.inactivity = inactivity_;
-    info.cumulative_cubes = info_.cumulative_cubes + info.cubes;
-    info.cumulative_distance_m = info_.cumulative_distance_m + distance_m;
-    info.cumulative_reward = info_.cumulative_reward + reward;
     info_ = info;
     active_ = !info.done;
     timings_.total_ms = MillisecondsSince(start);
