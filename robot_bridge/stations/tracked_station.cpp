@@ -35,6 +35,10 @@ WaypointControllerOptions WithTiming(WaypointControllerOptions options, const St
   return options;
 }
 
+// The simulator adds a view to the maps every kMapUpdatePhysicsSteps while it drives, in which
+// its robot advances about 1 mm a step (kDriveCorrectionPerStep of kMoveStep_m).
+const double kViewSpacing_m = sim::kMapUpdatePhysicsSteps * sim::kDriveCorrectionPerStep * sim::kMoveStep_m;
+
 std::string JoinIds(const std::vector<int>& ids) {
   std::string text;
   for (int id : ids) text += (text.empty() ? "" : ", ") + std::to_string(id);
@@ -176,6 +180,8 @@ ControlOutcome TrackedStation::Drive(const sim::ActionPlan& plan, const StopSign
   RobotDriver& robot = devices_->robot();
   robot.Resume();
   controller_.Start(plan, clock_.now_s());
+  views_along_the_way_.clear();
+  double next_view_m = kViewSpacing_m;
   bool held_for_stale_pose = false;
   while (true) {
     ThrowIfStopped(stop, stops_before, "Step");
@@ -183,6 +189,10 @@ ControlOutcome TrackedStation::Drive(const sim::ActionPlan& plan, const StopSign
     ++ticks;
     const double now_s = clock_.now_s();
     const ControlCommand command = controller_.Update(*robot_pose_, robot_stamp_s_, now_s);
+    if (controller_.distance_driven_m() >= next_view_m) {
+      views_along_the_way_.push_back(*robot_pose_);
+      next_view_m += kViewSpacing_m;
+    }
     if (command.outcome == ControlOutcome::kStopped) ThrowIfStopped(stop, stops_before, "Step");
     if (command.outcome != ControlOutcome::kActive) return command.outcome;
     if (command.pose_stale) {
@@ -288,6 +298,14 @@ sim::StepResult TrackedStation::Step(sim::Environment& mirror, int action, const
     ++info.cubes;
     reward += 1.0;
   }
+  // The views along the way, as the simulator observes every 250 physics steps while it drives;
+  // the rewards above were measured over the step's start, before any of them.
+  const sim::Pose2 final_pose = ClampedIntoRoom(*robot_pose_, config.room_length, config.room_width);
+  for (const sim::Pose2& view : views_along_the_way_) {
+    mirror.SetRobotPose(ClampedIntoRoom(view, config.room_length, config.room_width));
+    mirror.UpdateMapsFromCurrentPoses();
+  }
+  mirror.SetRobotPose(final_pose);
   sim::StepResult result{mirror.UpdateMapsFromCurrentPoses(), {}};
 
   const sim::SceneSnapshot end = mirror.Scene();

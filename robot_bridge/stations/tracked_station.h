@@ -5,13 +5,14 @@
 //    table. Not seen within timing.reset_timeout_s: sim::EpisodeStateError saying what is missing.
 //  * Step plans the action in the mirror, drives the robot along the plan's waypoints with the
 //    waypoint controller from tracked poses (one control tick per camera frame), stops the wheels,
-//    waits until the table is still, writes the tracked poses into the mirror and scores the step
-//    as sim::Environment::Step does (delivered cubes, partial rewards over the step's start,
-//    collision and non-movement penalties, the inactivity cutoff).
+//    waits until the table is still, writes the tracked poses into the mirror (its maps take a view
+//    every 25 cm of the way, as the simulator's do) and scores the step as sim::Environment::Step
+//    does (delivered cubes, partial rewards over the step's start, collision and non-movement
+//    penalties, the inactivity cutoff).
 //  * Safety: the wheels stop before the robot's newest pose is older than timing.pose_timeout_s
-//    (at the last frame before it would be; until fresh poses come back, within the action's timeout), and on StopRobot (CloseEnv, client
-//    gone, SIGINT/SIGTERM: the station pool calls it and raises the call's StopSignal); each stop
-//    is logged with its cause by the robot driver.
+//    (at the last frame before it would be; until fresh poses come back, within the action's
+//    timeout), and on StopRobot (CloseEnv, client gone, SIGINT/SIGTERM: the station pool calls it
+//    and raises the call's StopSignal); each stop is logged with its cause by the robot driver.
 // StepInfo.physics_steps counts the step's control ticks (camera frames while driving and while
 // waiting for stillness); distance_m is the distance driven by the tracked robot.
 #pragma once
@@ -25,6 +26,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "robot_bridge/bridge/bridge_config.h"
 #include "robot_bridge/bridge/clock.h"
@@ -107,6 +109,7 @@ class TrackedStation final : public StationHardware {
   std::optional<sim::Pose2> robot_pose_;
   double robot_stamp_s_ = 0.0;
   std::map<int, sim::Pose2> last_cube_poses_;  // by tag id, the last pose each was tracked at
+  std::vector<sim::Pose2> views_along_the_way_;  // robot poses the step's maps add a view from
   std::map<int, int> cube_index_by_tag_;       // tag id -> mirror cube index
   std::set<int> counted_deliveries_;           // tag ids already rewarded this episode
   bool episode_active_ = false;
