@@ -14,6 +14,7 @@
 #include "server/sim/rewards.h"
 #include "server/sim/shortest_path_field.h"
 #include "server/sim/state.h"
+#include "server/sim/step_bookkeeping.h"
 #include "server/sim/text_values.h"
 #include "server/sim/world.h"
 
@@ -185,27 +186,14 @@ class Environment::Impl {
     RefreshFieldsAndState();
 
     // Bookkeeping.
-    const Pose2 final_pose = world_->RobotPose();
-    const double turn_rad = HeadingDifference(initial.heading_rad, final_pose.heading_rad);
-    inactivity_ = info.cubes > 0 ? 0 : inactivity_ + 1;
-    // Not moving is judged on the completed segments, as the authors credit distance: an action
-    // that a collision (or the step limit) cut short before its first waypoint did not move.
-    info.nonmovement = completed_segments_m < kNonmovementDistance_m && std::abs(turn_rad) < kNonmovementTurn_rad;
-    if (info.collision) reward -= config_.collision_penalty;
-    if (info.nonmovement) reward -= config_.nonmovement_penalty;
-    int remaining = 0;
-    for (int c = 0; c < world_->num_cubes(); ++c) remaining += world_->CubeRemoved(c) ? 0 : 1;
-    const bool cleared = remaining == 0;
-    info.done = cleared || inactivity_ >= config_.inactivity_cutoff;
-    info.truncated = info.done && !cleared;
-    info.reward = reward;
-    info.distance_m = distance_m;
-    info.ministeps = distance_m / config_.ministep_size;
+    StepEnd end;
+    end.cube_reward = reward;
+    end.distance_m = distance_m;
+    end.completed_segments_m = completed_segments_m;
+    end.turn_rad = HeadingDifference(initial.heading_rad, world_->RobotPose().heading_rad);
+    for (int c = 0; c < world_->num_cubes(); ++c) end.remaining_cubes += world_->CubeRemoved(c) ? 0 : 1;
+    FinishStepInfo(config_, info_, end, inactivity_, info);
     info.physics_steps = physics_steps;
-    info.inactivity = inactivity_;
-    info.cumulative_cubes = info_.cumulative_cubes + info.cubes;
-    info.cumulative_distance_m = info_.cumulative_distance_m + distance_m;
-    info.cumulative_reward = info_.cumulative_reward + reward;
     info_ = info;
     active_ = !info.done;
     timings_.total_ms = MillisecondsSince(start);
@@ -239,6 +227,14 @@ class Environment::Impl {
     result.backs_up_to_last_waypoint = plan.last_move_sign < 0;
     result.straight_line = plan.straight_line;
     return result;
+  }
+
+  std::optional<double> PartialRewardDistance_m(int cube_index) {
+    RequireCube("PartialRewardDistance_m", cube_index);
+    const bool shortest_path = config_.use_shortest_path_partial_rewards;
+    if (shortest_path) EnsureReceptacleField();
+    return CubeDistanceToReceptacle_m(config_, world_->CubePose(cube_index).pose.position(), receptacle_,
+                                      shortest_path ? &cspace_ : nullptr, &receptacle_field_);
   }
 
   const Observation& UpdateMapsFromCurrentPoses() {
@@ -462,5 +458,8 @@ void Environment::DriveRobotWithVelocity(double forward_m_per_s, double turn_rad
   impl_->DriveRobotWithVelocity(forward_m_per_s, turn_rad_per_s, duration_s);
 }
 ActionPlan Environment::PlanAction(int action) const { return impl_->PlanAction(action); }
+std::optional<double> Environment::PartialRewardDistance_m(int cube_index) {
+  return impl_->PartialRewardDistance_m(cube_index);
+}
 
 }  // namespace sam::sim
