@@ -165,7 +165,9 @@ TEST_P(PartialRewards, AMirrorMeasuringBothEndsGetsTheStepsPartialReward) {
   Arrange(mirror, robot, cubes);
   const std::optional<double> before = mirror.PartialRewardDistance_m(0);
   ASSERT_TRUE(before.has_value());
-  if (!GetParam()) EXPECT_NEAR(*before, Distance({-0.15, 0.0}, mirror.Scene().receptacle_center_m), 1e-12);
+  if (!GetParam()) {
+    EXPECT_NEAR(*before, Distance({-0.15, 0.0}, mirror.Scene().receptacle_center_m), 1e-12);
+  }
   const StepInfo info = simulated.Step(PixelAction(0.25, 0.0)).info;
   ASSERT_FALSE(info.collision || info.nonmovement || info.cubes > 0);
   mirror.SetRobotPose(simulated.Scene().robot);
