@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "server/sim/config.h"
+#include "server/sim/explicit_scene.h"
 #include "server/sim/text_values.h"
 
 namespace sam::bridge {
@@ -97,7 +98,7 @@ StationConfig ParseStation(const YAML::Node& node, std::size_t index, const std:
   StationConfig station;
   station.name = RequiredText(node, "name", place);
   place.station = "'" + sim::ExcerptForMessage(station.name) + "'";
-  RequireOnlyKeys(node, {"name", "room", "camera", "tags", "robot", "timing", "tracking"}, place, "");
+  RequireOnlyKeys(node, {"name", "room", "camera", "tags", "robot", "timing", "tracking", "scene"}, place, "");
 
   station.room = RequiredText(node, "room", place);
   const std::vector<std::string> presets = sim::PresetNames();
@@ -119,6 +120,22 @@ StationConfig ParseStation(const YAML::Node& node, std::size_t index, const std:
   ResolvePathKey(station.robot, "sdk_config", base_dir, place, "robot.");
 
   station.tags_path = Resolved(RequiredText(node, "tags", place), base_dir);
+  if (node["scene"]) {
+    station.scene_path = Resolved(RequiredText(node, "scene", place), base_dir);
+    sim::ExplicitScene scene;
+    try {
+      scene = sim::LoadExplicitScene(station.scene_path.string());
+    } catch (const sim::ConfigError& error) {
+      place.Fail("scene", error.what());
+    }
+    const sim::EnvConfig preset = sim::PresetConfig(station.room);
+    if (scene.room_length_m != preset.room_length || scene.room_width_m != preset.room_width) {
+      place.Fail("scene", "the measured room is " + sim::FormatDoubleText(scene.room_length_m) + " x " +
+                              sim::FormatDoubleText(scene.room_width_m) + " m, but room " + station.room + " is " +
+                              sim::FormatDoubleText(preset.room_length) + " x " + sim::FormatDoubleText(preset.room_width) +
+                              " m; measure the table the preset describes");
+    }
+  }
   if (const YAML::Node tracking = node["tracking"]) {
     if (!tracking.IsMap()) place.Fail("tracking", "must be a map of tracker settings, got " + Quoted(tracking));
     station.tracking = YAML::Clone(tracking);

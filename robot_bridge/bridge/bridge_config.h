@@ -45,6 +45,9 @@ struct StationConfig {
   YAML::Node robot;
   YAML::Node tracking;  // the optional tracker tuning (the vision part parses it); IsNull() when absent
   std::filesystem::path tags_path;  // the tag layout file, absolute
+  // Optional: a measured room (server/sim/explicit_scene.h JSON; its obstacles are what the mirror
+  // is given, its robot and cubes are ignored); "" = the preset's walls and corner fillets.
+  std::filesystem::path scene_path;
   StationTiming timing;
 };
 

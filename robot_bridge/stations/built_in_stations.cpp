@@ -4,10 +4,12 @@
 
 #include "robot_bridge/robots/vector_driver.h"
 #include "robot_bridge/stations/camera_station_devices.h"
+#include "robot_bridge/stations/mirror_table.h"
 #include "robot_bridge/vision/camera_config.h"
 #include "robot_bridge/vision/camera_intrinsics.h"
 #include "robot_bridge/vision/tag_layout.h"
 #include "robot_bridge/vision/tracker_config.h"
+#include "server/sim/explicit_scene.h"
 
 namespace sam::bridge {
 
@@ -32,6 +34,8 @@ TrackedStationParts RealStationParts(const StationConfig& station, Clock& clock)
   TrackedStationParts parts;
   parts.name = station.name;
   parts.room = sim::PresetConfig(station.room);
+  parts.obstacles = station.scene_path.empty() ? RoomWallsAndFillets(parts.room)
+                                               : sim::LoadExplicitScene(station.scene_path.string()).obstacles;
   parts.timing = station.timing;
   const CameraConfig camera = ParseCameraConfig(station.camera, kResolvedPaths);
   if (camera.calibration_path.empty()) {
@@ -60,6 +64,7 @@ TrackedStationParts FakeWorldStationParts(const StationConfig& station, const Fa
   TrackedStationParts parts;
   parts.name = station.name;
   parts.room = sim::PresetConfig(station.room);
+  parts.obstacles = RoomWallsAndFillets(parts.room);
   parts.timing = station.timing;
   parts.frame_period_s = 1.0 / options.frames_per_s;
   auto world = std::make_unique<FakeWorld>(parts.room, options, clock);

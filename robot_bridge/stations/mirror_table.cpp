@@ -30,12 +30,12 @@ sim::Pose2 ClampedIntoRoom(const sim::Pose2& pose, double room_length_m, double 
   return {std::clamp(pose.x_m, -half_x, half_x), std::clamp(pose.y_m, -half_y, half_y), pose.heading_rad};
 }
 
-MirrorTable MirrorTableFromTracking(const sim::EnvConfig& config, const sim::Pose2& robot,
-                                    const std::map<int, sim::Pose2>& cubes_by_tag) {
+MirrorTable MirrorTableFromTracking(const sim::EnvConfig& config, const std::vector<sim::Obstacle>& obstacles,
+                                    const sim::Pose2& robot, const std::map<int, sim::Pose2>& cubes_by_tag) {
   MirrorTable table;
   table.scene.room_length_m = config.room_length;
   table.scene.room_width_m = config.room_width;
-  table.scene.obstacles = RoomWallsAndFillets(config);
+  table.scene.obstacles = obstacles;
   table.scene.robot = ClampedIntoRoom(robot, config.room_length, config.room_width);
   for (const auto& [tag_id, pose] : cubes_by_tag) {
     table.cube_index_by_tag[tag_id] = static_cast<int>(table.scene.cubes.size());

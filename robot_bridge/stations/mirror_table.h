@@ -25,8 +25,9 @@ std::vector<sim::Obstacle> RoomWallsAndFillets(const sim::EnvConfig& config);
 // tracking noise may put a body touching a wall a millimetre outside.
 sim::Pose2 ClampedIntoRoom(const sim::Pose2& pose, double room_length_m, double room_width_m, double margin_m = 0.0);
 
-// Cubes in tag-id order, so the same table gives the same cube indices.
-MirrorTable MirrorTableFromTracking(const sim::EnvConfig& config, const sim::Pose2& robot,
-                                    const std::map<int, sim::Pose2>& cubes_by_tag);
+// Cubes in tag-id order, so the same table gives the same cube indices. `obstacles` are the
+// room's static obstacles: RoomWallsAndFillets, or a measured scene's (StationConfig::scene_path).
+MirrorTable MirrorTableFromTracking(const sim::EnvConfig& config, const std::vector<sim::Obstacle>& obstacles,
+                                    const sim::Pose2& robot, const std::map<int, sim::Pose2>& cubes_by_tag);
 
 }  // namespace sam::bridge

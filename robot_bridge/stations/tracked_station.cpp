@@ -50,6 +50,7 @@ std::string JoinIds(const std::vector<int>& ids) {
 TrackedStation::TrackedStation(TrackedStationParts parts, Clock& clock)
     : name_(std::move(parts.name)),
       room_(parts.room),
+      obstacles_(std::move(parts.obstacles)),
       timing_(parts.timing),
       max_still_wait_s_(parts.max_still_wait_s),
       reset_confirm_frames_(parts.reset_confirm_frames),
@@ -162,7 +163,7 @@ const sim::Observation& TrackedStation::Reset(sim::Environment& mirror, const St
                                    WhatIsMissing(scene));
     }
   }
-  const MirrorTable table = MirrorTableFromTracking(config, *scene_.robot, scene_.cubes);
+  const MirrorTable table = MirrorTableFromTracking(config, obstacles_, *scene_.robot, scene_.cubes);
   cube_index_by_tag_ = table.cube_index_by_tag;
   counted_deliveries_.clear();
   last_info_ = sim::StepInfo{};

@@ -41,7 +41,8 @@ namespace sam::bridge {
 
 struct TrackedStationParts {
   std::string name;
-  sim::EnvConfig room;  // the station's room preset: its size and obstacles
+  sim::EnvConfig room;  // the station's room preset: its size
+  std::vector<sim::Obstacle> obstacles;  // the room's static obstacles the mirror is given
   StationTiming timing;
   TagLayout layout;
   CameraIntrinsics intrinsics;
@@ -89,6 +90,7 @@ class TrackedStation final : public StationHardware {
 
   const std::string name_;
   const sim::EnvConfig room_;
+  const std::vector<sim::Obstacle> obstacles_;
   const StationTiming timing_;
   const double max_still_wait_s_;
   const int reset_confirm_frames_;

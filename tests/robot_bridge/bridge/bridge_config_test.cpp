@@ -6,6 +6,8 @@
 #include <fstream>
 
 #include "robot_bridge/bridge/bridge_config.h"
+#include "server/sim/explicit_scene.h"
+#include "tests/sim/scenes.h"
 
 namespace sam::bridge {
 namespace {
@@ -84,6 +86,24 @@ TEST(BridgeConfig, LoadReadsAFileAndResolvesAgainstItsFolder) {
   } catch (const BridgeConfigError& error) {
     EXPECT_NE(std::string(error.what()).find("no_such_bridge.yaml"), std::string::npos) << error.what();
   }
+}
+
+TEST(BridgeConfig, AMeasuredSceneGivesTheMirrorItsObstaclesAndMustFitTheRoom) {
+  const char* tmp = std::getenv("TMPDIR");
+  const std::string folder = std::string(tmp != nullptr ? tmp : "/tmp");
+  sim::RoomLayout measured = sim::testing::EmptyRoom({0, 0, 0}, {}, {sim::testing::Column(0.2, 0.1)});
+  sim::ExplicitScene scene{measured.room_length_m, measured.room_width_m, measured.obstacles, measured.robot_start, {}};
+  std::ofstream(folder + "/measured_table.json") << sim::ExplicitSceneToJson(scene);
+  const BridgeConfig config =
+      ParseBridgeConfig(Station("    scene: measured_table.json\n"), "stations.yaml", folder);
+  EXPECT_EQ(config.stations[0].scene_path, std::filesystem::path(folder) / "measured_table.json");
+  EXPECT_TRUE(ParseBridgeConfig(Station(""), "stations.yaml", folder).stations[0].scene_path.empty());
+
+  const std::string other_room = ErrorOf(Station("    scene: " + folder + "/measured_table.json\n", "LargeColumns"));
+  EXPECT_NE(other_room.find("key 'scene'"), std::string::npos) << other_room;
+  EXPECT_NE(other_room.find("the measured room is 1 x 0.5 m, but room LargeColumns is"), std::string::npos) << other_room;
+  const std::string missing = ErrorOf(Station("    scene: " + folder + "/no_such_scene.json\n"));
+  EXPECT_NE(missing.find("cannot read"), std::string::npos) << missing;
 }
 
 TEST(BridgeConfig, MistakesNameTheFileTheStationAndTheKey) {
