@@ -152,13 +152,7 @@ struct World::Bodies {
 
   ~Bodies() {
     if (drive) world.removeMultiBodyConstraint(drive.get());
-    for (std::size_t i = 0; i < cubes.size(); ++i) {
-      if (cube_removed[i]) {  // detached: put back so that the loop below removes everything alike
-        world.addCollisionObject(cubes[i]->getBaseCollider(), btBroadphaseProxy::DefaultFilter,
-                                 btBroadphaseProxy::AllFilter);
-        world.addMultiBody(cubes[i]);
-      }
-    }
+    // Removing what a removed cube took out already is a no-op in Bullet.
     for (auto& collider : colliders) world.removeCollisionObject(collider.get());
     for (auto& body : multibodies) world.removeMultiBody(body.get());
   }
@@ -359,11 +353,15 @@ World::World(const RoomLayout& layout) : bodies_(std::make_unique<Bodies>()) {
 World::~World() = default;
 
 void World::Step(const Pose2& robot_target, double max_force_N) {
+  bodies_->AimDrive(robot_target, 0, max_force_N);
+  StepWithDriveAsAimed();
+}
+
+void World::StepWithDriveAsAimed() {
   if (abandon_ != nullptr && abandon_->load(std::memory_order_relaxed)) {
     throw StepAbandonedError("the simulation was asked to stop (server shutting down); the call was abandoned "
                              "between two physics steps");
   }
-  bodies_->AimDrive(robot_target, 0, max_force_N);
   bodies_->world.stepSimulation(kPhysicsTimeStep_s, 0);
 }
 
@@ -425,17 +423,9 @@ int World::CubesAwake() const {
 }
 
 bool World::RobotTouchesObstacle() const { return bodies_->RobotTouches(kObstacleTag); }
-bool World::RobotTouchesCube() const { return bodies_->RobotTouches(kCubeTag); }
 
 int World::SettleUntilStill(int max_steps, Random& random) {
   Bodies& b = *bodies_;
-  auto step_with_current_drive = [&] {
-    if (abandon_ != nullptr && abandon_->load(std::memory_order_relaxed)) {
-      throw StepAbandonedError("the simulation was asked to stop (server shutting down); the call was abandoned "
-                               "between two physics steps");
-    }
-    b.world.stepSimulation(kPhysicsTimeStep_s, 0);
-  };
   auto positions = [&] {
     std::vector<btVector3> result;
     for (std::size_t i = 0; i < b.cubes.size(); ++i) {
@@ -445,8 +435,8 @@ int World::SettleUntilStill(int max_steps, Random& random) {
     return result;
   };
   // Kick-start gravity with the drive as the last action left it.
-  step_with_current_drive();
-  step_with_current_drive();
+  StepWithDriveAsAimed();
+  StepWithDriveAsAimed();
   int steps = 0;
   std::vector<btVector3> previous;
   bool done = false;
@@ -460,7 +450,7 @@ int World::SettleUntilStill(int max_steps, Random& random) {
       }
     }
     previous = current;
-    step_with_current_drive();
+    StepWithDriveAsAimed();
 
     Pose2 hold = RobotPose();
     double hold_z_m = RobotHeight_m();

@@ -49,8 +49,6 @@ class World {
   bool RobotTouchesObstacle() const;
   // Cubes in play that Bullet has not put to sleep (a cube at rest sleeps; a touch wakes it).
   int CubesAwake() const;
-  // Whether the robot has a contact point with a cube.
-  bool RobotTouchesCube() const;
 
   // The authors' settling: two steps with the drive as it is, then steps with the robot's
   // constraint re-aimed at its current pose with 500 N until no cube and not the robot moved
@@ -60,6 +58,8 @@ class World {
   int SettleUntilStill(int max_steps, Random& random);
 
  private:
+  void StepWithDriveAsAimed();  // one physics step; throws StepAbandonedError when asked to stop
+
   struct Bodies;
   std::unique_ptr<Bodies> bodies_;
   const std::atomic<bool>* abandon_ = nullptr;

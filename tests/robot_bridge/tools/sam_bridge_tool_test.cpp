@@ -11,6 +11,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/robot_bridge/vision/synthetic_scene.h"
+
 #include "robot_bridge/vision/apriltag_detector.h"
 #include "robot_bridge/vision/camera_intrinsics.h"
 #include "robot_bridge/vision/tag_layout.h"
@@ -50,15 +52,7 @@ ToolRun Tool(const std::string& arguments) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadAll(out), ReadAll(err)};
 }
 
-constexpr const char* kLayout = R"(
-corners:
-  - {id: 0, size_m: 0.06, x_m: -0.46, y_m: -0.21}
-  - {id: 1, size_m: 0.06, x_m: 0.46, y_m: -0.21, rotation_deg: 90}
-  - {id: 2, size_m: 0.06, x_m: 0.32, y_m: 0.21, rotation_deg: 180}
-  - {id: 3, size_m: 0.06, x_m: -0.46, y_m: 0.21, rotation_deg: -90}
-robot: {id: 10, size_m: 0.04, height_m: 0.07, offset_x_m: -0.01, offset_y_m: 0.0, rotation_deg: 90}
-cubes: {id_range: [20, 29], size_m: 0.032, height_m: 0.044}
-)";
+constexpr const char* kLayout = testing_scene::kLayoutYaml;
 
 TEST(SamBridgeToolTest, TagsPrintsEveryTagAtItsExactSizeAsPngAndPdf) {
   const fs::path folder = Folder("tags");

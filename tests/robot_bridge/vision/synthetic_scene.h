@@ -11,8 +11,8 @@
 
 namespace sam::bridge::testing_scene {
 
-inline TagLayout Layout() {
-  return ParseTagLayout(YAML::Load(R"(
+// The tag layout of the test table, as a tag layout file holds it.
+inline constexpr const char* kLayoutYaml = R"(
 corners:
   - {id: 0, size_m: 0.06, x_m: -0.46, y_m: -0.21}
   - {id: 1, size_m: 0.06, x_m: 0.46, y_m: -0.21, rotation_deg: 90}
@@ -20,9 +20,9 @@ corners:
   - {id: 3, size_m: 0.06, x_m: -0.46, y_m: 0.21, rotation_deg: -90}
 robot: {id: 10, size_m: 0.04, height_m: 0.07, offset_x_m: -0.01, offset_y_m: 0.0, rotation_deg: 90}
 cubes: {id_range: [20, 29], size_m: 0.032, height_m: 0.044}
-)"),
-                        "test tags");
-}
+)";
+
+inline TagLayout Layout() { return ParseTagLayout(YAML::Load(kLayoutYaml), "test tags"); }
 
 inline CameraIntrinsics Intrinsics() {
   CameraIntrinsics intrinsics = CameraIntrinsics::Pinhole(1000.0, {1280, 720});
