@@ -96,17 +96,18 @@ TEST(RemoteTraining, ThreeHundredTransitionsAgainstARealServer) {
 // A sam_env_server on a fixed loopback port, so that a restarted one has the same address.
 class FixedPortServer {
  public:
+  // Starts the server again while it exits at once (the port can stay unavailable for a moment
+  // after the previous one was killed), for at most 60 s; a server that never listens is killed,
+  // so that no child outlives the test holding its output open.
   explicit FixedPortServer(int port) : port_(port) {
-    pid_ = fork();
-    if (pid_ == 0) {
-      const std::string port_text = std::to_string(port);
-      execl(SAM_ENV_SERVER_BINARY, SAM_ENV_SERVER_BINARY, "--host", "127.0.0.1", "--port", port_text.c_str(),
-            "--log-level", "warn", static_cast<char*>(nullptr));
-      _exit(127);
-    }
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    Spawn();
     while (!Accepting()) {
-      if (std::chrono::steady_clock::now() > deadline) throw std::runtime_error("server did not start");
+      if (waitpid(pid_, nullptr, WNOHANG) == pid_) Spawn();
+      if (std::chrono::steady_clock::now() > deadline) {
+        Kill();
+        throw std::runtime_error("sam_env_server did not listen on port " + std::to_string(port_) + " within 60 s");
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
   }
@@ -120,6 +121,15 @@ class FixedPortServer {
   std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
 
  private:
+  void Spawn() {
+    pid_ = fork();
+    if (pid_ == 0) {
+      const std::string port_text = std::to_string(port_);
+      execl(SAM_ENV_SERVER_BINARY, SAM_ENV_SERVER_BINARY, "--host", "127.0.0.1", "--port", port_text.c_str(),
+            "--log-level", "warn", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+  }
   bool Accepting() const {
     const int fd = socket(AF_INET, SOCK_STREAM, 0);
     sockaddr_in address{};
