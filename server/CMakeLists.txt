@@ -1,6 +1,7 @@
 add_subdirectory(sim)
 add_subdirectory(pictures)
 add_subdirectory(concurrency)
+add_subdirectory(tls)
 add_subdirectory(tools)
 foreach(part service client)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)

@@ -8,6 +8,7 @@
 #include <spdlog/spdlog.h>
 
 #include "server/sim/config.h"
+#include "server/tls/openssl_lifetime.h"
 #include "vector_external_interface.grpc.pb.h"
 
 namespace sam::bridge {
@@ -54,6 +55,7 @@ struct VectorDriver::Connection {
 VectorDriver::VectorDriver(const VectorEndpoint& endpoint, const RobotLimits& limits, const VectorDriverOptions& options)
     : RobotDriver(endpoint.name, limits), endpoint_(endpoint), options_(options), connection_(std::make_unique<Connection>()) {
   const std::string robot = "Vector '" + endpoint_.name + "' at " + endpoint_.address;
+  sam::tls::InitialiseOpenSslWithoutExitCleanup();
   grpc::SslCredentialsOptions tls;
   tls.pem_root_certs = endpoint_.cert_pem;
   const auto credentials =

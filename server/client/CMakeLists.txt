@@ -8,4 +8,4 @@ target_link_libraries(sam_wire PUBLIC sam_proto)
 
 add_library(sam_env_client STATIC env_client.cpp)
 target_include_directories(sam_env_client PUBLIC ${SAM_SOURCE_ROOT})
-target_link_libraries(sam_env_client PUBLIC gRPC::grpc++ PRIVATE sam_wire sam_proto spdlog::spdlog)
+target_link_libraries(sam_env_client PUBLIC gRPC::grpc++ PRIVATE sam_wire sam_proto sam_tls spdlog::spdlog)

@@ -8,6 +8,7 @@
 
 #include "sam/v1/environment.grpc.pb.h"
 #include "server/client/proto_convert.h"
+#include "server/tls/openssl_lifetime.h"
 
 namespace sam::client {
 
@@ -57,6 +58,7 @@ std::shared_ptr<grpc::Channel> MakeChannel(const EnvClientOptions& options) {
   args.SetMaxReceiveMessageSize(64 * 1024 * 1024);
   std::shared_ptr<grpc::ChannelCredentials> credentials;
   if (options.use_tls) {
+    sam::tls::InitialiseOpenSslWithoutExitCleanup();
     grpc::SslCredentialsOptions ssl;
     ssl.pem_root_certs = options.tls_root_certs_pem;
     credentials = grpc::SslCredentials(ssl);

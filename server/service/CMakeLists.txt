@@ -20,7 +20,7 @@ add_library(sam_env_service STATIC
 target_include_directories(sam_env_service PUBLIC ${SAM_SOURCE_ROOT})
 target_compile_definitions(sam_env_service PRIVATE SAM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sam_env_service
-  PUBLIC sam_proto sam_wire sam_sim sam_concurrency gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog CLI11::CLI11
+  PUBLIC sam_proto sam_wire sam_sim sam_concurrency sam_tls gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog CLI11::CLI11
          Threads::Threads)
 
 add_executable(sam_env_server env_server_main.cpp)

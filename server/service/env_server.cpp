@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "server/service/simulation_instances.h"
+#include "server/tls/openssl_lifetime.h"
 
 namespace sam::service {
 
@@ -33,6 +34,7 @@ std::shared_ptr<grpc::ServerCredentials> MakeCredentials(const EnvServerOptions&
                                                   : "--tls-key '" + options.tls_key_path + "'"));
   }
   if (!has_cert) return grpc::InsecureServerCredentials();
+  sam::tls::InitialiseOpenSslWithoutExitCleanup();
   grpc::SslServerCredentialsOptions ssl;
   ssl.pem_key_cert_pairs.push_back(
       {ReadFile(options.tls_key_path, "TLS key"), ReadFile(options.tls_cert_path, "TLS certificate")});

@@ -11,6 +11,6 @@ add_executable(sam_bridge_robots_tests
   vector_driver_test.cpp
   vector_sdk_config_test.cpp
 )
-target_link_libraries(sam_bridge_robots_tests PRIVATE sam_bridge_robots sam_vector_proto OpenSSL::Crypto GTest::gtest_main)
+target_link_libraries(sam_bridge_robots_tests PRIVATE sam_bridge_robots sam_vector_proto sam_tls OpenSSL::Crypto GTest::gtest_main)
 gtest_discover_tests(sam_bridge_robots_tests TEST_PREFIX "robot_bridge.robots." DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 60 LABELS robot_bridge)

@@ -8,6 +8,8 @@
 #include <openssl/x509.h>
 #include <openssl/x509v3.h>
 
+#include "server/tls/openssl_lifetime.h"
+
 namespace sam::bridge::testing {
 
 namespace {
@@ -25,6 +27,7 @@ std::string BioText(BIO* bio) {
 }  // namespace
 
 CertificateAndKey MakeSelfSignedCertificate(const std::string& name, bool name_in_common_name_only) {
+  sam::tls::InitialiseOpenSslWithoutExitCleanup();
   std::unique_ptr<EVP_PKEY, decltype(&EVP_PKEY_free)> key(EVP_EC_gen("P-256"), EVP_PKEY_free);
   Check(key != nullptr, "EVP_EC_gen");
   std::unique_ptr<X509, decltype(&X509_free)> cert(X509_new(), X509_free);

@@ -3,15 +3,9 @@
 #include <chrono>
 #include <thread>
 
-#include <grpc/grpc.h>
 #include <gtest/gtest.h>
 
 #include "tests/robot_bridge/robots/fake_vector_server.h"
-
-// gRPC shuts itself down on a thread of its own when its last object goes; a process that exits
-// meanwhile (a failed TLS handshake leaves retry timers behind) crashed at exit on a fresh
-// machine. Held for the whole test process, gRPC is never shut down under it.
-[[maybe_unused]] const int kGrpcHeldForTheProcess = (grpc_init(), 0);
 
 namespace sam::bridge {
 namespace {
