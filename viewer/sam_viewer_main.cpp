@@ -8,8 +8,8 @@
 #include <iostream>
 #include <thread>
 
-#include "learner/server_flags.h"
-#include "learner/torchscript_policy.h"
+#include "learner/vector_env/server_flags.h"
+#include "learner/q_networks/torchscript_policy.h"
 #include "viewer/viewer_http.h"
 
 namespace {

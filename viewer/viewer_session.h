@@ -21,7 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "learner/q_function.h"
+#include "learner/q_networks/q_function.h"
 #include "server/client/env_client.h"
 
 namespace sam::viewer {

@@ -13,7 +13,6 @@ add_library(sam_env_service STATIC
   instance_registry.cpp
   log_rate_limiter.cpp
   pinned_worker_pool.cpp
-  server_process.cpp
   simulation_instances.cpp
   status_from_exception.cpp
   step_stream_reactor.cpp)
@@ -27,5 +26,5 @@ add_executable(sam_env_server env_server_main.cpp)
 target_link_libraries(sam_env_server PRIVATE sam_env_service CLI11::CLI11)
 
 add_executable(sam_bench_grpc bench_grpc.cpp)
-target_link_libraries(sam_bench_grpc PRIVATE sam_env_service sam_env_client sam_sim CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(sam_bench_grpc PRIVATE sam_env_service sam_env_client sam_server_harness sam_sim CLI11::CLI11 spdlog::spdlog)
 add_dependencies(sam_bench_grpc sam_env_server)

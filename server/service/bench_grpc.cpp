@@ -19,7 +19,7 @@
 
 #include "sam/v1/environment.grpc.pb.h"
 #include "server/client/env_client.h"
-#include "server/service/server_process.h"
+#include "server/harness/server_process.h"
 #include "server/sim/config.h"
 #include "server/sim/environment.h"
 

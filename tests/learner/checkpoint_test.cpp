@@ -15,10 +15,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "learner/checkpoint.h"
-#include "learner/config_loading.h"
-#include "learner/durable_files.h"
-#include "learner/trainer.h"
+#include "learner/training/checkpoint.h"
+#include "learner/config/config_loading.h"
+#include "learner/outputs/durable_files.h"
+#include "learner/training/trainer.h"
 
 namespace sam::learner {
 namespace {

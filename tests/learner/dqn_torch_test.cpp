@@ -7,10 +7,10 @@
 #include <filesystem>
 #include <random>
 
-#include "learner/dqn_agent.h"
-#include "learner/dqn_math.h"
-#include "learner/networks.h"
-#include "learner/torchscript_policy.h"
+#include "learner/q_networks/dqn_agent.h"
+#include "learner/q_networks/dqn_math.h"
+#include "learner/q_networks/networks.h"
+#include "learner/q_networks/torchscript_policy.h"
 
 namespace sam::learner {
 namespace {

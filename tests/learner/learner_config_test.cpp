@@ -1,6 +1,6 @@
 // Experiment files in the authors' format, --set overrides, and the error messages.
-#include "learner/config_loading.h"
-#include "learner/learner_config.h"
+#include "learner/config/config_loading.h"
+#include "learner/config/learner_config.h"
 
 #include <gtest/gtest.h>
 

@@ -4,10 +4,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "learner/crc32c.h"
-#include "learner/epsilon_schedule.h"
-#include "learner/metrics_log.h"
-#include "learner/tensorboard_writer.h"
+#include "learner/outputs/crc32c.h"
+#include "learner/config/epsilon_schedule.h"
+#include "learner/outputs/metrics_log.h"
+#include "learner/outputs/tensorboard_writer.h"
 
 namespace sam::learner {
 namespace {

@@ -16,10 +16,10 @@
 #include <thread>
 #include <vector>
 
-#include "learner/config_loading.h"
-#include "learner/trainer.h"
-#include "learner/vector_env.h"
-#include "server/service/server_process.h"
+#include "learner/config/config_loading.h"
+#include "learner/training/trainer.h"
+#include "learner/vector_env/vector_env.h"
+#include "server/harness/server_process.h"
 
 namespace sam::learner {
 namespace {

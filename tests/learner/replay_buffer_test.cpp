@@ -1,5 +1,5 @@
 // Replay buffer: compact exact storage, wrap-around, uniform sampling, save/load.
-#include "learner/replay_buffer.h"
+#include "learner/replay/replay_buffer.h"
 
 #include <gtest/gtest.h>
 

@@ -10,8 +10,8 @@
 #include <memory>
 #include <sstream>
 
-#include "learner/vector_env.h"
-#include "server/service/server_process.h"
+#include "learner/vector_env/vector_env.h"
+#include "server/harness/server_process.h"
 
 namespace sam::learner {
 namespace {

@@ -5,12 +5,12 @@
 #include <filesystem>
 #include <fstream>
 
-#include "learner/config_loading.h"
-#include "learner/evaluation.h"
-#include "learner/tensorboard_writer.h"
-#include "learner/torchscript_policy.h"
-#include "learner/trainer.h"
-#include "learner/vector_env.h"
+#include "learner/config/config_loading.h"
+#include "learner/training/evaluation.h"
+#include "learner/outputs/tensorboard_writer.h"
+#include "learner/q_networks/torchscript_policy.h"
+#include "learner/training/trainer.h"
+#include "learner/vector_env/vector_env.h"
 
 namespace sam::learner {
 namespace {

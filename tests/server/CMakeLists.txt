@@ -4,7 +4,7 @@
 # The helpers every test of an Environment host uses (a real server on loopback, raw calls);
 # the robot bridge's contract tests link it too.
 add_library(sam_server_test_support STATIC test_server.cpp)
-target_link_libraries(sam_server_test_support PUBLIC sam_env_service sam_env_client gRPC::grpc++)
+target_link_libraries(sam_server_test_support PUBLIC sam_env_service sam_env_client sam_server_harness gRPC::grpc++)
 
 add_executable(sam_server_tests
   config_from_proto_test.cpp

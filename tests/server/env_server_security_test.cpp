@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "server/service/access_tokens.h"
-#include "server/service/server_process.h"
+#include "server/harness/server_process.h"
 
 #include "tests/server/test_server.h"
 

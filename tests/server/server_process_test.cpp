@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <thread>
 
-#include "server/service/server_process.h"
+#include "server/harness/server_process.h"
 #include "tests/server/test_server.h"
 
 #ifndef SAM_ENV_SERVER_BINARY

@@ -8,9 +8,9 @@
 #include <thread>
 #include <unistd.h>
 
-#include "learner/dqn_agent.h"
-#include "learner/network_shape.h"
-#include "learner/torchscript_policy.h"
+#include "learner/q_networks/dqn_agent.h"
+#include "learner/config/network_shape.h"
+#include "learner/q_networks/torchscript_policy.h"
 #include "tests/server/test_server.h"
 #include "viewer/viewer_session.h"
 

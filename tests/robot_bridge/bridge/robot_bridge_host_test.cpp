@@ -14,7 +14,7 @@
 #include <thread>
 
 #include "robot_bridge/bridge/robot_bridge_host.h"
-#include "server/service/server_process.h"
+#include "server/harness/server_process.h"
 #include "tests/robot_bridge/bridge/recording_station.h"
 #include "tests/server/test_server.h"
 

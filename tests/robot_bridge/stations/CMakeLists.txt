@@ -18,7 +18,7 @@ gtest_discover_tests(sam_bridge_stations_tests TEST_PREFIX "robot_bridge.station
                      PROPERTIES TIMEOUT 120 LABELS robot_bridge)
 
 add_executable(sam_robot_bridge_process_tests sam_robot_bridge_process_test.cpp)
-target_link_libraries(sam_robot_bridge_process_tests PRIVATE sam_bridge_stations_test_support sam_env_service
+target_link_libraries(sam_robot_bridge_process_tests PRIVATE sam_bridge_stations_test_support sam_env_service sam_server_harness
                                                      sam_env_client sam_pictures opencv_imgcodecs opencv_imgproc
                                                      GTest::gtest_main)
 target_compile_definitions(sam_robot_bridge_process_tests PRIVATE
@@ -30,7 +30,7 @@ gtest_discover_tests(sam_robot_bridge_process_tests TEST_PREFIX "robot_bridge.st
 # sam_eval through the bridge: only with the learner.
 if(TARGET sam_eval)
   add_executable(sam_eval_through_bridge_tests sam_eval_through_bridge_test.cpp)
-  target_link_libraries(sam_eval_through_bridge_tests PRIVATE sam_env_service GTest::gtest_main)
+  target_link_libraries(sam_eval_through_bridge_tests PRIVATE sam_env_service sam_server_harness GTest::gtest_main)
   target_compile_definitions(sam_eval_through_bridge_tests PRIVATE
     SAM_ROBOT_BRIDGE_BINARY="$<TARGET_FILE:sam_robot_bridge>" SAM_EVAL_BINARY="$<TARGET_FILE:sam_eval>")
   add_dependencies(sam_eval_through_bridge_tests sam_robot_bridge sam_eval)

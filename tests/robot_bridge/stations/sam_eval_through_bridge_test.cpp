@@ -10,7 +10,7 @@
 #include <sstream>
 #include <string>
 
-#include "server/service/server_process.h"
+#include "server/harness/server_process.h"
 
 namespace sam::testing {
 namespace {

@@ -13,7 +13,7 @@
 
 #include "server/client/env_client.h"
 #include "server/pictures/pictures.h"
-#include "server/service/server_process.h"
+#include "server/harness/server_process.h"
 #include "server/sim/config.h"
 #include "tests/robot_bridge/stations/push_script.h"
 

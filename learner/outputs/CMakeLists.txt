@@ -1,0 +1,12 @@
+# What a run writes: crash-safe files, CSV tables, TensorBoard events, Q-map pictures, videos.
+add_library(sam_learner_outputs STATIC
+  crc32c.cpp
+  durable_files.cpp
+  tensorboard_writer.cpp
+  metrics_log.cpp
+  q_map_picture.cpp
+  episode_video.cpp
+)
+target_include_directories(sam_learner_outputs PUBLIC ${SAM_SOURCE_ROOT})
+target_link_libraries(sam_learner_outputs PUBLIC sam_sim sam_pictures opencv_core opencv_imgproc opencv_imgcodecs
+                      opencv_videoio)

@@ -1,0 +1,127 @@
+// TorchScript export of a QNetwork and loading of the exported file. The C++ frontend has no
+// tracer, so the exported module is a torch::jit::Module whose parameters are copies of the
+// network's and whose forward is TorchScript source generated from the same NetworkShape.
+#include "learner/q_networks/torchscript_policy.h"
+
+#include <torch/script.h>
+
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+#include "learner/q_networks/device.h"
+#include "learner/q_networks/networks.h"
+
+namespace sam::learner {
+namespace {
+
+std::string ParameterName(const std::string& dotted) {
+  std::string name = dotted;
+  for (char& c : name) if (c == '.') c = '_';
+  return name;
+}
+
+std::string ForwardSource(const NetworkShape& shape) {
+  std::ostringstream code;
+  code << "def forward(self, x):\n";
+  code << "    x = torch.relu(torch.conv2d(x, self.resnet18_conv1_weight, None, [2, 2], [3, 3]))\n";
+  code << "    x = torch.max_pool2d(x, [3, 3], [2, 2], [1, 1])\n";
+  int channels = shape.stem_channels;
+  for (int s = 0; s < 4; ++s) {
+    for (int b = 0; b < 2; ++b) {
+      const std::string block = "self.resnet18_layer" + std::to_string(s + 1) + "_" + std::to_string(b) + "_";
+      code << "    out = torch.relu(torch.conv2d(x, " << block << "conv1_weight, None, [1, 1], [1, 1]))\n";
+      code << "    out = torch.conv2d(out, " << block << "conv2_weight, None, [1, 1], [1, 1])\n";
+      if (b == 0 && channels != shape.stage_channels[s]) {
+        code << "    x = torch.relu(out + torch.conv2d(x, " << block << "downsample_0_weight, None, [1, 1], [0, 0]))\n";
+      } else {
+        code << "    x = torch.relu(out + x)\n";
+      }
+      channels = shape.stage_channels[s];
+    }
+  }
+  if (shape.head == NetworkHead::kSteering) {
+    code << "    x = torch.flatten(torch.adaptive_avg_pool2d(x, [1, 1]), 1)\n";
+    code << "    return torch.linear(x, self.resnet18_fc_weight, self.resnet18_fc_bias)\n";
+  } else {
+    code << "    x = torch.relu(torch.conv2d(x, self.conv1_weight, self.conv1_bias, [1, 1], [0, 0]))\n";
+    code << "    x = torch.upsample_bilinear2d(x, [x.size(2) * 2, x.size(3) * 2], True)\n";
+    code << "    x = torch.relu(torch.conv2d(x, self.conv2_weight, self.conv2_bias, [1, 1], [0, 0]))\n";
+    code << "    x = torch.upsample_bilinear2d(x, [x.size(2) * 2, x.size(3) * 2], True)\n";
+    code << "    return torch.conv2d(x, self.conv3_weight, self.conv3_bias, [1, 1], [0, 0])\n";
+  }
+  return code.str();
+}
+
+}  // namespace
+
+void ExportTorchScript(QNetwork& network, const std::string& path) {
+  torch::jit::Module module("SpatialActionMapsPolicy");
+  for (const auto& item : network->named_parameters()) {
+    module.register_parameter(ParameterName(item.key()), item.value().detach().to(torch::kCPU).clone(), false);
+  }
+  const NetworkShape& shape = network->shape();
+  module.register_attribute("num_input_channels", c10::IntType::get(), shape.input_channels);
+  module.register_attribute("num_outputs", c10::IntType::get(), shape.num_outputs);
+  module.register_attribute("dense_action_map", c10::BoolType::get(), shape.head == NetworkHead::kDenseActionMap);
+  module.define(ForwardSource(shape));
+  module.eval();
+  const std::string temp_path = path + ".tmp";
+  module.save(temp_path);
+  std::filesystem::rename(temp_path, path);
+}
+
+class TorchScriptPolicy::Impl {
+ public:
+  torch::jit::Module module;
+  torch::Device device{torch::kCPU};
+};
+
+TorchScriptPolicy::TorchScriptPolicy(const std::string& path, int channels, int height, int width,
+                                     const std::string& device)
+    : impl_(std::make_unique<Impl>()), channels_(channels), height_(height), width_(width) {
+  impl_->device = ResolveDevice(device);
+  // Our words first; LibTorch's own message (a C++ stack of its internals) only as a last line.
+  std::error_code ignored;
+  if (!std::filesystem::exists(path, ignored)) {
+    throw std::invalid_argument("model '" + path + "' does not exist; give the policy.pt that sam_learner wrote "
+                                "in its run folder (runs/<run>/policy.pt)");
+  }
+  if (std::filesystem::is_directory(path, ignored)) {
+    throw std::invalid_argument("model '" + path + "' is a folder; give the policy.pt file inside it");
+  }
+  try {
+    impl_->module = torch::jit::load(path, impl_->device);
+  } catch (const c10::Error& error) {
+    std::string detail = error.what_without_backtrace();
+    detail = detail.substr(0, detail.find('\n'));
+    throw std::invalid_argument("model '" + path + "' is not a TorchScript policy (a policy.pt written by "
+                                "sam_learner, or any torch.jit module mapping 1xCxHxW states to Q values): " + detail);
+  }
+  impl_->module.eval();
+  // One forward on zeros tells the number of actions (pixels or commands).
+  std::vector<float> zeros(static_cast<std::size_t>(channels) * height * width, 0.0f);
+  torch::NoGradGuard no_grad;
+  auto input = torch::from_blob(zeros.data(), {1, channels, height, width}, torch::kFloat32).to(impl_->device);
+  torch::Tensor output;
+  try {
+    output = impl_->module.forward({input}).toTensor();
+  } catch (const c10::Error& error) {
+    throw std::runtime_error("TorchScript policy '" + path + "' does not accept " + std::to_string(channels) + "x" +
+                             std::to_string(height) + "x" + std::to_string(width) +
+                             " observations: " + error.what_without_backtrace());
+  }
+  num_actions_ = static_cast<int>(output.numel());
+}
+
+TorchScriptPolicy::~TorchScriptPolicy() = default;
+
+std::vector<float> TorchScriptPolicy::QValues(const float* states, int count) {
+  torch::NoGradGuard no_grad;
+  auto input = torch::from_blob(const_cast<float*>(states), {count, channels_, height_, width_}, torch::kFloat32)
+                   .to(impl_->device);
+  torch::Tensor output = impl_->module.forward({input}).toTensor().reshape({count, -1}).to(torch::kCPU).contiguous();
+  return std::vector<float>(output.data_ptr<float>(), output.data_ptr<float>() + output.numel());
+}
+
+}  // namespace sam::learner

@@ -1,0 +1,92 @@
+// sam_eval: evaluates a TorchScript policy as the paper does (SPEC §7). Flags only.
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "learner/config/config_loading.h"
+#include "learner/outputs/durable_files.h"
+#include "learner/training/evaluation.h"
+#include "learner/vector_env/server_flags.h"
+#include "learner/q_networks/torchscript_policy.h"
+#include "learner/vector_env/vector_env.h"
+
+int main(int argc, char** argv) {
+  using namespace sam::learner;
+  namespace fs = std::filesystem;
+  // Logs on stderr; stdout carries only eval.json's text, so `sam_eval ... > eval.json` works.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("sam_eval"));
+  CLI::App app{"Evaluate a spatial-action-maps policy: cubes per episode and cubes versus distance"};
+  std::string model, out_dir, device = "auto";
+  ServerFlags server_flags;
+  ConfigSources sources;
+  EvaluationOptions options;
+  int num_envs = 1;
+  bool random_policy = false, video = false;
+  app.add_option("--model", model, "policy.pt (TorchScript) written by sam_learner");
+  app.add_option("--config", sources.config_path, "experiment YAML (default: config.yml beside the model)");
+  app.add_option("--env", sources.env_name, "preset environment when there is no config");
+  app.add_option("--set", sources.overrides, "key=value override (repeatable)");
+  app.add_option("--episodes", options.episodes, "episodes")->check(CLI::PositiveNumber);
+  app.add_option("--seed", options.seed, "seed of the first episode's layout; the rest follow");
+  app.add_option("--epsilon", options.epsilon, "exploration during evaluation")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--envs", num_envs, "in-process instances in parallel")->check(CLI::PositiveNumber);
+  server_flags.AddTo(app);
+  app.add_option("--out", out_dir, "where eval.json, the curve CSV/PNG and the video go (default <model dir>/eval)");
+  app.add_option("--device", device, "auto, cpu or cuda")->check(CLI::IsMember({"auto", "cpu", "cuda"}));
+  app.add_flag("--random", random_policy, "uniformly random actions instead of a model");
+  app.add_flag("--video", video, "record the first episode (in-process instances only)");
+  int pictures = 0;
+  app.add_option("--pictures", pictures, "write state + Q-map pictures of the first episode's first N greedy steps");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (model.empty() && !random_policy) throw std::invalid_argument("give --model policy.pt or --random");
+    if (sources.config_path.empty() && !model.empty()) {
+      const fs::path beside = fs::path(model).parent_path() / "config.yml";
+      if (fs::exists(beside)) sources.config_path = beside.string();
+    }
+    const LearnerConfig config = LoadConfig(sources);
+    if (out_dir.empty()) out_dir = model.empty() ? "eval-random" : (fs::path(model).parent_path() / "eval").string();
+    fs::create_directories(out_dir);
+    std::unique_ptr<VectorEnv> env;
+    const std::vector<std::string> servers = server_flags.ServerList();
+    if (servers.empty()) {
+      env = MakeInProcessVectorEnv(config.env, num_envs);
+    } else {
+      ServerConnection connection = server_flags.Connection();
+      connection.retry_seed = options.seed;
+      env = MakeRemoteVectorEnv(config.env, servers, server_flags.envs_per_server, connection);
+    }
+    std::unique_ptr<TorchScriptPolicy> policy;
+    if (!random_policy) {
+      const auto& spec = env->spec();
+      policy = std::make_unique<TorchScriptPolicy>(model, spec.channels, spec.height, spec.width, device);
+    }
+    if (video) options.video_path_stem = (fs::path(out_dir) / "episode_0").string();
+    if (pictures > 0) {
+      options.pictures_dir = (fs::path(out_dir) / "q_maps").string();
+      options.max_pictures = pictures;
+    }
+    const EvaluationResult result = Evaluate(policy.get(), *env, options);
+    const std::string json = EvaluationJson(result);
+    WriteFileAtomically((fs::path(out_dir) / "eval.json").string(), json + "\n");
+    WriteCurveCsv(result, (fs::path(out_dir) / "cubes_vs_distance.csv").string());
+    WriteCurvePng(result, (fs::path(out_dir) / "cubes_vs_distance.png").string());
+    std::cout << json << std::endl;
+    std::fprintf(stderr, "sam_eval: %zu episodes, %.2f +- %.2f cubes per episode, %.2f m per episode; %s\n",
+                 result.episodes.size(), result.mean_cubes, result.std_cubes, result.mean_distance_m,
+                 (fs::path(out_dir) / "eval.json").string().c_str());
+    return 0;
+  } catch (const std::invalid_argument& error) {  // a bad flag or config value (LearnerConfigError, sim::ConfigError)
+    spdlog::error("{}", error.what());
+    return 2;
+  } catch (const std::exception& error) {
+    spdlog::error("{}", error.what());
+    return 1;
+  }
+}

@@ -1,0 +1,222 @@
+#include "learner/training/evaluation.h"
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "learner/outputs/episode_video.h"
+#include "learner/outputs/q_map_picture.h"
+
+namespace sam::learner {
+
+EvaluationResult Evaluate(QFunction* policy, VectorEnv& env, const EvaluationOptions& options) {
+  const sim::EnvSpec& spec = env.spec();
+  if (policy && policy->num_actions() != spec.num_actions) {
+    throw std::runtime_error("the policy has " + std::to_string(policy->num_actions()) +
+                             " actions but the environment has " + std::to_string(spec.num_actions));
+  }
+  std::mt19937_64 rng(options.seed);
+  EvaluationResult result;
+  result.episodes.resize(options.episodes);
+  struct Slot {
+    int episode = -1;  // index into result.episodes, -1 = idle
+    bool needs_reset = true;
+    sim::Observation observation;
+  };
+  std::vector<Slot> slots(env.size());
+  int next_episode = 0, finished = 0, pictures_written = 0;
+  std::unique_ptr<EpisodeVideo> video;
+  const std::size_t floats = static_cast<std::size_t>(spec.channels) * spec.height * spec.width;
+  while (finished < options.episodes) {
+    std::vector<SlotCommand> commands;
+    std::vector<int> greedy;
+    for (int s = 0; s < env.size(); ++s) {
+      Slot& slot = slots[s];
+      if (slot.episode < 0) {
+        if (next_episode >= options.episodes) continue;
+        slot.episode = next_episode++;
+        slot.needs_reset = true;
+      }
+      EpisodeEvaluation& episode = result.episodes[slot.episode];
+      SlotCommand command;
+      command.slot = s;
+      if (slot.needs_reset) {
+        command.kind = SlotCommand::Kind::kReset;
+        command.seed = options.seed + static_cast<std::uint64_t>(slot.episode);
+        episode = EpisodeEvaluation{};
+        episode.seed = command.seed;
+      } else if (!policy || std::uniform_real_distribution<double>(0, 1)(rng) < options.epsilon) {
+        command.action = std::uniform_int_distribution<int>(0, spec.num_actions - 1)(rng);
+      } else {
+        greedy.push_back(static_cast<int>(commands.size()));
+      }
+      commands.push_back(command);
+    }
+    if (!greedy.empty()) {
+      std::vector<float> states(greedy.size() * floats);
+      for (std::size_t g = 0; g < greedy.size(); ++g) {
+        const auto& data = slots[commands[greedy[g]].slot].observation.data;
+        std::copy(data.begin(), data.end(), states.begin() + g * floats);
+      }
+      const std::vector<float> q = policy->QValues(states.data(), static_cast<int>(greedy.size()));
+      for (std::size_t g = 0; g < greedy.size(); ++g) {
+        SlotCommand& command = commands[greedy[g]];
+        command.action = Argmax(q.data() + g * spec.num_actions, spec.num_actions);
+        const Slot& slot = slots[command.slot];
+        if (!options.pictures_dir.empty() && slot.episode == 0 && pictures_written < options.max_pictures &&
+            spec.num_actions == spec.height * spec.width) {
+          const std::vector<float> q_map(q.begin() + g * spec.num_actions, q.begin() + (g + 1) * spec.num_actions);
+          char name[48];
+          std::snprintf(name, sizeof(name), "q_map_step_%04d.png", result.episodes[0].steps);
+          std::filesystem::create_directories(options.pictures_dir);
+          WritePicture(StateAndQMapPicture(slot.observation, q_map, command.action),
+                       (std::filesystem::path(options.pictures_dir) / name).string());
+          ++pictures_written;
+        }
+      }
+    }
+    std::vector<SlotOutcome> outcomes = env.Run(commands);
+    if (std::none_of(outcomes.begin(), outcomes.end(), [](const SlotOutcome& o) { return o.ok; })) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));  // every instance is reconnecting
+    }
+    for (std::size_t k = 0; k < outcomes.size(); ++k) {
+      Slot& slot = slots[commands[k].slot];
+      EpisodeEvaluation& episode = result.episodes[slot.episode];
+      if (!outcomes[k].ok) {  // lost instance: start this episode again from its seed
+        spdlog::warn("evaluation episode {} restarts: {}", slot.episode, outcomes[k].error);
+        slot.needs_reset = true;
+        continue;
+      }
+      slot.observation = std::move(outcomes[k].observation);
+      const bool recording = !options.video_path_stem.empty() && slot.episode == 0;
+      if (commands[k].kind == SlotCommand::Kind::kReset) {
+        slot.needs_reset = false;
+        if (recording) {
+          if (auto scene = env.Scene(commands[k].slot)) {
+            video = std::make_unique<EpisodeVideo>(options.video_path_stem);
+            video->AddFrame(*scene);
+          }
+        }
+        continue;
+      }
+      const sim::StepInfo& info = outcomes[k].info;
+      episode.cubes += info.cubes;
+      episode.distance_m += info.distance_m;
+      episode.reward += info.reward;
+      ++episode.steps;
+      episode.curve.push_back({episode.distance_m, episode.cubes});
+      if (recording && video) {
+        if (auto scene = env.Scene(commands[k].slot)) video->AddFrame(*scene);
+      }
+      if (info.done || episode.steps >= options.max_steps_per_episode) {
+        if (recording && video) result.video = video->Finish();
+        spdlog::info("evaluation episode {} (seed {}): {} cubes, {:.2f} m, {} steps", slot.episode, episode.seed,
+                     episode.cubes, episode.distance_m, episode.steps);
+        slot.episode = -1;
+        ++finished;
+      }
+    }
+  }
+  double sum = 0, sum_sq = 0, distance = 0, steps = 0;
+  for (const auto& e : result.episodes) {
+    sum += e.cubes;
+    sum_sq += static_cast<double>(e.cubes) * e.cubes;
+    distance += e.distance_m;
+    steps += e.steps;
+  }
+  const double n = std::max(1, options.episodes);
+  result.mean_cubes = sum / n;
+  result.std_cubes = std::sqrt(std::max(0.0, sum_sq / n - result.mean_cubes * result.mean_cubes));
+  result.mean_distance_m = distance / n;
+  result.mean_steps = steps / n;
+  return result;
+}
+
+std::string EvaluationJson(const EvaluationResult& result) {
+  nlohmann::json json;
+  std::vector<int> cubes;
+  std::vector<double> distances;
+  std::vector<int> steps;
+  std::vector<std::uint64_t> seeds;
+  for (const auto& e : result.episodes) {
+    cubes.push_back(e.cubes);
+    distances.push_back(e.distance_m);
+    steps.push_back(e.steps);
+    seeds.push_back(e.seed);
+  }
+  json["cubes_per_episode"] = cubes;
+  json["mean"] = result.mean_cubes;
+  json["std"] = result.std_cubes;
+  json["distance_m_per_episode"] = distances;
+  json["mean_distance_m"] = result.mean_distance_m;
+  json["steps_per_episode"] = steps;
+  json["mean_steps"] = result.mean_steps;
+  json["seeds"] = seeds;
+  json["episodes"] = result.episodes.size();
+  if (!result.video.empty()) json["video"] = result.video;
+  return json.dump(2);
+}
+
+void WriteCurveCsv(const EvaluationResult& result, const std::string& path) {
+  std::ofstream out(path);
+  out << "episode,step,distance_m,cubes\n";
+  for (std::size_t e = 0; e < result.episodes.size(); ++e) {
+    out << e << ",0,0,0\n";
+    const auto& curve = result.episodes[e].curve;
+    for (std::size_t i = 0; i < curve.size(); ++i) {
+      out << e << "," << i + 1 << "," << curve[i].distance_m << "," << curve[i].cubes << "\n";
+    }
+  }
+  if (!out) throw std::runtime_error("cannot write '" + path + "'");
+}
+
+void WriteCurvePng(const EvaluationResult& result, const std::string& path) {
+  const int width = 640, height = 420, left = 60, bottom = 50, top = 20, right = 20;
+  cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  double max_distance = 1e-6;
+  int max_cubes = 1;
+  for (const auto& e : result.episodes) {
+    max_distance = std::max(max_distance, e.distance_m);
+    max_cubes = std::max(max_cubes, e.cubes);
+  }
+  auto px = [&](double d, double c) {
+    return cv::Point(left + static_cast<int>(d / max_distance * (width - left - right)),
+                     height - bottom - static_cast<int>(c / max_cubes * (height - top - bottom)));
+  };
+  cv::line(image, px(0, 0), px(max_distance, 0), cv::Scalar(0, 0, 0), 1);
+  cv::line(image, px(0, 0), px(0, max_cubes), cv::Scalar(0, 0, 0), 1);
+  for (const auto& e : result.episodes) {
+    cv::Point previous = px(0, 0);
+    for (const auto& point : e.curve) {
+      const cv::Point p = px(point.distance_m, point.cubes);
+      cv::line(image, previous, p, cv::Scalar(200, 120, 40), 1, cv::LINE_AA);
+      previous = p;
+    }
+  }
+  const auto font = cv::FONT_HERSHEY_SIMPLEX;
+  cv::putText(image, "distance travelled (m), max " + std::to_string(max_distance).substr(0, 5), {left, height - 15},
+              font, 0.5, cv::Scalar(0, 0, 0));
+  cv::putText(image, "cubes", {5, height / 2}, font, 0.5, cv::Scalar(0, 0, 0));
+  cv::putText(image, std::to_string(max_cubes), {left - 25, top + 5}, font, 0.45, cv::Scalar(0, 0, 0));
+  cv::putText(image, "0", {left - 15, height - bottom}, font, 0.45, cv::Scalar(0, 0, 0));
+  char title[96];
+  std::snprintf(title, sizeof(title), "cubes vs distance, %zu episodes, mean %.2f +- %.2f", result.episodes.size(),
+                result.mean_cubes, result.std_cubes);
+  cv::putText(image, title, {left + 10, top + 15}, font, 0.5, cv::Scalar(0, 0, 0));
+  if (!cv::imwrite(path, image)) throw std::runtime_error("cannot write '" + path + "'");
+}
+
+}  // namespace sam::learner
