@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 
@@ -29,6 +31,11 @@ std::uint64_t SplitMix64(std::uint64_t x) {
 }
 
 }  // namespace
+
+double MeanRecentCubes(const TrainingState& state) {
+  if (state.recent_cubes.empty()) return std::nan("");
+  return std::accumulate(state.recent_cubes.begin(), state.recent_cubes.end(), 0.0) / state.recent_cubes.size();
+}
 
 std::uint64_t EpisodeSeed(std::uint64_t run_seed, int slot, std::int64_t episode_index) {
   return SplitMix64(SplitMix64(SplitMix64(run_seed) ^ static_cast<std::uint64_t>(slot)) ^

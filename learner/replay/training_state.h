@@ -35,6 +35,9 @@ struct TrainingState {
   std::vector<double> recent_cubes;  // last episodes' cubes, for the progress line
 };
 
+// The mean of recent_cubes; NaN while there is none.
+double MeanRecentCubes(const TrainingState& state);
+
 // Seed of a slot's n-th episode: a fixed mix of the run seed, the slot and n.
 std::uint64_t EpisodeSeed(std::uint64_t run_seed, int slot, std::int64_t episode_index);
 

@@ -13,11 +13,11 @@
 #include <memory>
 #include <random>
 #include <stdexcept>
-#include <thread>
 
 #include <spdlog/spdlog.h>
 
 #include "learner/outputs/episode_video.h"
+#include "learner/training/actor_loop.h"
 #include "learner/outputs/q_map_picture.h"
 
 namespace sam::learner {
@@ -34,15 +34,27 @@ EvaluationResult Evaluate(QFunction* policy, VectorEnv& env, const EvaluationOpt
   struct Slot {
     int episode = -1;  // index into result.episodes, -1 = idle
     bool needs_reset = true;
-    sim::Observation observation;
   };
   std::vector<Slot> slots(env.size());
   int next_episode = 0, finished = 0, pictures_written = 0;
   std::unique_ptr<EpisodeVideo> video;
-  const std::size_t floats = static_cast<std::size_t>(spec.channels) * spec.height * spec.width;
+  ActorLoop actor(env, policy);
+  const bool dense_map = spec.num_actions == spec.height * spec.width;
+  const ActorLoop::GreedyObserver picture_of_first_episode = [&](const SlotCommand& command,
+                                                                 const sim::Observation& state, const float* q) {
+    if (options.pictures_dir.empty() || slots[command.slot].episode != 0 || pictures_written >= options.max_pictures ||
+        !dense_map) {
+      return;
+    }
+    char name[48];
+    std::snprintf(name, sizeof(name), "q_map_step_%04d.png", result.episodes[0].steps);
+    std::filesystem::create_directories(options.pictures_dir);
+    WritePicture(StateAndQMapPicture(state, std::vector<float>(q, q + spec.num_actions), command.action),
+                 (std::filesystem::path(options.pictures_dir) / name).string());
+    ++pictures_written;
+  };
   while (finished < options.episodes) {
     std::vector<SlotCommand> commands;
-    std::vector<int> greedy;
     for (int s = 0; s < env.size(); ++s) {
       Slot& slot = slots[s];
       if (slot.episode < 0) {
@@ -50,48 +62,18 @@ EvaluationResult Evaluate(QFunction* policy, VectorEnv& env, const EvaluationOpt
         slot.episode = next_episode++;
         slot.needs_reset = true;
       }
-      EpisodeEvaluation& episode = result.episodes[slot.episode];
       SlotCommand command;
       command.slot = s;
       if (slot.needs_reset) {
+        EpisodeEvaluation& episode = result.episodes[slot.episode];
         command.kind = SlotCommand::Kind::kReset;
         command.seed = options.seed + static_cast<std::uint64_t>(slot.episode);
         episode = EpisodeEvaluation{};
         episode.seed = command.seed;
-      } else if (!policy || std::uniform_real_distribution<double>(0, 1)(rng) < options.epsilon) {
-        command.action = std::uniform_int_distribution<int>(0, spec.num_actions - 1)(rng);
-      } else {
-        greedy.push_back(static_cast<int>(commands.size()));
       }
-      commands.push_back(command);
+      commands.push_back(command);  // a kStep's action is the actor's choice
     }
-    if (!greedy.empty()) {
-      std::vector<float> states(greedy.size() * floats);
-      for (std::size_t g = 0; g < greedy.size(); ++g) {
-        const auto& data = slots[commands[greedy[g]].slot].observation.data;
-        std::copy(data.begin(), data.end(), states.begin() + g * floats);
-      }
-      const std::vector<float> q = policy->QValues(states.data(), static_cast<int>(greedy.size()));
-      for (std::size_t g = 0; g < greedy.size(); ++g) {
-        SlotCommand& command = commands[greedy[g]];
-        command.action = Argmax(q.data() + g * spec.num_actions, spec.num_actions);
-        const Slot& slot = slots[command.slot];
-        if (!options.pictures_dir.empty() && slot.episode == 0 && pictures_written < options.max_pictures &&
-            spec.num_actions == spec.height * spec.width) {
-          const std::vector<float> q_map(q.begin() + g * spec.num_actions, q.begin() + (g + 1) * spec.num_actions);
-          char name[48];
-          std::snprintf(name, sizeof(name), "q_map_step_%04d.png", result.episodes[0].steps);
-          std::filesystem::create_directories(options.pictures_dir);
-          WritePicture(StateAndQMapPicture(slot.observation, q_map, command.action),
-                       (std::filesystem::path(options.pictures_dir) / name).string());
-          ++pictures_written;
-        }
-      }
-    }
-    std::vector<SlotOutcome> outcomes = env.Run(commands);
-    if (std::none_of(outcomes.begin(), outcomes.end(), [](const SlotOutcome& o) { return o.ok; })) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));  // every instance is reconnecting
-    }
+    const std::vector<SlotOutcome> outcomes = actor.Act(commands, options.epsilon, rng, picture_of_first_episode);
     for (std::size_t k = 0; k < outcomes.size(); ++k) {
       Slot& slot = slots[commands[k].slot];
       EpisodeEvaluation& episode = result.episodes[slot.episode];
@@ -100,7 +82,6 @@ EvaluationResult Evaluate(QFunction* policy, VectorEnv& env, const EvaluationOpt
         slot.needs_reset = true;
         continue;
       }
-      slot.observation = std::move(outcomes[k].observation);
       const bool recording = !options.video_path_stem.empty() && slot.episode == 0;
       if (commands[k].kind == SlotCommand::Kind::kReset) {
         slot.needs_reset = false;

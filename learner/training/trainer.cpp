@@ -1,31 +1,27 @@
 #include "learner/training/trainer.h"
 
-#include <unistd.h>
-
 #include <chrono>
-#include <deque>
-#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
-#include <memory>
-#include <numeric>
 #include <fstream>
+#include <memory>
 #include <stdexcept>
-#include <thread>
 
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
-#include "learner/training/checkpoint.h"
-#include "learner/q_networks/dqn_agent.h"
-#include "learner/outputs/durable_files.h"
 #include "learner/config/epsilon_schedule.h"
-#include "learner/outputs/metrics_log.h"
+#include "learner/outputs/durable_files.h"
 #include "learner/outputs/q_map_picture.h"
+#include "learner/q_networks/dqn_agent.h"
 #include "learner/replay/replay_buffer.h"
-#include "learner/outputs/tensorboard_writer.h"
 #include "learner/replay/training_state.h"
+#include "learner/training/actor_loop.h"
+#include "learner/training/checkpoint.h"
+#include "learner/training/learner_step.h"
+#include "learner/training/progress_line.h"
+#include "learner/training/run_environments.h"
+#include "learner/training/run_logger.h"
 #include "learner/vector_env/vector_env.h"
 
 namespace sam::learner {
@@ -52,71 +48,9 @@ DqnSettings MakeDqnSettings(const LearnerConfig& config, const sim::EnvSpec& spe
   return settings;
 }
 
-std::string FormatDuration(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  const long s = static_cast<long>(seconds);
-  char text[32];
-  std::snprintf(text, sizeof(text), "%ldh%02ldm%02lds", s / 3600, (s / 60) % 60, s % 60);
-  return text;
-}
-
-// Running means between two log rows.
-struct Meter {
-  double sum = 0.0;
-  int count = 0;
-  void Add(double v) { sum += v; ++count; }
-  double Mean() const { return count ? sum / count : std::nan(""); }
-  void Reset() { sum = 0.0; count = 0; }
-};
-
-constexpr const char* kEnvironmentsFile = "environments.json";
-
-// What a run trains on, as <run>/environments.json keeps it (never the token itself).
-std::string EnvironmentsToJson(const TrainerOptions& options) {
-  nlohmann::json json;
-  if (options.servers.empty()) {
-    json["in_process_instances"] = options.num_envs;
-  } else {
-    json["servers"] = options.servers;
-    json["envs_per_server"] = options.envs_per_server;
-    json["token"] = !options.connection.token.empty();
-    json["tls"] = options.connection.use_tls;
-    json["tls_root_cert"] = options.connection.tls_root_cert_path;
-    json["tls_server_name"] = options.connection.tls_server_name;
-  }
-  return json.dump(1) + "\n";
-}
-
-// On resume, unless told otherwise: the environments the run was started with, with the token
-// and any TLS setting given now.
-void UseRunEnvironments(const fs::path& file, TrainerOptions& options) {
-  std::ifstream in(file);
-  if (!in) {
-    spdlog::warn("--resume: {} is missing; training on the environments given now", file.string());
-    return;
-  }
-  try {
-    const nlohmann::json json = nlohmann::json::parse(in);
-    if (json.contains("in_process_instances")) {
-      options.servers.clear();
-      options.num_envs = json.at("in_process_instances");
-      return;
-    }
-    options.servers = json.at("servers").get<std::vector<std::string>>();
-    options.envs_per_server = json.at("envs_per_server");
-    ServerConnection& connection = options.connection;
-    connection.use_tls = connection.use_tls || json.at("tls").get<bool>();
-    if (connection.tls_root_cert_path.empty()) connection.tls_root_cert_path = json.at("tls_root_cert");
-    if (connection.tls_server_name.empty()) connection.tls_server_name = json.at("tls_server_name");
-    if (json.at("token").get<bool>() && connection.token.empty()) {
-      throw std::runtime_error("--resume: the run trained on servers that need a token (" + file.string() +
-                               "); give it with --token-file or SAM_TOKEN");
-    }
-  } catch (const nlohmann::json::exception& error) {
-    throw std::runtime_error("--resume: " + file.string() + " is malformed: " + error.what());
-  }
-}
-
+// Owns one run: its environments, agent and replay; each round it has the actor act, stores
+// the transitions, has the learner step learn and the logger log, and checkpoints on schedule;
+// it resumes from a checkpoint and exports the policy.
 class TrainingRun {
  public:
   explicit TrainingRun(const TrainerOptions& options) : options_(options), config_(options.config) {
@@ -139,9 +73,11 @@ class TrainingRun {
       throw LearnerConfigError("config key 'num_input_channels' is " + std::to_string(config_.num_input_channels) +
                                " but the environment gives " + std::to_string(spec.channels) + " channels");
     }
-    shape_ = {spec.channels, spec.height, spec.width};
     agent_ = std::make_unique<DqnAgent>(MakeDqnSettings(config_, spec, options.device));
-    replay_ = std::make_unique<ReplayBuffer>(config_.replay_buffer_size, shape_, env_->size());
+    replay_ = std::make_unique<ReplayBuffer>(config_.replay_buffer_size,
+                                             ObservationShape{spec.channels, spec.height, spec.width}, env_->size());
+    learner_ = std::make_unique<LearnerStep>(*agent_, *replay_, config_);
+    actor_ = std::make_unique<ActorLoop>(*env_, agent_.get());
     config_yaml_ = ToYaml(config_);
     state_.action_rng.seed(config_.seed * 2 + 1);
     state_.replay_rng.seed(config_.seed * 2 + 2);
@@ -150,19 +86,7 @@ class TrainingRun {
     if (options.resume) LoadCheckpointToResume();
     WriteFileAtomically((out_ / "config.yml").string(), config_yaml_);
     WriteFileAtomically((out_ / kEnvironmentsFile).string(), EnvironmentsToJson(options_));
-    const std::int64_t keep = options.resume ? state_.timestep : -1;
-    // One row per finished or lost episode, so the checkpoint's counts say how many to keep.
-    episodes_csv_ = std::make_unique<CsvLog>((out_ / "episodes.csv").string(),
-                                             std::vector<std::string>{"timestep", "episode", "cubes", "reward",
-                                                                      "distance_m", "steps", "wall_s", "lost"},
-                                             keep, options.resume ? state_.episodes + state_.lost_episodes : -1);
-    steps_csv_ = std::make_unique<CsvLog>((out_ / "steps.csv").string(),
-                                          std::vector<std::string>{"timestep", "episodes", "epsilon", "loss",
-                                                                   "td_error", "q_min", "q_max", "grad_norm",
-                                                                   "steps_per_s", "cubes_per_episode_recent"},
-                                          keep);
-    train_tb_ = std::make_unique<TensorBoardWriter>((out_ / "tensorboard" / "train").string());
-    visual_tb_ = std::make_unique<TensorBoardWriter>((out_ / "tensorboard" / "visualization").string());
+    logger_ = std::make_unique<RunLogger>(out_, options.resume ? &state_ : nullptr, run_start_);
     if (options.resume) ReplayEpisodesInProgress();
     spdlog::info("run {}: {} on {}, network '{}' ({} parameters) on {}", out_.string(), config_.experiment_name,
                  env_->Describe(), config_.network, agent_->parameter_count(), agent_->device_name());
@@ -173,8 +97,7 @@ class TrainingRun {
 
   TrainerResult Go() {
     const auto start = Clock::now();
-    last_log_time_ = start;
-    last_log_timestep_ = state_.timestep;
+    logger_->StartTiming(state_.timestep);
     const std::int64_t total = config_.total_timesteps_with_warm_up();
     bool stop = state_.timestep >= total;
     bool interrupted = false;
@@ -183,14 +106,9 @@ class TrainingRun {
         interrupted = true;
         break;
       }
-      std::vector<SlotCommand> commands = ChooseCommands();
-      std::vector<SlotOutcome> outcomes = env_->Run(commands);
-      bool any_ok = false;
-      for (std::size_t k = 0; k < outcomes.size() && !stop; ++k) {
-        any_ok |= outcomes[k].ok;
-        stop = Absorb(commands[k], std::move(outcomes[k]));
-      }
-      if (!any_ok) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      std::vector<SlotCommand> commands = NextCommands();
+      const std::vector<SlotOutcome> outcomes = actor_->Act(commands, Epsilon(), state_.action_rng);
+      for (std::size_t k = 0; k < outcomes.size() && !stop; ++k) stop = Absorb(commands[k], outcomes[k]);
       ShowProgress(false);
     }
     ShowProgress(true);
@@ -207,14 +125,13 @@ class TrainingRun {
       agent_->ExportPolicy((out_ / "policy.pt").string());
       std::ofstream(out_ / "success").put('\n');
     }
-    train_tb_->Flush();
-    visual_tb_->Flush();
+    logger_->Flush();
     TrainerResult result;
     result.transitions = state_.timestep;
     result.episodes = state_.episodes;
     result.lost_episodes = state_.lost_episodes;
     result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
-    result.losses = losses_;
+    result.losses = learner_->RecentLosses();
     result.transitions_per_slot = transitions_per_slot_;
     result.replay_bytes_per_transition = replay_->bytes_per_transition();
     result.replay_bytes = replay_->bytes_in_use();
@@ -230,11 +147,9 @@ class TrainingRun {
   }
 
  private:
-  std::vector<SlotCommand> ChooseCommands() {
+  // Every slot resets (with its next episode's seed) or steps (the actor chooses the action).
+  std::vector<SlotCommand> NextCommands() {
     std::vector<SlotCommand> commands;
-    std::vector<int> greedy_slots;
-    const double epsilon = Epsilon();
-    const int num_actions = env_->spec().num_actions;
     for (int s = 0; s < env_->size(); ++s) {
       SlotState& slot = state_.slots[s];
       SlotCommand command;
@@ -243,25 +158,8 @@ class TrainingRun {
         command.kind = SlotCommand::Kind::kReset;
         slot.episode_seed = EpisodeSeed(config_.seed, s, slot.episodes_started);
         command.seed = slot.episode_seed;
-      } else {
-        command.kind = SlotCommand::Kind::kStep;
-        if (std::uniform_real_distribution<double>(0.0, 1.0)(state_.action_rng) < epsilon) {
-          command.action = std::uniform_int_distribution<int>(0, num_actions - 1)(state_.action_rng);
-        } else {
-          greedy_slots.push_back(static_cast<int>(commands.size()));
-        }
       }
       commands.push_back(command);
-    }
-    if (!greedy_slots.empty()) {
-      std::vector<float> states(greedy_slots.size() * shape_.floats());
-      for (std::size_t g = 0; g < greedy_slots.size(); ++g) {
-        replay_->DecodeFrame(state_.slots[commands[greedy_slots[g]].slot].current_frame, states.data() + g * shape_.floats());
-      }
-      const std::vector<float> q = agent_->QValues(states.data(), static_cast<int>(greedy_slots.size()));
-      for (std::size_t g = 0; g < greedy_slots.size(); ++g) {
-        commands[greedy_slots[g]].action = Argmax(q.data() + g * num_actions, num_actions);
-      }
     }
     return commands;
   }
@@ -272,14 +170,14 @@ class TrainingRun {
   }
 
   // Returns true when the run should stop.
-  bool Absorb(const SlotCommand& command, SlotOutcome outcome) {
+  bool Absorb(const SlotCommand& command, const SlotOutcome& outcome) {
     SlotState& slot = state_.slots[command.slot];
     if (!outcome.ok) {
       if (command.kind == SlotCommand::Kind::kStep) {
         ++state_.lost_episodes;
         spdlog::warn("slot {}: episode lost after {} steps ({})", command.slot, slot.episode_steps, outcome.error);
         ++slot.episodes_started;
-        WriteEpisodeRow(slot, true);
+        logger_->EpisodeRow(state_, slot, true);
       }
       replay_->ReleaseFrame(slot.current_frame);
       slot.current_frame = kNoFrame;
@@ -288,9 +186,10 @@ class TrainingRun {
       slot.episode_steps = 0;
       return false;
     }
+    const sim::Observation& observation = env_->observation(command.slot);
     if (command.kind == SlotCommand::Kind::kReset) {
       replay_->ReleaseFrame(slot.current_frame);
-      slot.current_frame = replay_->AddFrame(outcome.observation);
+      slot.current_frame = replay_->AddFrame(observation);
       slot.needs_reset = false;
       slot.episode_actions.clear();
       slot.episode_reward = 0.0;
@@ -300,7 +199,7 @@ class TrainingRun {
       return false;
     }
     const sim::StepInfo& info = outcome.info;
-    const FrameId next = info.done ? kNoFrame : replay_->AddFrame(outcome.observation);
+    const FrameId next = info.done ? kNoFrame : replay_->AddFrame(observation);
     Transition transition;
     transition.state = slot.current_frame;
     transition.action = command.action;
@@ -318,21 +217,10 @@ class TrainingRun {
     ++slot.episode_steps;
 
     const std::int64_t t = state_.timestep;  // index of this transition (the authors' `timestep`)
-    if (t >= config_.learning_starts && replay_->size() >= config_.batch_size) {
-      for (int u = 0; u < config_.updates_per_transition; ++u) {
-        replay_->Sample(config_.batch_size, state_.replay_rng, &batch_);
-        const TrainStepStats stats = agent_->TrainStep(batch_);
-        losses_.push_back(stats.loss);
-        loss_.Add(stats.loss);
-        td_error_.Add(stats.td_error_mean);
-        q_min_.Add(stats.q_min);
-        q_max_.Add(stats.q_max);
-        grad_norm_.Add(stats.grad_norm);
-        ++state_.train_steps;
-      }
-    }
+    const std::vector<TrainStepStats>& updates = learner_->Learn(t, state_.replay_rng);
+    logger_->AddUpdates(updates);
+    state_.train_steps += static_cast<std::int64_t>(updates.size());
     state_.timestep = t + 1;
-    if (state_.timestep % config_.target_update_freq == 0) agent_->CopyOnlineToTarget();
 
     if (info.done) {
       ++state_.episodes;
@@ -340,7 +228,7 @@ class TrainingRun {
       slot.needs_reset = true;
       EndEpisode(slot);
     }
-    if (state_.timestep % config_.log_freq_steps == 0) LogSteps();
+    if (state_.timestep % config_.log_freq_steps == 0) logger_->StepsRow(state_, Epsilon());
     const std::int64_t total = config_.total_timesteps_with_warm_up();
     if (state_.timestep % config_.checkpoint_freq == 0 || state_.timestep == total) {
       SaveCheckpoint((out_ / "checkpoints").string(), *agent_, *replay_, state_, config_yaml_);
@@ -350,100 +238,23 @@ class TrainingRun {
            (options_.stop_after_transitions >= 0 && state_.timestep >= options_.stop_after_transitions);
   }
 
-  // A finished episode, or one cut short by a lost instance (lost = 1; `episode` is then the
-  // number of finished episodes so far).
-  void WriteEpisodeRow(const SlotState& slot, bool lost) {
-    const double wall_s = std::chrono::duration<double>(Clock::now() - run_start_).count();
-    episodes_csv_->Row({static_cast<double>(state_.timestep), static_cast<double>(state_.episodes),
-                        static_cast<double>(slot.episode_cubes), slot.episode_reward, slot.episode_distance_m,
-                        static_cast<double>(slot.episode_steps), wall_s, lost ? 1.0 : 0.0});
-    episodes_csv_->Flush();
-  }
-
   void EndEpisode(const SlotState& slot) {
-    WriteEpisodeRow(slot, false);
+    logger_->EpisodeFinished(state_, slot);
     state_.recent_cubes.push_back(slot.episode_cubes);
     if (state_.recent_cubes.size() > 20) state_.recent_cubes.erase(state_.recent_cubes.begin());
-    train_tb_->AddScalar("cumulative_cubes", slot.episode_cubes, state_.timestep);
-    train_tb_->AddScalar("cumulative_distance", slot.episode_distance_m, state_.timestep);
-    train_tb_->AddScalar("cumulative_reward", slot.episode_reward, state_.timestep);
-    train_tb_->AddScalar("episodes", static_cast<double>(state_.episodes), state_.timestep);
-    train_tb_->Flush();
     if (config_.policy_type == PolicyType::kDenseActionSpace && state_.episodes % config_.visualization_freq_episodes == 0 &&
         replay_->size() > 0) {
       // The most recent stored state, its Q map and the greedy pixel.
       const Transition& latest = replay_->transition((replay_->total_pushed() - 1) % replay_->capacity());
       const sim::Observation state = replay_->FrameObservation(latest.state);
       const std::vector<float> q = agent_->QValues(state.data.data(), 1);
-      const Picture picture =
-          StateAndQMapPicture(state, q, Argmax(q.data(), static_cast<int>(q.size())));
-      visual_tb_->AddPngImage("output", picture.png, picture.height, picture.width, picture.channels, state_.timestep);
-      visual_tb_->Flush();
-      WritePicture(picture, (out_ / "q_map_latest.png").string());
+      logger_->QMapPicture(StateAndQMapPicture(state, q, Argmax(q.data(), static_cast<int>(q.size()))),
+                           state_.timestep);
     }
-  }
-
-  double RecentCubes() const {
-    if (state_.recent_cubes.empty()) return std::nan("");
-    return std::accumulate(state_.recent_cubes.begin(), state_.recent_cubes.end(), 0.0) / state_.recent_cubes.size();
-  }
-
-  void LogSteps() {
-    const auto now = Clock::now();
-    const double dt = std::chrono::duration<double>(now - last_log_time_).count();
-    const double steps_per_s = dt > 0 ? (state_.timestep - last_log_timestep_) / dt : 0.0;
-    last_log_time_ = now;
-    last_log_timestep_ = state_.timestep;
-    steps_per_s_ = steps_per_s;
-    steps_csv_->Row({static_cast<double>(state_.timestep), static_cast<double>(state_.episodes), Epsilon(),
-                     loss_.Mean(), td_error_.Mean(), q_min_.Mean(), q_max_.Mean(), grad_norm_.Mean(), steps_per_s,
-                     RecentCubes()});
-    steps_csv_->Flush();
-    const std::int64_t t = state_.timestep;
-    if (loss_.count) {
-      train_tb_->AddScalar("loss", loss_.Mean(), t);
-      train_tb_->AddScalar("td_error", td_error_.Mean(), t);
-      train_tb_->AddScalar("q_value_min", q_min_.Mean(), t);
-      train_tb_->AddScalar("q_value_max", q_max_.Mean(), t);
-      train_tb_->AddScalar("grad_norm", grad_norm_.Mean(), t);
-    }
-    train_tb_->AddScalar("epsilon", Epsilon(), t);
-    train_tb_->AddScalar("steps_per_s", steps_per_s, t);
-    last_loss_ = loss_.count ? loss_.Mean() : last_loss_;
-    loss_.Reset();
-    td_error_.Reset();
-    q_min_.Reset();
-    q_max_.Reset();
-    grad_norm_.Reset();
   }
 
   void ShowProgress(bool force) {
-    if (!options_.show_progress) return;
-    const auto now = Clock::now();
-    if (!force && now - last_progress_ < std::chrono::seconds(1)) return;
-    last_progress_ = now;
-    const std::int64_t total = config_.total_timesteps_with_warm_up();
-    // Rate and ETA from the last ~30 s only: the random warm-up is far faster than training, so
-    // an average since the start would promise far too early an end.
-    progress_samples_.emplace_back(now, state_.timestep);
-    const bool warming_up = state_.timestep < config_.learning_starts;
-    while (progress_samples_.size() > 1 &&
-           (now - progress_samples_.front().first > std::chrono::seconds(30) ||
-            (!warming_up && progress_samples_.front().second < config_.learning_starts))) {
-      progress_samples_.pop_front();  // too old, or from the warm-up once training has begun
-    }
-    const auto& [oldest_time, oldest_timestep] = progress_samples_.front();
-    const double window_s = std::chrono::duration<double>(now - oldest_time).count();
-    const double rate = window_s > 0 ? (state_.timestep - oldest_timestep) / window_s : 0.0;
-    // While warming up, the training rate is not known yet: no ETA rather than a wrong one.
-    const double eta = rate > 0 && !warming_up ? (total - state_.timestep) / rate : std::nan("");
-    std::fprintf(stderr, "%s%s [%lld/%lld] %.2f steps/s ETA %s eps %.3f loss %.4g episodes %lld cubes/ep %.2f   ",
-                 isatty(2) ? "\r" : "", warming_up ? "random warm-up" : "training",
-                 static_cast<long long>(state_.timestep), static_cast<long long>(total), rate,
-                 FormatDuration(eta).c_str(), Epsilon(), last_loss_, static_cast<long long>(state_.episodes),
-                 RecentCubes());
-    if (!isatty(2)) std::fputc('\n', stderr);
-    std::fflush(stderr);
+    if (options_.show_progress) progress_.Show(force, state_, Epsilon(), logger_->last_loss());
   }
 
   // Restores the newest usable checkpoint (ReplayEpisodesInProgress follows once the logs are open).
@@ -464,7 +275,6 @@ class TrainingRun {
     }
     state_ = std::move(loaded.state);
     resumed_from_ = loaded.path;
-    start_timestep_ = state_.timestep;
   }
 
   // Replays each slot's episode in progress into its fresh instance; one that cannot be
@@ -480,14 +290,14 @@ class TrainingRun {
         ++replayed;
       }
       if (!outcome[0].ok) {
-        Absorb({s, SlotCommand::Kind::kStep, 0, 0}, std::move(outcome[0]));  // a lost episode
+        Absorb({s, SlotCommand::Kind::kStep, 0, 0}, outcome[0]);  // a lost episode
         continue;
       }
-      if (outcome[0].observation.data != replay_->FrameObservation(slot.current_frame).data) {
+      if (env_->observation(s).data != replay_->FrameObservation(slot.current_frame).data) {
         spdlog::warn("slot {}: replaying {} actions did not reproduce the checkpointed observation; "
                      "continuing from the replayed state", s, slot.episode_actions.size());
         replay_->ReleaseFrame(slot.current_frame);
-        slot.current_frame = replay_->AddFrame(outcome[0].observation);
+        slot.current_frame = replay_->AddFrame(env_->observation(s));
       }
     }
     spdlog::info("resumed {} at transition {} (episode {}), replayed {} actions", resumed_from_, state_.timestep,
@@ -497,25 +307,17 @@ class TrainingRun {
   TrainerOptions options_;
   LearnerConfig config_;
   fs::path out_;
+  Clock::time_point run_start_ = Clock::now();
   std::unique_ptr<VectorEnv> env_;
-  ObservationShape shape_;
   std::unique_ptr<DqnAgent> agent_;
   std::unique_ptr<ReplayBuffer> replay_;
+  std::unique_ptr<LearnerStep> learner_;
+  std::unique_ptr<ActorLoop> actor_;
+  std::unique_ptr<RunLogger> logger_;
+  ProgressLine progress_{config_};
   std::string config_yaml_;
   TrainingState state_;
-  TransitionBatch batch_;
-  std::unique_ptr<CsvLog> episodes_csv_, steps_csv_;
-  std::unique_ptr<TensorBoardWriter> train_tb_, visual_tb_;
-  std::vector<double> losses_;
   std::vector<std::int64_t> transitions_per_slot_;
-  Meter loss_, td_error_, q_min_, q_max_, grad_norm_;
-  double last_loss_ = std::nan("");
-  double steps_per_s_ = 0.0;
-  Clock::time_point run_start_ = Clock::now();
-  Clock::time_point last_log_time_, last_progress_;
-  std::deque<std::pair<Clock::time_point, std::int64_t>> progress_samples_;  // (when, timestep), last 30 s
-  std::int64_t last_log_timestep_ = 0;
-  std::int64_t start_timestep_ = 0;
   std::string resumed_from_;
 };
 

@@ -1,6 +1,7 @@
-// One training run (SPEC §7): actors on a VectorEnv, one batched forward pass per round for the
-// greedy actions, transitions into the replay buffer, double-DQN updates, target copies,
-// checkpoints, CSV / TensorBoard / progress output, and policy.pt at the end.
+// One training run (SPEC §7): the actor loop on a VectorEnv (actor_loop.h), transitions into the
+// replay buffer, the learner step (learner_step.h: double-DQN updates, target copies), the run
+// logger (run_logger.h: CSV, TensorBoard, pictures) and progress line, checkpoints and resume,
+// and policy.pt at the end.
 #pragma once
 
 #include <atomic>
@@ -37,7 +38,7 @@ struct TrainerResult {
   std::int64_t episodes = 0;
   std::int64_t lost_episodes = 0;
   double wall_s = 0.0;
-  std::vector<double> losses;  // every gradient step of this process, in order
+  std::vector<double> losses;  // the last kLossWindow (learner_step.h) gradient steps of this process, in order
   double replay_bytes_per_transition = 0.0;
   std::size_t replay_bytes = 0;
   std::vector<std::int64_t> transitions_per_slot;  // stored by each instance in this process

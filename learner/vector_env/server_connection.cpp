@@ -1,4 +1,4 @@
-#include "learner/vector_env/vector_env.h"
+#include "learner/vector_env/server_connection.h"
 
 #include <arpa/inet.h>
 #include <netdb.h>

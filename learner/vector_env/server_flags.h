@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "learner/vector_env/vector_env.h"
+#include "learner/vector_env/server_connection.h"
 #include "server/client/env_client.h"
 
 namespace sam::learner {

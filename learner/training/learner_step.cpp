@@ -1,0 +1,22 @@
+#include "learner/training/learner_step.h"
+
+namespace sam::learner {
+
+LearnerStep::LearnerStep(DqnAgent& agent, ReplayBuffer& replay, const LearnerConfig& config)
+    : agent_(agent), replay_(replay), config_(config) {}
+
+const std::vector<TrainStepStats>& LearnerStep::Learn(std::int64_t transition, std::mt19937_64& replay_rng) {
+  stats_.clear();
+  if (transition >= config_.learning_starts && replay_.size() >= config_.batch_size) {
+    for (int u = 0; u < config_.updates_per_transition; ++u) {
+      replay_.Sample(config_.batch_size, replay_rng, &batch_);
+      stats_.push_back(agent_.TrainStep(batch_));
+      losses_.push_back(stats_.back().loss);
+      if (losses_.size() > kLossWindow) losses_.pop_front();
+    }
+  }
+  if ((transition + 1) % config_.target_update_freq == 0) agent_.CopyOnlineToTarget();
+  return stats_;
+}
+
+}  // namespace sam::learner

@@ -1,0 +1,60 @@
+// A remote instance that outlives its server. An instance lives on the server that created it,
+// so a lost server loses it: the failing call throws InstanceLostError, and the next Reset makes
+// a new instance (through `reconnect`, on a fresh channel so that gRPC's own connection backoff,
+// which grows to minutes, never holds back a server that is back), but not before a delay that
+// starts at kFirstRetryDelay and doubles up to kMaxRetryDelay, each drawn from
+// [delay / 2, delay] so that instances lost together do not retry together. Until then Reset
+// and Step throw InstanceLostError at once.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <utility>
+
+#include "server/client/env_client.h"
+#include "server/sim/environment_interface.h"
+
+namespace sam::learner {
+
+// What EnvironmentInterface::Step returns (a value, or a reference valid until the next call),
+// so that a wrapper overrides it whichever it is.
+using StepReturn = decltype(std::declval<sim::EnvironmentInterface&>().Step(0));
+
+class ReconnectingEnvironment : public sim::EnvironmentInterface {
+ public:
+  // Makes a new instance; throws client::EnvClientError when its server cannot be reached.
+  using Reconnect = std::function<std::unique_ptr<sim::EnvironmentInterface>()>;
+
+  // `first`: the instance made at start (its spec is this one's). `slot` names the slot in log
+  // lines and, with `retry_seed`, seeds the jitter.
+  ReconnectingEnvironment(std::unique_ptr<sim::EnvironmentInterface> first, Reconnect reconnect,
+                          std::string address, int slot, std::uint64_t retry_seed);
+
+  const sim::EnvSpec& spec() const override { return spec_; }
+  // Throws InstanceLostError while lost; client::EnvClientError for a bad action
+  // (INVALID_ARGUMENT) or a refused token (UNAUTHENTICATED, PERMISSION_DENIED): retrying would
+  // not help.
+  const sim::Observation& Reset(std::optional<std::uint64_t> seed = std::nullopt) override;
+  StepReturn Step(int action) override;
+
+ private:
+  // Drops the instance, schedules the next attempt; the error to throw.
+  [[noreturn]] void Lose(const client::EnvClientError& error);
+
+  using Clock = std::chrono::steady_clock;
+  std::unique_ptr<sim::EnvironmentInterface> instance_;  // null while lost
+  Reconnect reconnect_;
+  std::string address_;
+  int slot_;
+  sim::EnvSpec spec_;
+  Clock::time_point next_attempt_ = Clock::now();
+  std::chrono::milliseconds delay_;
+  std::mt19937_64 jitter_;
+};
+
+}  // namespace sam::learner

@@ -1,0 +1,117 @@
+// The reconnect-with-backoff wrapper of remote instances, on fakes: a lost instance is dropped,
+// nothing is attempted before the jittered delay, the delay doubles while the server stays
+// away and starts again once it answers, and errors that retrying cannot cure pass through.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "learner/vector_env/reconnecting_environment.h"
+#include "learner/vector_env/server_connection.h"
+#include "learner/vector_env/vector_env.h"
+#include "tests/learner/vector_env/fake_environment.h"
+
+namespace sam::learner {
+namespace {
+
+using testing::FakeEnvironment;
+using testing::FakeWorld;
+using Clock = std::chrono::steady_clock;
+
+struct Fixture {
+  FakeWorld world;
+  int attempts = 0;
+  ReconnectingEnvironment env{std::make_unique<FakeEnvironment>(world, 0),
+                              [this]() -> std::unique_ptr<sim::EnvironmentInterface> {
+                                ++attempts;
+                                if (world.server_down) {
+                                  throw client::EnvClientError(client::RpcCode::kUnavailable, "Create", "fake:1",
+                                                               "gone");
+                                }
+                                return std::make_unique<FakeEnvironment>(world, 0);
+                              },
+                              "fake:1", 0, 42};
+
+  // Resets until the wrapper attempts to reconnect; how long that took.
+  std::chrono::milliseconds TimeUntilNextAttempt() {
+    const auto start = Clock::now();
+    const int before = attempts;
+    while (attempts == before) {
+      try {
+        env.Reset(1);
+      } catch (const InstanceLostError&) {
+      }
+      if (attempts == before) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - start);
+  }
+};
+
+TEST(ReconnectingEnvironment, ALostInstanceIsRetriedAfterADelayThatDoublesUntilTheServerAnswers) {
+  Fixture f;
+  EXPECT_EQ(f.env.spec().num_actions, 4);
+  f.env.Reset(1);
+  f.world.server_down = true;
+  EXPECT_THROW(f.env.Step(0), InstanceLostError);
+  try {
+    f.env.Step(0);
+    FAIL() << "a step while lost";
+  } catch (const InstanceLostError& error) {
+    EXPECT_STREQ(error.what(), "instance lost; reset the slot first");
+  }
+  try {
+    f.env.Reset(1);
+    FAIL() << "a reset before the delay";
+  } catch (const InstanceLostError& error) {
+    EXPECT_STREQ(error.what(), "waiting to reconnect to fake:1");
+  }
+  EXPECT_EQ(f.attempts, 0);
+  // Delays are drawn from [d/2, d] with d = 250, 500, 1000, 1000 ms (the server stays away).
+  const auto first = f.TimeUntilNextAttempt();
+  EXPECT_GE(first.count(), kFirstRetryDelay.count() / 2 - 5);
+  EXPECT_LE(first.count(), kFirstRetryDelay.count() + 250);
+  const auto second = f.TimeUntilNextAttempt();
+  EXPECT_GE(second.count(), kFirstRetryDelay.count() - 5);
+  EXPECT_LE(second.count(), 2 * kFirstRetryDelay.count() + 250);
+  // The server is back: the next attempt reconnects, and the delay starts again from the first.
+  f.world.server_down = false;
+  f.TimeUntilNextAttempt();
+  EXPECT_EQ(f.env.Reset(3).data, (std::vector<float>{0, 3, 0, -1}));
+  EXPECT_EQ(f.env.Step(2).info.reward, 2.0);
+  f.world.server_down = true;
+  EXPECT_THROW(f.env.Step(0), InstanceLostError);
+  const auto after_recovery = f.TimeUntilNextAttempt();
+  EXPECT_LE(after_recovery.count(), kFirstRetryDelay.count() + 200);
+}
+
+TEST(ReconnectingEnvironment, ABadActionIsABugAndKeepsTheInstance) {
+  Fixture f;
+  f.env.Reset(1);
+  EXPECT_THROW(f.env.Step(99), client::EnvClientError);
+  EXPECT_EQ(f.env.Step(1).info.steps, 1) << "the instance was kept";
+  EXPECT_EQ(f.attempts, 0);
+}
+
+TEST(ReconnectingEnvironment, ARefusedTokenIsNotRetried) {
+  FakeWorld world;
+  class Refusing : public FakeEnvironment {
+   public:
+    using FakeEnvironment::FakeEnvironment;
+    const sim::Observation& Reset(std::optional<std::uint64_t>) override {
+      throw client::EnvClientError(client::RpcCode::kUnauthenticated, "Reset", "fake:1", "bad token");
+    }
+  };
+  int attempts = 0;
+  ReconnectingEnvironment env(std::make_unique<Refusing>(world, 0),
+                              [&]() -> std::unique_ptr<sim::EnvironmentInterface> {
+                                ++attempts;
+                                return std::make_unique<Refusing>(world, 0);
+                              },
+                              "fake:1", 0, 1);
+  EXPECT_THROW(env.Reset(1), client::EnvClientError);
+  EXPECT_THROW(env.Reset(1), client::EnvClientError) << "still there, still refused: not lost";
+  EXPECT_EQ(attempts, 0);
+}
+
+}  // namespace
+}  // namespace sam::learner
