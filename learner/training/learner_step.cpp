@@ -2,8 +2,9 @@
 
 namespace sam::learner {
 
-LearnerStep::LearnerStep(DqnAgent& agent, ReplayBuffer& replay, const LearnerConfig& config)
-    : agent_(agent), replay_(replay), config_(config) {}
+LearnerStep::LearnerStep(DqnAgent& agent, ReplayBuffer& replay, const LearnerConfig& config,
+                         std::size_t loss_window)
+    : agent_(agent), replay_(replay), config_(config), loss_window_(loss_window) {}
 
 const std::vector<TrainStepStats>& LearnerStep::Learn(std::int64_t transition, std::mt19937_64& replay_rng) {
   stats_.clear();
@@ -12,7 +13,7 @@ const std::vector<TrainStepStats>& LearnerStep::Learn(std::int64_t transition, s
       replay_.Sample(config_.batch_size, replay_rng, &batch_);
       stats_.push_back(agent_.TrainStep(batch_));
       losses_.push_back(stats_.back().loss);
-      if (losses_.size() > kLossWindow) losses_.pop_front();
+      if (losses_.size() > loss_window_) losses_.pop_front();
     }
   }
   if ((transition + 1) % config_.target_update_freq == 0) agent_.CopyOnlineToTarget();

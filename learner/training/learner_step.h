@@ -21,14 +21,15 @@ inline constexpr std::size_t kLossWindow = 10000;
 
 class LearnerStep {
  public:
-  LearnerStep(DqnAgent& agent, ReplayBuffer& replay, const LearnerConfig& config);
+  LearnerStep(DqnAgent& agent, ReplayBuffer& replay, const LearnerConfig& config,
+              std::size_t loss_window = kLossWindow);
 
   // After the transition with index `transition` (0-based) was stored: the updates it is due
   // (their statistics, in order; none before learning starts), then the target copy when
   // transition + 1 is a multiple of target_update_freq.
   const std::vector<TrainStepStats>& Learn(std::int64_t transition, std::mt19937_64& replay_rng);
 
-  // The last kLossWindow updates' losses of this process, oldest first.
+  // The last `loss_window` updates' losses of this process, oldest first.
   std::vector<double> RecentLosses() const { return {losses_.begin(), losses_.end()}; }
 
  private:
@@ -37,6 +38,7 @@ class LearnerStep {
   const LearnerConfig& config_;
   TransitionBatch batch_;
   std::vector<TrainStepStats> stats_;
+  std::size_t loss_window_;
   std::deque<double> losses_;
 };
 

@@ -19,14 +19,15 @@ if(SAM_BUILD_LEARNER AND TARGET sam_q_networks)
   add_dependencies(sam_training_tests sam_learner)
   gtest_discover_tests(sam_training_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
-  # The one vector env, its reconnecting wrapper and the actor loop, on fake instances.
+  # The one vector env and its reconnecting wrapper on fake instances; the actor loop on fakes and
+  # the learner step on a small real agent.
   add_executable(sam_vector_env_tests vector_env/vector_env_test.cpp vector_env/reconnecting_environment_test.cpp)
   target_link_libraries(sam_vector_env_tests PRIVATE sam_vector_env GTest::gtest_main)
   gtest_discover_tests(sam_vector_env_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "learner.")
 
-  add_executable(sam_actor_loop_tests training/actor_loop_test.cpp)
-  target_link_libraries(sam_actor_loop_tests PRIVATE sam_training GTest::gtest_main)
-  gtest_discover_tests(sam_actor_loop_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "learner.")
+  add_executable(sam_training_parts_tests training/actor_loop_test.cpp training/learner_step_test.cpp)
+  target_link_libraries(sam_training_parts_tests PRIVATE sam_training GTest::gtest_main)
+  gtest_discover_tests(sam_training_parts_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "learner.")
 
   # The binaries as a user meets them: stdout/stderr, error messages, Ctrl-C.
   add_test(NAME learner.command_line
