@@ -13,16 +13,20 @@ namespace {
 
 sim::Observation Constant(float value) { return {4, 96, 96, std::vector<float>(4 * 96 * 96, value)}; }
 
+DqnSettings SmallNetworkOnCpu() {
+  DqnSettings settings;
+  settings.network = MakeNetworkShape("small", NetworkHead::kDenseActionMap, 4, 1);
+  settings.device = "cpu";
+  return settings;
+}
+
 TEST(LearnerStep, UpdatesFollowTheScheduleAndTheLossHistoryKeepsItsWindow) {
   LearnerConfig config;
   config.learning_starts = 2;
   config.batch_size = 2;
   config.updates_per_transition = 2;
   config.target_update_freq = 3;
-  DqnSettings settings;
-  settings.network = MakeNetworkShape("small", NetworkHead::kDenseActionMap, 4, 1);
-  settings.device = "cpu";
-  DqnAgent agent(settings);
+  DqnAgent agent(SmallNetworkOnCpu());
   ReplayBuffer replay(16, {4, 96, 96}, 1);
   LearnerStep learner(agent, replay, config, /*loss_window=*/3);
   std::mt19937_64 rng(1);
@@ -45,10 +49,7 @@ TEST(LearnerStep, NoUpdateUntilTheReplayHoldsAMinibatch) {
   LearnerConfig config;
   config.learning_starts = 0;
   config.batch_size = 3;
-  DqnSettings settings;
-  settings.network = MakeNetworkShape("small", NetworkHead::kDenseActionMap, 4, 1);
-  settings.device = "cpu";
-  DqnAgent agent(settings);
+  DqnAgent agent(SmallNetworkOnCpu());
   ReplayBuffer replay(16, {4, 96, 96}, 1);
   LearnerStep learner(agent, replay, config);
   std::mt19937_64 rng(1);
