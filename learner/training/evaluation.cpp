@@ -17,8 +17,8 @@
 #include <spdlog/spdlog.h>
 
 #include "learner/outputs/episode_video.h"
-#include "learner/training/actor_loop.h"
 #include "learner/outputs/q_map_picture.h"
+#include "learner/training/actor_loop.h"
 
 namespace sam::learner {
 

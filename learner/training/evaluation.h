@@ -1,6 +1,7 @@
 // Evaluation as the paper evaluates (SPEC §7): episodes drawn from consecutive seeds starting at
-// `seed` (the same layouts for every model), epsilon-greedy with epsilon 0.01; cubes per
-// episode, distance travelled, and the cubes-delivered-versus-distance curve.
+// `seed` (the same layouts for every model), epsilon-greedy with epsilon 0.01 through the actor
+// loop training uses (actor_loop.h); cubes per episode, distance travelled, and the
+// cubes-delivered-versus-distance curve.
 #pragma once
 
 #include <cstdint>
