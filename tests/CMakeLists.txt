@@ -1,6 +1,6 @@
-# One folder per part of the system; each registers its own GoogleTest binaries.
-add_subdirectory(sim)
-add_subdirectory(concurrency)
+# The tests mirror the sources: the tests of server/sim/environment.cpp are in
+# tests/server/sim/environment_test.cpp (see tests/README.md). One folder per part of the system;
+# each folder registers its own GoogleTest binary.
 add_subdirectory(server)
 add_subdirectory(learner)
 add_subdirectory(viewer)

@@ -7,7 +7,7 @@
 
 #include "robot_bridge/bridge/bridge_config.h"
 #include "server/sim/explicit_scene.h"
-#include "tests/sim/scenes.h"
+#include "tests/server/sim/scenes.h"
 
 namespace sam::bridge {
 namespace {

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
-# Coverage-guided fuzzing of the Environment handlers (tests/server/fuzz_handlers.cpp) with
+# Coverage-guided fuzzing of the Environment handlers (tests/server/service/fuzz_handlers.cpp) with
 # clang's libFuzzer. Every library the handlers reach (service, simulation, wire, proto) is
 # built with clang under -fsanitize=fuzzer-no-link,address,undefined in BUILD_DIR, so coverage
 # guides the fuzzer through the server's code, not only through the target file.
-#   tests/server/run_libfuzzer.sh [SECONDS=60] [BUILD_DIR=build-libfuzzer]
+#   tests/server/service/run_libfuzzer.sh [SECONDS=60] [BUILD_DIR=build-libfuzzer]
 # Installs clang-14 and libclang-rt-14-dev (Debian) when missing (as root). Prints libFuzzer's final statistics; the
 # corpus it grows is kept in BUILD_DIR/fuzz_corpus for the next run.
 set -euo pipefail
-root="$(cd "$(dirname "$0")/../.." && pwd)"
+root="$(cd "$(dirname "$0")/../../.." && pwd)"
 seconds="${1:-60}"
 build="${2:-$root/build-libfuzzer}"
 if ! command -v clang++-14 >/dev/null || ! ls /usr/lib/llvm-14/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a >/dev/null 2>&1; then
@@ -24,5 +24,5 @@ corpus="$build/fuzz_corpus"
 mkdir -p "$corpus"
 # Leaks at exit belong to Mesa's and gRPC's process-wide singletons, not to a request.
 ASAN_OPTIONS="detect_leaks=0:${ASAN_OPTIONS:-}" \
-  "$build/tests/server/sam_fuzz_handlers" -max_total_time="$seconds" -seed=1 -max_len=512 \
+  "$build/tests/server/service/sam_fuzz_handlers" -max_total_time="$seconds" -seed=1 -max_len=512 \
   -print_final_stats=1 -timeout=30 "$corpus" 2> >(grep -v 'libprotobuf ERROR' >&2)

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "server/sim/configuration_space.h"
-#include "tests/sim/scenes.h"
+#include "tests/server/sim/scenes.h"
 
 namespace sam::sim {
 namespace {

@@ -7,7 +7,7 @@
 
 #include "server/sim/constants.h"
 #include "server/sim/environment.h"
-#include "tests/sim/scenes.h"
+#include "tests/server/sim/scenes.h"
 
 namespace sam::sim {
 namespace {

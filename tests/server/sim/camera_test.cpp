@@ -6,7 +6,7 @@
 #include <limits>
 #include <optional>
 
-#include "tests/sim/scenes.h"
+#include "tests/server/sim/scenes.h"
 
 namespace sam::sim {
 namespace {

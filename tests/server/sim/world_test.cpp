@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "server/sim/constants.h"
-#include "tests/sim/scenes.h"
+#include "tests/server/sim/scenes.h"
 
 namespace sam::sim {
 namespace {

@@ -1,0 +1,3 @@
+add_executable(sam_server_concurrency_tests serial_worker_test.cpp)
+target_link_libraries(sam_server_concurrency_tests PRIVATE sam_concurrency GTest::gtest GTest::gtest_main)
+gtest_discover_tests(sam_server_concurrency_tests TEST_PREFIX "concurrency.")

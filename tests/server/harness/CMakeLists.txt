@@ -1,0 +1,6 @@
+# ServerProcess against the real sam_env_server binary.
+add_executable(sam_server_harness_tests server_process_test.cpp)
+target_link_libraries(sam_server_harness_tests PRIVATE sam_server_test_support GTest::gtest_main)
+target_compile_definitions(sam_server_harness_tests PRIVATE SAM_ENV_SERVER_BINARY="$<TARGET_FILE:sam_env_server>")
+add_dependencies(sam_server_harness_tests sam_env_server)
+gtest_discover_tests(sam_server_harness_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS server)

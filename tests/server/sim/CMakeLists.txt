@@ -1,0 +1,15 @@
+# The simulation's modules, one <module>_test.cpp each, in one binary linked against the
+# simulation library.
+add_executable(sam_server_sim_tests
+  actions_test.cpp
+  camera_test.cpp
+  config_test.cpp
+  environment_test.cpp
+  explicit_scene_test.cpp
+  layout_test.cpp
+  overhead_map_test.cpp
+  shortest_path_field_test.cpp
+  world_test.cpp)
+target_include_directories(sam_server_sim_tests PRIVATE ${SAM_SOURCE_ROOT})
+target_link_libraries(sam_server_sim_tests PRIVATE sam_sim sam_pictures GTest::gtest GTest::gtest_main)
+gtest_discover_tests(sam_server_sim_tests TEST_PREFIX "sim." DISCOVERY_TIMEOUT 60)
