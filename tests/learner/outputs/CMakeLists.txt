@@ -1,3 +1,3 @@
-add_executable(sam_learner_outputs_tests logging_test.cpp)
-target_link_libraries(sam_learner_outputs_tests PRIVATE sam_learner_outputs sam_learner_config GTest::gtest_main)
+add_executable(sam_learner_outputs_tests crc32c_test.cpp metrics_log_test.cpp tensorboard_writer_test.cpp)
+target_link_libraries(sam_learner_outputs_tests PRIVATE sam_learner_outputs GTest::gtest_main)
 gtest_discover_tests(sam_learner_outputs_tests DISCOVERY_TIMEOUT 60)

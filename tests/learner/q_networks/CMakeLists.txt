@@ -1,3 +1,3 @@
-add_executable(sam_learner_q_networks_tests dqn_torch_test.cpp)
+add_executable(sam_learner_q_networks_tests dqn_agent_test.cpp dqn_math_test.cpp networks_test.cpp torchscript_policy_test.cpp)
 target_link_libraries(sam_learner_q_networks_tests PRIVATE sam_q_networks GTest::gtest_main)
 gtest_discover_tests(sam_learner_q_networks_tests DISCOVERY_TIMEOUT 60)

@@ -138,22 +138,5 @@ TEST_F(SecuredServer, PlaintextOrAnUntrustedCertificateDoesNotConnect) {
   EXPECT_NE(output.find(unreadable), std::string::npos) << output;
 }
 
-TEST(ResolveToken, FileBeforeEnvironmentTrailingWhitespaceDropped) {
-  const fs::path file = fs::temp_directory_path() / ("sam_token_" + std::to_string(::getpid()));
-  std::ofstream(file) << "abc def \t\r\n\n";
-  ::setenv("SAM_TOKEN", "from-env\n", 1);
-  EXPECT_EQ(ResolveToken(file.string()), "abc def");
-  EXPECT_EQ(ResolveToken(""), "from-env");
-  ::unsetenv("SAM_TOKEN");
-  EXPECT_EQ(ResolveToken(""), "");
-  fs::remove(file);
-  try {
-    ResolveToken(file.string());
-    FAIL() << "an absent token file was accepted";
-  } catch (const std::runtime_error& error) {
-    EXPECT_NE(std::string(error.what()).find(file.string()), std::string::npos) << error.what();
-  }
-}
-
 }  // namespace
 }  // namespace sam::learner

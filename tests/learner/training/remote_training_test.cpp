@@ -20,6 +20,7 @@
 #include "learner/training/trainer.h"
 #include "learner/vector_env/vector_env.h"
 #include "server/harness/server_process.h"
+#include "tests/learner/training/tiny_run.h"
 
 namespace sam::learner {
 namespace {
@@ -46,13 +47,6 @@ TrainerOptions RemoteOptions(const std::string& name, std::vector<std::string> s
   options.servers = std::move(servers);
   options.envs_per_server = envs_per_server;
   return options;
-}
-
-int CountLines(const fs::path& path) {
-  std::ifstream in(path);
-  int lines = 0;
-  for (std::string line; std::getline(in, line);) ++lines;
-  return lines;
 }
 
 struct EpisodeRows {

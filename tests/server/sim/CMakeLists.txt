@@ -8,6 +8,7 @@ add_executable(sam_server_sim_tests
   explicit_scene_test.cpp
   layout_test.cpp
   overhead_map_test.cpp
+  path_simplification_test.cpp
   shortest_path_field_test.cpp
   world_test.cpp)
 target_include_directories(sam_server_sim_tests PRIVATE ${SAM_SOURCE_ROOT})

@@ -1,0 +1,3 @@
+add_executable(sam_learner_vector_env_tests vector_env_test.cpp)
+target_link_libraries(sam_learner_vector_env_tests PRIVATE sam_vector_env GTest::gtest_main)
+gtest_discover_tests(sam_learner_vector_env_tests DISCOVERY_TIMEOUT 60)
