@@ -1,5 +1,5 @@
 # Tests of server/: one folder per part, mirroring server/ (sim, concurrency, client, service,
-# harness, tools), and the Python client against a real sam_env_server process.
+# harness, tools, pictures), and the Python client against a real sam_env_server process.
 
 # The helpers every test of an Environment host uses (a real server on loopback, raw calls);
 # the robot bridge's and the viewer's tests link it too.
@@ -7,6 +7,7 @@ add_library(sam_server_test_support STATIC test_server.cpp)
 target_link_libraries(sam_server_test_support PUBLIC sam_env_service sam_env_client sam_server_harness gRPC::grpc++)
 
 add_subdirectory(sim)
+add_subdirectory(pictures)
 add_subdirectory(concurrency)
 add_subdirectory(client)
 add_subdirectory(service)

@@ -4,12 +4,17 @@ add_executable(sam_server_sim_tests
   actions_test.cpp
   camera_test.cpp
   config_test.cpp
+  configuration_space_test.cpp
   environment_test.cpp
   explicit_scene_test.cpp
   layout_test.cpp
+  local_crop_test.cpp
   overhead_map_test.cpp
   path_simplification_test.cpp
+  rewards_test.cpp
   shortest_path_field_test.cpp
+  state_test.cpp
+  step_bookkeeping_test.cpp
   world_test.cpp)
 target_include_directories(sam_server_sim_tests PRIVATE ${SAM_SOURCE_ROOT})
 target_link_libraries(sam_server_sim_tests PRIVATE sam_sim sam_pictures GTest::gtest GTest::gtest_main)

@@ -1,0 +1,3 @@
+add_executable(sam_server_pictures_tests pictures_test.cpp)
+target_link_libraries(sam_server_pictures_tests PRIVATE sam_pictures opencv_imgcodecs GTest::gtest_main)
+gtest_discover_tests(sam_server_pictures_tests TEST_PREFIX "pictures." DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,98 @@
+// The reward terms the simulation owns on hand-built rooms: which cubes leave play, and the
+// distance to the receptacle that partial rewards are paid on (Euclidean, or the shortest path
+// over the step's starting configuration space, around what the robot has seen).
+#include "server/sim/rewards.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "server/sim/constants.h"
+
+namespace sam::sim {
+namespace {
+
+TEST(Rewards, ACubeLeavesPlayAboveTheWallTopOrSunkBelowAQuarterOfItsSize) {
+  EXPECT_FALSE(CubeOutOfPlay(kCubeWidth_m / 2));  // resting on the floor
+  EXPECT_FALSE(CubeOutOfPlay(kWallHeight_m));     // on top of a wall it is still in the room
+  const double top_m = kWallHeight_m + 0.49 * kCubeWidth_m, floor_m = kCubeWidth_m / 4;
+  EXPECT_FALSE(CubeOutOfPlay(top_m - 1e-6));
+  EXPECT_TRUE(CubeOutOfPlay(top_m + 1e-6));
+  EXPECT_FALSE(CubeOutOfPlay(floor_m + 1e-6));
+  EXPECT_TRUE(CubeOutOfPlay(floor_m - 1e-6));
+  EXPECT_TRUE(CubeOutOfPlay(-1.0));
+}
+
+TEST(Rewards, EuclideanPartialRewardsNeedNoMapsAndIgnoreObstacles) {
+  EnvConfig config;
+  config.use_shortest_path_partial_rewards = false;
+  const auto distance = CubeDistanceToReceptacle_m(config, {0.1, 0.2}, {0.4, -0.2}, nullptr, nullptr);
+  ASSERT_TRUE(distance.has_value());
+  EXPECT_DOUBLE_EQ(*distance, 0.5);  // a 0.3 by 0.4 triangle
+}
+
+// SmallEmpty's room; the receptacle 24 px (0.25 m) along +x from a cube, both at pixel centres.
+class ShortestPathPartialRewards : public ::testing::Test {
+ protected:
+  ShortestPathPartialRewards() : geometry_(config_.room_length, config_.room_width), cspace_(geometry_, config_.room_length, config_.room_width) {}
+
+  // The receptacle's field over the configuration space as it is now.
+  std::optional<double> CubeDistance_m() {
+    field_.Compute(cspace_.free(), cspace_.NearestFree(receptacle_pixel_));
+    return CubeDistanceToReceptacle_m(config_, geometry_.PixelCenter(cube_pixel_), geometry_.PixelCenter(receptacle_pixel_),
+                                      &cspace_, &field_);
+  }
+
+  // Obstacle pixels in column `col` from `first_row` to `last_row`.
+  void AddWall(int col, int first_row, int last_row) {
+    std::vector<Pixel> wall;
+    for (int row = first_row; row <= last_row; ++row) wall.push_back({row, col});
+    cspace_.AddOccupiedPixels(wall);
+  }
+
+  EnvConfig config_;
+  MapGeometry geometry_;
+  ConfigurationSpace cspace_;
+  ShortestPathField field_;
+  Pixel cube_pixel_{geometry_.rows() / 2, geometry_.cols() / 2};
+  Pixel receptacle_pixel_{geometry_.rows() / 2, geometry_.cols() / 2 + 24};
+};
+
+TEST_F(ShortestPathPartialRewards, InAnOpenRoomItIsTheStraightLine) {
+  ASSERT_TRUE(config_.use_shortest_path_partial_rewards);
+  const auto distance = CubeDistance_m();
+  ASSERT_TRUE(distance.has_value());
+  EXPECT_DOUBLE_EQ(*distance, 24 / kPixelsPerMeter);
+}
+
+TEST_F(ShortestPathPartialRewards, ASeenWallBetweenMakesItTheWayAround) {
+  // A 13 px wall across the line, half way; dilated by the robot radius (6 px) it is 25 px long.
+  AddWall(cube_pixel_.col + 12, cube_pixel_.row - 6, cube_pixel_.row + 6);
+  const auto distance = CubeDistance_m();
+  ASSERT_TRUE(distance.has_value());
+  // The way crosses the wall's column at least 13 px off the line: at least twice the
+  // hypotenuse of 12 px along and 13 px across.
+  EXPECT_GT(*distance, 2 * std::hypot(12.0, 13.0) / kPixelsPerMeter);
+  EXPECT_LT(*distance, 1.0);
+  EXPECT_DOUBLE_EQ(*distance, field_.DistancePx(cube_pixel_) / kPixelsPerMeter);
+}
+
+TEST_F(ShortestPathPartialRewards, AWallAcrossTheWholeRoomLeavesNoDistance) {
+  AddWall(cube_pixel_.col + 12, 0, geometry_.rows() - 1);
+  EXPECT_FALSE(CubeDistance_m().has_value());
+}
+
+TEST_F(ShortestPathPartialRewards, ACubeAgainstAWallIsMeasuredFromTheNearestFreePixel) {
+  // The cube two pixels left of a short wall: inside its dilation, so not free itself.
+  AddWall(cube_pixel_.col + 2, cube_pixel_.row - 3, cube_pixel_.row + 3);
+  ASSERT_FALSE(cspace_.IsFree(cube_pixel_));
+  const Pixel snapped = cspace_.NearestFree(cube_pixel_);
+  ASSERT_TRUE(cspace_.IsFree(snapped));
+  const auto distance = CubeDistance_m();
+  ASSERT_TRUE(distance.has_value());
+  EXPECT_DOUBLE_EQ(*distance, field_.DistancePx(snapped) / kPixelsPerMeter);
+  EXPECT_GT(*distance, 24 / kPixelsPerMeter);
+}
+
+}  // namespace
+}  // namespace sam::sim
