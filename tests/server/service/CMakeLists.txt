@@ -1,6 +1,7 @@
 # The service's modules (<module>_test.cpp) and the server's contract tests (env_server_*_test.cpp):
 # a real sam.v1 server on loopback with the real simulation, and the real sam_env_server binary.
 add_executable(sam_server_service_tests
+  access_tokens_test.cpp
   config_from_proto_test.cpp
   env_server_concurrency_test.cpp
   env_server_cycle_test.cpp
@@ -13,7 +14,8 @@ add_executable(sam_server_service_tests
   env_server_standard_services_test.cpp
   instance_registry_test.cpp
   log_rate_limiter_test.cpp
-  pinned_worker_pool_test.cpp)
+  pinned_worker_pool_test.cpp
+  status_from_exception_test.cpp)
 target_link_libraries(sam_server_service_tests PRIVATE sam_server_test_support GTest::gtest_main)
 target_compile_definitions(sam_server_service_tests PRIVATE SAM_ENV_SERVER_BINARY="$<TARGET_FILE:sam_env_server>")
 add_dependencies(sam_server_service_tests sam_env_server)
