@@ -1,3 +1,3 @@
-add_executable(sam_learner_replay_tests replay_buffer_test.cpp)
+add_executable(sam_learner_replay_tests replay_buffer_test.cpp training_state_test.cpp)
 target_link_libraries(sam_learner_replay_tests PRIVATE sam_replay GTest::gtest_main)
 gtest_discover_tests(sam_learner_replay_tests DISCOVERY_TIMEOUT 60)
