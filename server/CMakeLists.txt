@@ -1,3 +1,5 @@
+add_subdirectory(cli)
+add_subdirectory(files)
 add_subdirectory(sim)
 add_subdirectory(pictures)
 add_subdirectory(concurrency)

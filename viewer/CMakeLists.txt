@@ -17,4 +17,4 @@ target_link_libraries(sam_viewer_lib PUBLIC sam_env_client sam_learner_config sa
                       PRIVATE sam_pictures PkgConfig::HTTPLIB spdlog::spdlog Threads::Threads)
 
 add_executable(sam_viewer sam_viewer_main.cpp)
-target_link_libraries(sam_viewer PRIVATE sam_viewer_lib sam_q_networks CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(sam_viewer PRIVATE sam_viewer_lib sam_q_networks sam_cli spdlog::spdlog)

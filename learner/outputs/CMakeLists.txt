@@ -8,5 +8,5 @@ add_library(sam_learner_outputs STATIC
   episode_video.cpp
 )
 target_include_directories(sam_learner_outputs PUBLIC ${SAM_SOURCE_ROOT})
-target_link_libraries(sam_learner_outputs PUBLIC sam_sim sam_pictures opencv_core opencv_imgproc opencv_imgcodecs
+target_link_libraries(sam_learner_outputs PUBLIC sam_sim sam_pictures sam_files opencv_core opencv_imgproc opencv_imgcodecs
                       opencv_videoio)

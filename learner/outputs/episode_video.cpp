@@ -1,6 +1,5 @@
 #include "learner/outputs/episode_video.h"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -53,7 +52,7 @@ void EpisodeVideo::AddFrame(const sim::SceneSnapshot& scene) {
   } else {
     char name[32];
     std::snprintf(name, sizeof(name), "frame_%05d.png", impl_->frame_count);
-    cv::imwrite((std::filesystem::path(impl_->frames_dir) / name).string(), image);
+    pictures::WriteImage((std::filesystem::path(impl_->frames_dir) / name).string(), image);
   }
   ++impl_->frame_count;
 }

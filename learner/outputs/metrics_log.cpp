@@ -5,7 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "learner/outputs/durable_files.h"
+#include "server/files/atomic_file.h"
 
 namespace sam::learner {
 
@@ -29,7 +29,7 @@ CsvLog::CsvLog(const std::string& path, const std::vector<std::string>& columns,
       kept += line + "\n";
       ++rows;
     }
-    WriteFileAtomically(path, kept);
+    files::WriteFileAtomically(path, kept);
   }
   out_.open(path, std::ios::app);
   if (!out_) throw std::runtime_error("cannot write '" + path + "'");

@@ -1,8 +1,8 @@
 #include "learner/outputs/q_map_picture.h"
 
-#include <fstream>
-#include <stdexcept>
+#include <string_view>
 
+#include "server/files/atomic_file.h"
 #include "server/pictures/pictures.h"
 
 namespace sam::learner {
@@ -15,9 +15,8 @@ Picture StateAndQMapPicture(const sim::Observation& state, const std::vector<flo
 }
 
 void WritePicture(const Picture& picture, const std::string& path) {
-  std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(picture.png.data()), static_cast<std::streamsize>(picture.png.size()));
-  if (!out) throw std::runtime_error("cannot write picture '" + path + "'");
+  files::WriteFileAtomically(path,
+                             std::string_view(reinterpret_cast<const char*>(picture.png.data()), picture.png.size()));
 }
 
 }  // namespace sam::learner

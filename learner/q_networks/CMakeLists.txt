@@ -9,4 +9,4 @@ add_library(sam_q_networks STATIC
 )
 target_include_directories(sam_q_networks PUBLIC ${SAM_SOURCE_ROOT})
 target_include_directories(sam_q_networks SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
-target_link_libraries(sam_q_networks PUBLIC sam_learner_config sam_replay ${TORCH_LIBRARIES})
+target_link_libraries(sam_q_networks PUBLIC sam_learner_config sam_replay ${TORCH_LIBRARIES} PRIVATE sam_files)

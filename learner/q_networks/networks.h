@@ -43,7 +43,7 @@ class QNetworkImpl : public torch::nn::Module {
 TORCH_MODULE(QNetwork);
 
 // Writes a TorchScript module whose forward(x) equals network->forward(x), loadable by
-// torch::jit::load and Python's torch.jit.load. Writes to a temp file, then renames.
+// torch::jit::load and Python's torch.jit.load. Written with files::WriteFileAtomically.
 void ExportTorchScript(QNetwork& network, const std::string& path);
 
 }  // namespace sam::learner

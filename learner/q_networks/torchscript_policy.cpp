@@ -11,6 +11,7 @@
 
 #include "learner/q_networks/device.h"
 #include "learner/q_networks/networks.h"
+#include "server/files/atomic_file.h"
 
 namespace sam::learner {
 namespace {
@@ -66,9 +67,9 @@ void ExportTorchScript(QNetwork& network, const std::string& path) {
   module.register_attribute("dense_action_map", c10::BoolType::get(), shape.head == NetworkHead::kDenseActionMap);
   module.define(ForwardSource(shape));
   module.eval();
-  const std::string temp_path = path + ".tmp";
-  module.save(temp_path);
-  std::filesystem::rename(temp_path, path);
+  std::ostringstream bytes;
+  module.save(bytes);
+  files::WriteFileAtomically(path, bytes.str());
 }
 
 class TorchScriptPolicy::Impl {

@@ -1,4 +1,4 @@
-// sam_eval: evaluates a TorchScript policy as the paper does (SPEC §7). Flags only.
+// sam_eval: evaluates a TorchScript policy as the paper does (docs/LEARNER.md, "Evaluate"). Flags only.
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -10,11 +10,12 @@
 #include <sstream>
 
 #include "learner/config/config_loading.h"
-#include "learner/outputs/durable_files.h"
 #include "learner/training/evaluation.h"
 #include "learner/vector_env/server_flags.h"
 #include "learner/q_networks/torchscript_policy.h"
 #include "learner/vector_env/vector_env.h"
+#include "server/cli/exit_codes.h"
+#include "server/files/atomic_file.h"
 
 int main(int argc, char** argv) {
   using namespace sam::learner;
@@ -43,7 +44,7 @@ int main(int argc, char** argv) {
   app.add_flag("--video", video, "record the first episode (in-process instances only)");
   int pictures = 0;
   app.add_option("--pictures", pictures, "write state + Q-map pictures of the first episode's first N greedy steps");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   try {
     if (model.empty() && !random_policy) throw std::invalid_argument("give --model policy.pt or --random");
     if (sources.config_path.empty() && !model.empty()) {
@@ -74,19 +75,16 @@ int main(int argc, char** argv) {
     }
     const EvaluationResult result = Evaluate(policy.get(), *env, options);
     const std::string json = EvaluationJson(result);
-    WriteFileAtomically((fs::path(out_dir) / "eval.json").string(), json + "\n");
+    sam::files::WriteFileAtomically((fs::path(out_dir) / "eval.json").string(), json + "\n");
     WriteCurveCsv(result, (fs::path(out_dir) / "cubes_vs_distance.csv").string());
     WriteCurvePng(result, (fs::path(out_dir) / "cubes_vs_distance.png").string());
     std::cout << json << std::endl;
     std::fprintf(stderr, "sam_eval: %zu episodes, %.2f +- %.2f cubes per episode, %.2f m per episode; %s\n",
                  result.episodes.size(), result.mean_cubes, result.std_cubes, result.mean_distance_m,
                  (fs::path(out_dir) / "eval.json").string().c_str());
-    return 0;
-  } catch (const std::invalid_argument& error) {  // a bad flag or config value (LearnerConfigError, sim::ConfigError)
+    return sam::cli::kExitSuccess;
+  } catch (const std::exception& error) {  // a bad flag or config value (LearnerConfigError, sim::ConfigError) exits 2
     spdlog::error("{}", error.what());
-    return 2;
-  } catch (const std::exception& error) {
-    spdlog::error("{}", error.what());
-    return 1;
+    return sam::cli::ExitCodeFor(error);
   }
 }

@@ -1,4 +1,4 @@
-// sam_learner: trains a policy (SPEC §7). Flags only; the work is in trainer.h.
+// sam_learner: trains a policy (docs/LEARNER.md). Flags only; the work is in trainer.h.
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -12,6 +12,7 @@
 #include "learner/config/config_loading.h"
 #include "learner/vector_env/server_flags.h"
 #include "learner/training/trainer.h"
+#include "server/cli/exit_codes.h"
 
 namespace {
 
@@ -42,7 +43,7 @@ int main(int argc, char** argv) {
   app.add_option("--stop-after", options.stop_after_transitions, "stop after this many transitions (for tests)");
   app.add_flag("--dry-run", dry_run, "validate and print the resolved config as JSON, then exit");
   app.add_flag("--no-progress", no_progress, "no live progress line");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   try {
     if (!resume_dir.empty()) {
       if (!sources.config_path.empty()) throw std::invalid_argument("--resume uses the run's own config.yml; drop --config");
@@ -77,12 +78,9 @@ int main(int argc, char** argv) {
                 static_cast<long long>(result.transitions), static_cast<long long>(result.total_transitions),
                 static_cast<long long>(result.episodes), static_cast<long long>(result.lost_episodes), result.wall_s,
                 result.replay_bytes_per_transition, result.interrupted ? "true" : "false", options.out_dir.c_str());
-    return result.interrupted ? 130 : 0;
-  } catch (const std::invalid_argument& error) {  // a bad flag or config value (LearnerConfigError, sim::ConfigError)
+    return result.interrupted ? sam::cli::kExitInterrupted : sam::cli::kExitSuccess;
+  } catch (const std::exception& error) {  // a bad flag or config value (LearnerConfigError, sim::ConfigError) exits 2
     spdlog::error("{}", error.what());
-    return 2;
-  } catch (const std::exception& error) {
-    spdlog::error("{}", error.what());
-    return 1;
+    return sam::cli::ExitCodeFor(error);
   }
 }

@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include "learner/outputs/durable_files.h"
+#include "server/files/atomic_file.h"
 
 namespace sam::learner {
 namespace fs = std::filesystem;
@@ -208,15 +209,15 @@ void SaveCheckpoint(const std::string& checkpoints_dir, const DqnAgent& agent, c
   manifest["timestep"] = state.timestep;
   for (const std::string& file : CheckpointFiles()) {
     const std::string path = (temp_dir / file).string();
-    SyncPath(path);
+    files::SyncPath(path);
     const FileDigest digest = DigestFile(path);
     manifest["files"][file] = {{"bytes", digest.bytes}, {"crc32c", Hex(digest.crc32c)}};
   }
-  WriteFileAtomically((temp_dir / kManifest).string(), manifest.dump(1));  // also fsyncs the folder
+  files::WriteFileAtomically((temp_dir / kManifest).string(), manifest.dump(1));  // also fsyncs the folder
   fs::remove_all(final_dir);
   fs::rename(temp_dir, final_dir);
-  SyncPath(root.string());
-  WriteFileAtomically((root / "latest").string(), name + "\n");
+  files::SyncPath(root);
+  files::WriteFileAtomically((root / "latest").string(), name + "\n");
   // Keep this checkpoint and the newest one before it; anything newer is from a timeline this
   // run abandoned when it fell back from a corrupt checkpoint.
   bool kept_previous = false;

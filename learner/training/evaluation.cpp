@@ -1,7 +1,6 @@
 #include "learner/training/evaluation.h"
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -9,9 +8,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -19,6 +18,8 @@
 
 #include "learner/outputs/episode_video.h"
 #include "learner/outputs/q_map_picture.h"
+#include "server/files/atomic_file.h"
+#include "server/pictures/pictures.h"
 
 namespace sam::learner {
 
@@ -171,7 +172,7 @@ std::string EvaluationJson(const EvaluationResult& result) {
 }
 
 void WriteCurveCsv(const EvaluationResult& result, const std::string& path) {
-  std::ofstream out(path);
+  std::ostringstream out;
   out << "episode,step,distance_m,cubes\n";
   for (std::size_t e = 0; e < result.episodes.size(); ++e) {
     out << e << ",0,0,0\n";
@@ -180,7 +181,7 @@ void WriteCurveCsv(const EvaluationResult& result, const std::string& path) {
       out << e << "," << i + 1 << "," << curve[i].distance_m << "," << curve[i].cubes << "\n";
     }
   }
-  if (!out) throw std::runtime_error("cannot write '" + path + "'");
+  files::WriteFileAtomically(path, out.str());
 }
 
 void WriteCurvePng(const EvaluationResult& result, const std::string& path) {
@@ -216,7 +217,7 @@ void WriteCurvePng(const EvaluationResult& result, const std::string& path) {
   std::snprintf(title, sizeof(title), "cubes vs distance, %zu episodes, mean %.2f +- %.2f", result.episodes.size(),
                 result.mean_cubes, result.std_cubes);
   cv::putText(image, title, {left + 10, top + 15}, font, 0.5, cv::Scalar(0, 0, 0));
-  if (!cv::imwrite(path, image)) throw std::runtime_error("cannot write '" + path + "'");
+  pictures::WriteImage(path, image);
 }
 
 }  // namespace sam::learner

@@ -19,7 +19,6 @@
 
 #include "learner/training/checkpoint.h"
 #include "learner/q_networks/dqn_agent.h"
-#include "learner/outputs/durable_files.h"
 #include "learner/config/epsilon_schedule.h"
 #include "learner/outputs/metrics_log.h"
 #include "learner/outputs/q_map_picture.h"
@@ -27,6 +26,7 @@
 #include "learner/outputs/tensorboard_writer.h"
 #include "learner/replay/training_state.h"
 #include "learner/vector_env/vector_env.h"
+#include "server/files/atomic_file.h"
 
 namespace sam::learner {
 namespace fs = std::filesystem;
@@ -148,8 +148,8 @@ class TrainingRun {
     state_.slots.resize(env_->size());
     transitions_per_slot_.assign(env_->size(), 0);
     if (options.resume) LoadCheckpointToResume();
-    WriteFileAtomically((out_ / "config.yml").string(), config_yaml_);
-    WriteFileAtomically((out_ / kEnvironmentsFile).string(), EnvironmentsToJson(options_));
+    files::WriteFileAtomically((out_ / "config.yml").string(), config_yaml_);
+    files::WriteFileAtomically((out_ / kEnvironmentsFile).string(), EnvironmentsToJson(options_));
     const std::int64_t keep = options.resume ? state_.timestep : -1;
     // One row per finished or lost episode, so the checkpoint's counts say how many to keep.
     episodes_csv_ = std::make_unique<CsvLog>((out_ / "episodes.csv").string(),
@@ -205,7 +205,7 @@ class TrainingRun {
     const bool finished = state_.timestep >= total;
     if (finished) {
       agent_->ExportPolicy((out_ / "policy.pt").string());
-      std::ofstream(out_ / "success").put('\n');
+      files::WriteFileAtomically(out_ / "success", "\n");
     }
     train_tb_->Flush();
     visual_tb_->Flush();

@@ -58,8 +58,14 @@ class RemoteVectorEnv : public VectorEnv {
       try {
         created[i].get();
       } catch (const std::exception& error) {
-        throw std::runtime_error("cannot create an environment on server " + addresses_[i / envs_per_server_] +
-                                 ": " + error.what());
+        const std::string message =
+            "cannot create an environment on server " + addresses_[i / envs_per_server_] + ": " + error.what();
+        // A server refusing the config (INVALID_ARGUMENT) is bad input, as a config refused here is.
+        const auto* refused = dynamic_cast<const client::EnvClientError*>(&error);
+        if (refused != nullptr && refused->code() == client::RpcCode::kInvalidArgument) {
+          throw std::invalid_argument(message);
+        }
+        throw std::runtime_error(message);
       }
     }
     spec_ = slots_[0]->env->spec();

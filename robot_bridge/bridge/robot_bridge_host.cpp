@@ -3,10 +3,9 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
-#include <cstdlib>
-
 #include "robot_bridge/bridge/bridge_instance_factory.h"
 #include "robot_bridge/bridge/station_pool.h"
+#include "server/cli/exit_codes.h"
 #include "server/service/host_main.h"
 
 namespace sam::bridge {
@@ -30,7 +29,7 @@ int RunRobotBridge(int argc, char** argv, const StationAssembly& assembly) {
   app.add_flag("--real-time", run.real_time, "run the fake world at wall-clock speed (to watch it)")->needs(fake_option);
   service::AddServerFlags(app, flags,
                           "room used when CreateEnv names none (default: the first station's room)");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = cli::ParseFlags(app, argc, argv)) return *exit_code;
 
   service::EnvServerOptions options;
   BridgeConfig config;
@@ -45,7 +44,7 @@ int RunRobotBridge(int argc, char** argv, const StationAssembly& assembly) {
     }
   } catch (const std::exception& error) {
     spdlog::critical("cannot start: {}", error.what());
-    return 2;
+    return cli::kExitBadInput;
   }
   const int num_stations = static_cast<int>(config.stations.size());
   if (options.service.default_env_name.empty()) options.service.default_env_name = config.stations.front().room;
@@ -65,7 +64,7 @@ int RunRobotBridge(int argc, char** argv, const StationAssembly& assembly) {
     pool = std::make_shared<StationPool>(std::move(stations));
   } catch (const std::exception& error) {
     spdlog::critical("cannot start: {}", error.what());
-    return EXIT_FAILURE;
+    return cli::ExitCodeFor(error);
   }
   spdlog::info("{} station{} ({}), {} clock", num_stations, num_stations == 1 ? "" : "s",
                run.fake_world ? "fake world" : "real", simulated_time ? "simulated" : "system");

@@ -13,4 +13,4 @@ target_link_libraries(sam_bridge_tools PUBLIC sam_bridge_vision sam_sim nlohmann
                                        PRIVATE ZLIB::ZLIB)
 
 add_executable(sam_bridge_tool sam_bridge_tool.cpp)
-target_link_libraries(sam_bridge_tool PRIVATE sam_bridge_tools sam_pictures CLI11::CLI11)
+target_link_libraries(sam_bridge_tool PRIVATE sam_bridge_tools sam_pictures sam_files sam_cli)

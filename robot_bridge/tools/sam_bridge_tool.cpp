@@ -20,12 +20,13 @@
 #include "robot_bridge/tools/station_vision.h"
 #include "robot_bridge/tools/tag_sheet.h"
 #include "robot_bridge/vision/apriltag_detector.h"
-#include "robot_bridge/vision/atomic_file.h"
 #include "robot_bridge/vision/camera_calibration.h"
 #include "robot_bridge/vision/camera_source.h"
 #include "robot_bridge/vision/scene_tracker.h"
 #include "robot_bridge/vision/tracking_view.h"
 #include "robot_bridge/vision/vision_errors.h"
+#include "server/cli/exit_codes.h"
+#include "server/files/atomic_file.h"
 #include "server/pictures/pictures.h"
 
 namespace {
@@ -51,13 +52,13 @@ void RunTags(const std::string& layout_path, const std::string& out_dir, double 
   if (format == "png" || format == "both") {
     for (std::size_t i = 0; i < pages.size(); ++i) {
       const fs::path path = fs::path(out_dir) / ("tags_page" + std::to_string(i + 1) + ".png");
-      WriteFileAtomically(path, PngWithResolution(pages[i], dpi));
+      sam::files::WriteFileAtomically(path, PngWithResolution(pages[i], dpi));
       std::printf("wrote %s\n", path.c_str());
     }
   }
   if (format == "pdf" || format == "both") {
     const fs::path path = fs::path(out_dir) / "tags.pdf";
-    WriteFileAtomically(path, ImagePagesPdf(pages, dpi));
+    sam::files::WriteFileAtomically(path, ImagePagesPdf(pages, dpi));
     std::printf("wrote %s\n", path.c_str());
   }
   std::printf("%zu page(s) of %s tags at %g dpi: print at 100%% scale (no fitting to the page), then check the "
@@ -176,12 +177,7 @@ int main(int argc, char** argv) {
   track->add_option("--out", track_out, "output folder")->required();
   track->add_option("--frames", frames, "frames to write; 0 = until the source ends")->check(CLI::NonNegativeNumber);
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& error) {
-    const int code = app.exit(error);
-    return code == 0 ? 0 : 2;
-  }
+  if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   try {
     if (*tags) RunTags(layout_path, tags_out, dpi, tags_format, page);
     if (*calibrate) {
@@ -190,18 +186,12 @@ int main(int argc, char** argv) {
     }
     if (*detect) RunDetect(image_path, family, decimate);
     if (*track) RunTrack(config_path, station_name, track_out, frames);
-  } catch (const InputError& error) {
+  } catch (const CameraError& error) {  // an image or video the user named that cannot be read
     std::cerr << "sam_bridge_tool: " << error.what() << std::endl;
-    return 2;
-  } catch (const VisionConfigError& error) {
+    return sam::cli::kExitBadInput;
+  } catch (const std::exception& error) {  // InputError and VisionConfigError are std::invalid_argument
     std::cerr << "sam_bridge_tool: " << error.what() << std::endl;
-    return 2;
-  } catch (const CameraError& error) {
-    std::cerr << "sam_bridge_tool: " << error.what() << std::endl;
-    return 2;
-  } catch (const std::exception& error) {
-    std::cerr << "sam_bridge_tool: " << error.what() << std::endl;
-    return 1;
+    return sam::cli::ExitCodeFor(error);
   }
-  return 0;
+  return sam::cli::kExitSuccess;
 }

@@ -7,7 +7,6 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d a
 
 add_library(sam_bridge_vision
   apriltag_detector.cpp
-  atomic_file.cpp
   camera_calibration.cpp
   camera_config.cpp
   camera_intrinsics.cpp
@@ -30,5 +29,5 @@ add_library(sam_bridge_vision
 target_include_directories(sam_bridge_vision PUBLIC ${SAM_SOURCE_ROOT})
 target_link_libraries(sam_bridge_vision
   PUBLIC opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d yaml-cpp Eigen3::Eigen
-  PRIVATE apriltag::apriltag opencv_aruco)
+  PRIVATE apriltag::apriltag opencv_aruco sam_files)
 set_target_properties(sam_bridge_vision PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "robot_bridge/vision/atomic_file.h"
 #include "robot_bridge/vision/vision_errors.h"
+#include "server/files/atomic_file.h"
 
 namespace sam::bridge {
 namespace {
@@ -83,7 +83,7 @@ void SaveCameraIntrinsics(const std::filesystem::path& path, const CameraIntrins
   storage << "camera_matrix" << cv::Mat(intrinsics.camera_matrix);
   storage << "distortion_coefficients" << intrinsics.distortion_coefficients;
   if (rms_reprojection_error_px) storage << "avg_reprojection_error" << *rms_reprojection_error_px;
-  WriteFileAtomically(path, storage.releaseAndGetString());
+  files::WriteFileAtomically(path, storage.releaseAndGetString());
 }
 
 }  // namespace sam::bridge

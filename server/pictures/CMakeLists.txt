@@ -1,4 +1,4 @@
 add_library(sam_pictures pictures.cpp)
 target_include_directories(sam_pictures PUBLIC ${SAM_SOURCE_ROOT})
-target_link_libraries(sam_pictures PUBLIC sam_sim opencv_core PRIVATE opencv_imgproc opencv_imgcodecs)
+target_link_libraries(sam_pictures PUBLIC sam_sim opencv_core PRIVATE sam_files opencv_imgproc opencv_imgcodecs)
 set_target_properties(sam_pictures PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -4,9 +4,13 @@
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
+#include <string_view>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "server/files/atomic_file.h"
+#include "server/sim/constants.h"
 
 namespace sam::pictures {
 namespace {
@@ -135,7 +139,7 @@ cv::Mat ScenePicture(const sim::SceneSnapshot& scene, const std::vector<sim::Vec
   fill_polygon({{r.x_m - hr, r.y_m - hr}, {r.x_m + hr, r.y_m - hr}, {r.x_m + hr, r.y_m + hr}, {r.x_m - hr, r.y_m + hr}},
                cv::Scalar(89, 87, 255));
   for (const auto& obstacle : scene.obstacles) fill_polygon(obstacle.polygon_m, cv::Scalar(120, 120, 120));
-  const double cube_half = 0.022;
+  const double cube_half = sim::kCubeWidth_m / 2;
   for (const auto& cube : scene.cubes) {
     if (cube.removed) continue;
     std::vector<sim::Vec2> square;
@@ -155,21 +159,29 @@ cv::Mat ScenePicture(const sim::SceneSnapshot& scene, const std::vector<sim::Vec
     return sim::Vec2{robot.x_m + forward * c - left * s, robot.y_m + forward * s + left * c};
   };
   const cv::Scalar body(70, 70, 70);
-  cv::circle(image, to_px(robot_point(-0.0135, 0)), static_cast<int>(0.03 * pixels_per_meter), body, -1, cv::LINE_AA);
-  fill_polygon({robot_point(-0.0135, -0.03), robot_point(0.0565, -0.03), robot_point(0.0565, 0.03), robot_point(-0.0135, 0.03)},
+  cv::circle(image, to_px(robot_point(sim::kRobotCylinderOffset_m, 0)),
+             static_cast<int>(sim::kRobotCylinderRadius_m * pixels_per_meter), body, -1, cv::LINE_AA);
+  const double box_back_m = sim::kRobotBoxOffset_m - sim::kRobotBoxLength_m / 2;
+  const double box_front_m = sim::kRobotBoxOffset_m + sim::kRobotBoxLength_m / 2;
+  const double box_half_width_m = sim::kRobotBoxWidth_m / 2;
+  fill_polygon({robot_point(box_back_m, -box_half_width_m), robot_point(box_front_m, -box_half_width_m),
+                robot_point(box_front_m, box_half_width_m), robot_point(box_back_m, box_half_width_m)},
                body);
-  cv::line(image, to_px(robot_point(0.0565, -0.03)), to_px(robot_point(0.0565, 0.03)), cv::Scalar(40, 40, 220), 3,
+  cv::line(image, to_px(robot_point(sim::kRobotFrontEdge_m, -sim::kRobotHalfWidth_m)),
+           to_px(robot_point(sim::kRobotFrontEdge_m, sim::kRobotHalfWidth_m)), cv::Scalar(40, 40, 220), 3,
            cv::LINE_AA);  // the blade
   return image;
 }
 
 void WriteImage(const std::string& path, const cv::Mat& image) {
-  const std::filesystem::path target(path);
-  const std::filesystem::path temporary = target.parent_path() / (target.stem().string() + ".tmp" + target.extension().string());
-  if (!cv::imwrite(temporary.string(), image)) throw std::runtime_error("WriteImage: could not write '" + temporary.string() + "'");
-  std::error_code error;
-  std::filesystem::rename(temporary, target, error);
-  if (error) throw std::runtime_error("WriteImage: could not rename to '" + path + "': " + error.message());
+  const std::string extension = std::filesystem::path(path).extension().string();
+  std::vector<unsigned char> encoded;
+  if (extension.empty() || !cv::imencode(extension, image, encoded)) {
+    throw std::runtime_error("WriteImage: could not encode a " + std::to_string(image.cols) + "x" +
+                             std::to_string(image.rows) + " image as '" + extension + "' for '" + path +
+                             "' (the extension names the format: .png, .jpg, ...)");
+  }
+  files::WriteFileAtomically(path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
 }
 
 }  // namespace sam::pictures

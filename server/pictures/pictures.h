@@ -43,7 +43,8 @@ cv::Mat ScenePicture(const sim::SceneSnapshot& scene, const std::vector<sim::Vec
 // PNG bytes of an image (for TensorBoard and files); throws std::runtime_error if encoding fails.
 std::vector<unsigned char> EncodePng(const cv::Mat& image);
 
-// Writes an image atomically (temporary file, then rename); throws std::runtime_error naming the path.
+// Writes an image in the format its extension names (.png, .jpg, ...) with files::WriteFileAtomically;
+// throws std::runtime_error naming the path.
 void WriteImage(const std::string& path, const cv::Mat& image);
 
 }  // namespace sam::pictures

@@ -18,6 +18,7 @@
 #include <grpcpp/grpcpp.h>
 
 #include "sam/v1/environment.grpc.pb.h"
+#include "server/cli/exit_codes.h"
 #include "server/client/env_client.h"
 #include "server/harness/server_process.h"
 #include "server/sim/config.h"
@@ -63,10 +64,16 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", seconds_per_run, "seconds per throughput run")->capture_default_str();
   app.add_option("--server-threads", server_threads, "the server's --threads")->capture_default_str();
   app.add_option("--seed", seed, "first episode seed; actions are drawn from it too")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   spdlog::set_level(spdlog::level::warn);
 
-  const sam::sim::EnvConfig config = sam::sim::PresetConfig(env_name);
+  sam::sim::EnvConfig config;
+  try {
+    config = sam::sim::PresetConfig(env_name);
+  } catch (const sam::sim::ConfigError& error) {
+    std::fprintf(stderr, "sam_bench_grpc: %s\n", error.what());
+    return sam::cli::kExitBadInput;
+  }
   sam::service::ServerProcess server(server_binary,
                                      {"--env", env_name, "--threads", std::to_string(server_threads), "--max-envs", "16",
                                       "--stats-interval", "0", "--log-level", "warn"});

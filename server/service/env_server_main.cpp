@@ -7,6 +7,7 @@
 
 #include <memory>
 
+#include "server/cli/exit_codes.h"
 #include "server/service/host_main.h"
 #include "server/service/simulation_instances.h"
 #include "server/sim/config.h"
@@ -26,14 +27,14 @@ int main(int argc, char** argv) {
   CLI::App app{"sam_env_server: simulated Spatial Action Maps environments over gRPC (sam.v1.Environment)."};
   sam::service::AddServerFlags(app, flags,
                                "preset used when CreateEnv sends an empty config: " + JoinNames(sam::sim::PresetNames()));
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
 
   sam::service::EnvServerOptions options;
   try {
     options = sam::service::ServerOptionsFromFlags(flags);
   } catch (const std::exception& error) {
     spdlog::critical("cannot start: {}", error.what());
-    return 2;
+    return sam::cli::kExitBadInput;
   }
   return sam::service::ServeUntilStopSignal(options, std::make_shared<sam::service::SimulationInstanceFactory>());
 }

@@ -13,6 +13,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "server/cli/exit_codes.h"
 #include "server/service/access_tokens.h"
 
 namespace sam::service {
@@ -141,7 +142,7 @@ int ServeUntilStopSignal(const EnvServerOptions& options, std::shared_ptr<Instan
     server = std::make_unique<EnvServer>(options, std::move(factory));
   } catch (const std::exception& error) {
     spdlog::critical("cannot start: {}", error.what());
-    return EXIT_FAILURE;
+    return cli::ExitCodeFor(error);  // an --env this host does not serve is bad input
   }
   // A line a supervisor (or test) can wait for, with the real port when --port 0.
   std::printf("%s ready on %s\n", options.server_name.c_str(), server->address().c_str());
@@ -151,7 +152,7 @@ int ServeUntilStopSignal(const EnvServerOptions& options, std::shared_ptr<Instan
   spdlog::info("received {}", cause);
   server->Shutdown(std::chrono::milliseconds(5000), cause);
   server.reset();
-  return EXIT_SUCCESS;
+  return cli::kExitSuccess;
 }
 
 }  // namespace sam::service

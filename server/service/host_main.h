@@ -31,7 +31,8 @@ EnvServerOptions ServerOptionsFromFlags(const ServerFlags& flags);
 
 // Starts an EnvServer over `factory`, prints "<server_name> ready on <address>" on stdout, and
 // serves until SIGINT or SIGTERM; then shuts down (cause "SIGINT"/"SIGTERM"). Returns the exit
-// code: 0 after a clean shutdown, 1 when the server cannot start (logged).
+// code: 0 after a clean shutdown; when the server cannot start (logged), 2 for a configuration it
+// refuses (a default env it does not serve) and 1 otherwise (a port in use).
 int ServeUntilStopSignal(const EnvServerOptions& options, std::shared_ptr<InstanceFactory> factory);
 
 }  // namespace sam::service

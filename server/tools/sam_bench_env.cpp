@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "server/cli/exit_codes.h"
 #include "server/sim/environment.h"
 
 namespace {
@@ -31,7 +32,7 @@ int main(int argc, char** argv) {
   app.add_option("--env", envs, "environments to measure (default: all four)");
   app.add_option("--steps", steps, "steps per environment")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "seed of the layouts and of the random actions");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
 
   for (const std::string& name : envs) {
     sam::sim::EnvConfig config;
@@ -39,7 +40,7 @@ int main(int argc, char** argv) {
       config = sam::sim::PresetConfig(name);
     } catch (const sam::sim::ConfigError& error) {
       std::cerr << "sam_bench_env: " << error.what() << "\n";
-      return 2;
+      return sam::cli::kExitBadInput;
     }
     sam::sim::Environment env(config);
     std::mt19937_64 action_random(seed);

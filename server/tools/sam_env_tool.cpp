@@ -8,9 +8,11 @@
 #include <iostream>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "server/cli/exit_codes.h"
 #include "server/pictures/pictures.h"
 #include "server/sim/environment.h"
 
@@ -26,7 +28,7 @@ std::vector<int> ParseActions(const std::string& text) {
       actions.push_back(std::stoi(item, &used));
       if (used != item.size()) throw std::invalid_argument(item);
     } catch (const std::exception&) {
-      throw CLI::ValidationError("--actions", "'" + item + "' is not an integer action index");
+      throw std::invalid_argument("--actions: '" + item + "' is not an integer action index");
     }
   }
   return actions;
@@ -46,7 +48,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "folder for the pictures");
   app.add_option("--actions", actions_text, "scripted action indices, comma separated (default: random)");
   app.add_flag("--forward", forward, "always drive 0.25 m straight ahead");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
 
   try {
     const std::vector<int> scripted = actions_text.empty() ? std::vector<int>{} : ParseActions(actions_text);
@@ -90,7 +92,7 @@ int main(int argc, char** argv) {
     std::printf("pictures in %s\n", out_dir.c_str());
   } catch (const std::exception& error) {
     std::cerr << "sam_env_tool: " << error.what() << "\n";
-    return 1;
+    return sam::cli::ExitCodeFor(error);
   }
   return 0;
 }

@@ -18,6 +18,7 @@
 #include <random>
 #include <string>
 
+#include "server/cli/exit_codes.h"
 #include "server/sim/environment.h"
 #include "server/sim/explicit_scene.h"
 #include "server/sim/geometry.h"
@@ -155,11 +156,11 @@ int main(int argc, char** argv) {
   cases->add_flag("--straight", straight, "straight-line movement (no shortest paths), as the cases were recorded");
   bool free_run = false;
   cases->add_flag("--free-run", free_run, "set only each layout's first scene, then play its actions in sequence");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   try {
     return random->parsed() ? RunRandom(env_name, n, seed, straight) : RunCases(cases_path, straight, free_run);
-  } catch (const sam::sim::ConfigError& error) {
+  } catch (const std::exception& error) {
     std::cerr << "sam_fidelity_probe: " << error.what() << "\n";
-    return 2;
+    return sam::cli::ExitCodeFor(error);
   }
 }
