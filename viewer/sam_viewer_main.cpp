@@ -10,6 +10,7 @@
 
 #include "learner/vector_env/server_flags.h"
 #include "learner/q_networks/torchscript_policy.h"
+#include "server/cli/exit_codes.h"
 #include "viewer/viewer_http.h"
 
 namespace {
@@ -35,10 +36,11 @@ int main(int argc, char** argv) {
   app.add_option("--port", port, "HTTP port; 0 = any free port (printed in the ready line)")->check(CLI::Range(0, 65535));
   app.add_option("--run-interval", run_interval_ms, "milliseconds between two steps while running")->check(CLI::NonNegativeNumber);
   connection_flags.AddTo(app);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   try {
     options.seed = seed;
     options.run_interval = std::chrono::milliseconds(run_interval_ms);
+    client::ParseServerAddress(server);  // a --server that is not host:port is bad input (exit 2), not a failed connect
     auto client = std::make_shared<client::EnvClient>(learner::ClientOptionsFor(server, connection_flags.Connection()));
     viewer::ViewerSession session(client, options);
     if (!model.empty()) {
@@ -53,9 +55,13 @@ int main(int argc, char** argv) {
     std::cout << "sam_viewer ready on http://" << host << ":" << http.port() << "/" << std::endl;
     http.Serve();
     g_server = nullptr;
-    return 0;
+    return cli::kExitSuccess;
+  } catch (const client::EnvClientError& error) {
+    spdlog::error("{}", error.what());
+    // INVALID_ARGUMENT: the server refused --env or the config, which the user can fix.
+    return error.code() == client::RpcCode::kInvalidArgument ? cli::kExitBadInput : cli::kExitFailure;
   } catch (const std::exception& error) {
     spdlog::error("{}", error.what());
-    return 1;
+    return cli::ExitCodeFor(error);
   }
 }

@@ -62,13 +62,13 @@ std::string ResolveToken(const std::string& token_file) {
 std::vector<std::string> ExpandServerAddresses(const std::vector<std::string>& servers) {
   std::vector<std::string> expanded;
   for (const auto& server : servers) {
-    const auto colon = server.rfind(':');
-    if (colon == std::string::npos || colon == 0 || colon + 1 == server.size() || server.front() == '[') {
-      expanded.push_back(server);  // no port, or an IPv6 literal: leave it to gRPC
+    const client::ServerAddress address = client::ParseServerAddress(server);
+    if (address.host.front() == '[') {
+      expanded.push_back(server);  // an IPv6 literal: nothing to resolve
       continue;
     }
-    const std::string host = server.substr(0, colon);
-    const std::string port = server.substr(colon + 1);
+    const std::string& host = address.host;
+    const std::string port = std::to_string(address.port);
     addrinfo hints{};
     hints.ai_socktype = SOCK_STREAM;
     hints.ai_family = AF_UNSPEC;

@@ -80,7 +80,9 @@ inline constexpr std::chrono::milliseconds kMaxRetryDelay{1000};
 std::unique_ptr<VectorEnv> MakeRemoteVectorEnv(const sim::EnvConfig& config, const std::vector<std::string>& servers,
                                                int envs_per_server, const ServerConnection& connection = {});
 
-// "host:port" -> one "address:port" per resolved address (IPv4 preferred); literals unchanged.
+// "host:port" -> one "address:port" per resolved address (IPv4 preferred); literals unchanged. Throws
+// std::invalid_argument for an entry client::ParseServerAddress refuses, std::runtime_error for a host
+// that does not resolve.
 std::vector<std::string> ExpandServerAddresses(const std::vector<std::string>& servers);
 
 }  // namespace sam::learner

@@ -12,29 +12,6 @@
 
 namespace sam::client {
 
-const char* RpcCodeName(RpcCode code) {
-  switch (code) {
-    case RpcCode::kOk: return "OK";
-    case RpcCode::kCancelled: return "CANCELLED";
-    case RpcCode::kUnknown: return "UNKNOWN";
-    case RpcCode::kInvalidArgument: return "INVALID_ARGUMENT";
-    case RpcCode::kDeadlineExceeded: return "DEADLINE_EXCEEDED";
-    case RpcCode::kNotFound: return "NOT_FOUND";
-    case RpcCode::kAlreadyExists: return "ALREADY_EXISTS";
-    case RpcCode::kPermissionDenied: return "PERMISSION_DENIED";
-    case RpcCode::kResourceExhausted: return "RESOURCE_EXHAUSTED";
-    case RpcCode::kFailedPrecondition: return "FAILED_PRECONDITION";
-    case RpcCode::kAborted: return "ABORTED";
-    case RpcCode::kOutOfRange: return "OUT_OF_RANGE";
-    case RpcCode::kUnimplemented: return "UNIMPLEMENTED";
-    case RpcCode::kInternal: return "INTERNAL";
-    case RpcCode::kUnavailable: return "UNAVAILABLE";
-    case RpcCode::kDataLoss: return "DATA_LOSS";
-    case RpcCode::kUnauthenticated: return "UNAUTHENTICATED";
-  }
-  return "UNKNOWN_CODE";
-}
-
 EnvClientError::EnvClientError(RpcCode code, std::string rpc, std::string address,
                                std::string server_message)
     : std::runtime_error(rpc + " to " + address + " failed: " + RpcCodeName(code) + ": " +
@@ -294,26 +271,34 @@ void RemoteEnvironment::Close() {
 
 // --- Server lists ----------------------------------------------------------------------------
 
+ServerAddress ParseServerAddress(const std::string& text) {
+  std::string entry = text;
+  while (!entry.empty() && std::isspace(static_cast<unsigned char>(entry.front()))) entry.erase(0, 1);
+  while (!entry.empty() && std::isspace(static_cast<unsigned char>(entry.back()))) entry.pop_back();
+  const std::size_t colon = entry.rfind(':');
+  int port = 0;
+  const char* port_begin = entry.data() + (colon == std::string::npos ? 0 : colon + 1);
+  const char* port_end = entry.data() + entry.size();
+  const auto parsed = std::from_chars(port_begin, port_end, port);
+  if (colon == std::string::npos || colon == 0 || parsed.ec != std::errc() || parsed.ptr != port_end || port < 1 ||
+      port > 65535) {
+    throw std::invalid_argument("server address '" + entry + "' is not host:port with a port in [1, 65535]");
+  }
+  return ServerAddress{entry.substr(0, colon), port};
+}
+
 std::vector<std::string> ParseServerList(const std::string& comma_separated) {
   std::vector<std::string> servers;
   std::size_t start = 0;
   while (start <= comma_separated.size()) {
     std::size_t end = comma_separated.find(',', start);
     if (end == std::string::npos) end = comma_separated.size();
-    std::string entry = comma_separated.substr(start, end - start);
-    while (!entry.empty() && std::isspace(static_cast<unsigned char>(entry.front()))) entry.erase(0, 1);
-    while (!entry.empty() && std::isspace(static_cast<unsigned char>(entry.back()))) entry.pop_back();
-    const std::size_t colon = entry.rfind(':');
-    int port = 0;
-    const char* port_begin = entry.data() + (colon == std::string::npos ? 0 : colon + 1);
-    const char* port_end = entry.data() + entry.size();
-    const auto parsed = std::from_chars(port_begin, port_end, port);
-    if (colon == std::string::npos || colon == 0 || parsed.ec != std::errc() ||
-        parsed.ptr != port_end || port < 1 || port > 65535) {
-      throw std::invalid_argument("server list entry '" + entry + "' in '" + comma_separated +
-                                  "' is not host:port with a port in [1, 65535]");
+    try {
+      const ServerAddress address = ParseServerAddress(comma_separated.substr(start, end - start));
+      servers.push_back(address.host + ":" + std::to_string(address.port));
+    } catch (const std::invalid_argument& error) {
+      throw std::invalid_argument(std::string(error.what()) + " (in the server list '" + comma_separated + "')");
     }
-    servers.push_back(entry);
     start = end + 1;
   }
   return servers;

@@ -22,33 +22,10 @@
 #include <utility>
 #include <vector>
 
+#include "server/client/rpc_code.h"
 #include "server/sim/environment.h"
 
 namespace sam::client {
-
-// The gRPC status codes (same numbers as grpc::StatusCode), so callers can branch on them
-// without including gRPC headers.
-enum class RpcCode {
-  kOk = 0,
-  kCancelled = 1,
-  kUnknown = 2,
-  kInvalidArgument = 3,
-  kDeadlineExceeded = 4,
-  kNotFound = 5,
-  kAlreadyExists = 6,
-  kPermissionDenied = 7,
-  kResourceExhausted = 8,
-  kFailedPrecondition = 9,
-  kAborted = 10,
-  kOutOfRange = 11,
-  kUnimplemented = 12,
-  kInternal = 13,
-  kUnavailable = 14,
-  kDataLoss = 15,
-  kUnauthenticated = 16,
-};
-
-const char* RpcCodeName(RpcCode code);  // "NOT_FOUND", ...
 
 // A failed RPC. what() reads "<rpc> to <address> failed: <CODE>: <server message>".
 class EnvClientError : public std::runtime_error {
@@ -175,7 +152,19 @@ class RemoteEnvironment : public sim::EnvironmentInterface {
   bool closed_ = false;
 };
 
-// "a:50051,b:50051" -> {"a:50051", "b:50051"}; throws std::invalid_argument naming a bad entry.
+// A server's address as every main takes it: host:port, the host a name, an IPv4 address or a
+// bracketed IPv6 one ("[::1]"), the port in [1, 65535].
+struct ServerAddress {
+  std::string host;
+  int port = 0;
+};
+
+// "a:50051" -> {"a", 50051}; surrounding whitespace is dropped. Throws std::invalid_argument naming
+// the text and what is allowed.
+ServerAddress ParseServerAddress(const std::string& text);
+
+// "a:50051,b:50051" -> {"a:50051", "b:50051"}, each entry checked by ParseServerAddress; throws
+// std::invalid_argument naming a bad entry and the list.
 std::vector<std::string> ParseServerList(const std::string& comma_separated);
 
 }  // namespace sam::client

@@ -19,12 +19,12 @@ add_library(sam_env_service STATIC
 target_include_directories(sam_env_service PUBLIC ${SAM_SOURCE_ROOT})
 target_compile_definitions(sam_env_service PRIVATE SAM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sam_env_service
-  PUBLIC sam_proto sam_wire sam_sim sam_concurrency sam_tls gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog CLI11::CLI11
+  PUBLIC sam_proto sam_wire sam_rpc_code sam_sim sam_concurrency sam_tls gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog sam_cli
          Threads::Threads)
 
 add_executable(sam_env_server env_server_main.cpp)
-target_link_libraries(sam_env_server PRIVATE sam_env_service CLI11::CLI11)
+target_link_libraries(sam_env_server PRIVATE sam_env_service sam_cli)
 
 add_executable(sam_bench_grpc bench_grpc.cpp)
-target_link_libraries(sam_bench_grpc PRIVATE sam_env_service sam_env_client sam_server_harness sam_sim CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(sam_bench_grpc PRIVATE sam_env_service sam_env_client sam_server_harness sam_sim sam_cli spdlog::spdlog)
 add_dependencies(sam_bench_grpc sam_env_server)

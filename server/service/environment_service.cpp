@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "server/client/proto_convert.h"
+#include "server/client/rpc_code.h"
 #include "server/service/service_errors.h"
 #include "server/service/status_from_exception.h"
 #include "server/service/step_stream_reactor.h"
@@ -52,20 +53,9 @@ void RequireEnvId(const std::string& env_id, const char* rpc) {
   }
 }
 
-const char* CodeName(grpc::StatusCode code) {
-  switch (code) {
-    case grpc::StatusCode::CANCELLED: return "CANCELLED";
-    case grpc::StatusCode::NOT_FOUND: return "NOT_FOUND";
-    case grpc::StatusCode::INVALID_ARGUMENT: return "INVALID_ARGUMENT";
-    case grpc::StatusCode::FAILED_PRECONDITION: return "FAILED_PRECONDITION";
-    case grpc::StatusCode::PERMISSION_DENIED: return "PERMISSION_DENIED";
-    case grpc::StatusCode::RESOURCE_EXHAUSTED: return "RESOURCE_EXHAUSTED";
-    case grpc::StatusCode::UNAUTHENTICATED: return "UNAUTHENTICATED";
-    case grpc::StatusCode::UNAVAILABLE: return "UNAVAILABLE";
-    case grpc::StatusCode::INTERNAL: return "INTERNAL";
-    default: return "status";
-  }
-}
+// The one table of status names is the client's; its codes are gRPC's numbers.
+static_assert(static_cast<int>(client::RpcCode::kUnauthenticated) == grpc::StatusCode::UNAUTHENTICATED);
+const char* CodeName(grpc::StatusCode code) { return client::RpcCodeName(static_cast<client::RpcCode>(code)); }
 
 // Whether the client of a unary call has stopped waiting for its answer.
 bool ClientGaveUp(const grpc::ServerContext& context) {
