@@ -1,4 +1,4 @@
-// Exploration schedule of SPEC §7 (the authors' train.py): epsilon is 1 until learning starts,
+// Exploration schedule of the authors' train.py: epsilon is 1 until learning starts,
 // then falls linearly to final_exploration over exploration_timesteps transitions.
 #pragma once
 

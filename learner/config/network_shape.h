@@ -1,5 +1,5 @@
 // The layer widths of a Q-network, independent of LibTorch: the paper's fully convolutional
-// ResNet-18 (SPEC §7) and a "small" variant with the same computation at fewer channels.
+// ResNet-18 and a "small" variant with the same computation at fewer channels.
 #pragma once
 
 #include <array>

@@ -1,4 +1,4 @@
-// The double-DQN learner of SPEC §7: online and target Q-networks, SGD with momentum and
+// The double-DQN learner (docs/LEARNER.md, "What a run does"): online and target Q-networks, SGD with momentum and
 // weight decay, gradient-norm clipping, one update per call. No LibTorch types in this header.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The double-DQN objective of SPEC §7 as tensor functions, so tests can check them on
+// The double-DQN objective (docs/LEARNER.md, "What a run does") as tensor functions, so tests can check them on
 // hand-built numbers. LibTorch header: include only from torch translation units.
 #pragma once
 

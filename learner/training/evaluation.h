@@ -1,4 +1,4 @@
-// Evaluation as the paper evaluates (SPEC §7): episodes drawn from consecutive seeds starting at
+// Evaluation as the paper evaluates (docs/LEARNER.md, "Evaluate"): episodes drawn from consecutive seeds starting at
 // `seed` (the same layouts for every model), epsilon-greedy with epsilon 0.01; cubes per
 // episode, distance travelled, and the cubes-delivered-versus-distance curve.
 #pragma once

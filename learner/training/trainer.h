@@ -1,4 +1,4 @@
-// One training run (SPEC §7): actors on a VectorEnv, one batched forward pass per round for the
+// One training run (docs/LEARNER.md, "What a run does"): actors on a VectorEnv, one batched forward pass per round for the
 // greedy actions, transitions into the replay buffer, double-DQN updates, target copies,
 // checkpoints, CSV / TensorBoard / progress output, and policy.pt at the end.
 #pragma once

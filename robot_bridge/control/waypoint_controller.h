@@ -1,5 +1,5 @@
 // Drives a robot along the waypoints the simulation planned, from tracked poses, the way the
-// simulation drives its robot (SPEC §5, §8): turn in place towards the next waypoint, then drive
+// simulation drives its robot (docs/ROBOT.md): turn in place towards the next waypoint, then drive
 // to it correcting the heading, slowing near the last one; past a heading error of about 30° stop
 // and turn in place again. Done within 1 cm of the last waypoint; blocked (a collision) when the
 // robot makes no progress for a while although commanded; timed out after a limit; stopped on

@@ -1,4 +1,4 @@
-// A station's Reset/Step against its mirror, from what its camera sees (SPEC §8):
+// A station's Reset/Step against its mirror, from what its camera sees (docs/ROBOT.md, "How one step runs"):
 //  * Reset waits (on the station's clock) until the room frame, the robot and at least one cube
 //    are tracked, then starts the mirror's episode from that table (sim::Environment::ResetToScene),
 //    so the observation is built as in training. The client's seed is ignored: a person sets the

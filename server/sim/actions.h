@@ -1,4 +1,4 @@
-// Actions (SPEC §5): pixel -> blade target decoding, steering commands, fixed step size, the
+// Actions: pixel -> blade target decoding, steering commands, fixed step size, the
 // clamp to the room, and waypoint planning (straight line or simplified shortest path).
 #pragma once
 

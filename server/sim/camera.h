@@ -1,4 +1,4 @@
-// The robot's forward-facing RGB-D camera (SPEC §3), rendered headless through EGL: for every
+// The robot's forward-facing RGB-D camera, rendered headless through EGL: for every
 // pixel the world point it sees and that point's object class. Boxes of one kind are drawn in
 // one instanced draw.
 #pragma once

@@ -1,4 +1,4 @@
-// Configuration space (SPEC §3): free = not (occupancy dilated by the robot radius, 6 px) and
+// Configuration space: free = not (occupancy dilated by the robot radius, 6 px) and
 // inside the room shrunk by the robot half width; the thin version (occupancy inside the room
 // dilated by 2 px) checks straight lines. Updated incrementally as pixels become occupied.
 #pragma once

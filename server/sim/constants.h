@@ -1,4 +1,5 @@
-// The fixed numbers of SPEC.md §2-§5 (world, robot, camera, maps, movement), in one place.
+// The fixed numbers of the world, robot, camera, maps and movement (the authors' environment's
+// values; docs/SIMULATION.md), in one place.
 #pragma once
 
 #include <cmath>

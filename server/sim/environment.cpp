@@ -346,7 +346,7 @@ class Environment::Impl {
     state_builder_.Build(robot, maps_, &robot_field_, &receptacle_field_, observation_);
   }
 
-  // Turns, then advances, towards each waypoint in turn (SPEC §5).
+  // Turns, then advances, towards each waypoint in turn.
   // `distance_m` is every segment driven, the last one up to where the robot stopped;
   // `completed_segments_m` leaves out a segment that a collision or the step limit cut short.
   void Execute(const Waypoints& plan, double& distance_m, double& completed_segments_m, int& physics_steps,

@@ -128,7 +128,7 @@ class Environment : public EnvironmentInterface {
   void DriveRobotWithVelocity(double forward_m_per_s, double turn_rad_per_s, double duration_s);
   // The target and waypoints `action` would use from the current state; moves nothing.
   ActionPlan PlanAction(int action) const;
-  // The distance partial rewards measure from cube `cube_index` to the receptacle (SPEC §6),
+  // The distance partial rewards measure from cube `cube_index` to the receptacle,
   // over the current configuration space; nullopt when its pixel cannot reach the receptacle.
   // A mirror measures a real step's both ends with it before UpdateMapsFromCurrentPoses, so over
   // the step's start as Step does. Throws EpisodeStateError on a bad index.

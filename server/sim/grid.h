@@ -1,5 +1,5 @@
 // A dense row-major 2-D array, and the pixel <-> position convention of the global maps
-// (SPEC §3: pixel (i, j) <-> x = (j - cols/2)/96, y = (rows/2 - i)/96).
+// (96 pixels per metre: pixel (i, j) <-> x = (j - cols/2)/96, y = (rows/2 - i)/96).
 #pragma once
 
 #include <algorithm>

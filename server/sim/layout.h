@@ -1,4 +1,4 @@
-// Seeded room generation (SPEC §2): walls, corner fillets, columns, divider, cube and robot starts.
+// Seeded room generation: walls, corner fillets, columns, divider, cube and robot starts.
 #pragma once
 
 #include <array>
@@ -39,7 +39,7 @@ std::vector<std::vector<Vec2>> ObstacleFootprints(const Obstacle& obstacle);
 
 Vec2 ReceptacleCenter(double room_length_m, double room_width_m);
 
-// Whether a cube centred at `position` counts as delivered (SPEC §6), after pulling a cube
+// Whether a cube centred at `position` counts as delivered, after pulling a cube
 // squeezed against a wall back inside.
 bool CubeInReceptacle(Vec2 position, double room_length_m, double room_width_m);
 

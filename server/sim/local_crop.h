@@ -1,4 +1,4 @@
-// The robot-centred, robot-aligned 96x96 crop of a global map (SPEC §4): crop pixel (i, j) shows
+// The robot-centred, robot-aligned 96x96 crop of a global map: crop pixel (i, j) shows
 // the map at the robot-frame offset its action would target, nearest-neighbour sampled.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The global overhead map and occupancy map of one episode (SPEC §3), accumulated from camera
+// The global overhead map and occupancy map of one episode, accumulated from camera
 // point clouds: each view overwrites the pixels it sees with the class of its highest point there.
 #pragma once
 

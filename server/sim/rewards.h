@@ -1,4 +1,4 @@
-// Rewards (SPEC §6): cubes knocked out of play, the partial reward distance of a cube to the
+// Rewards: cubes knocked out of play, the partial reward distance of a cube to the
 // receptacle (shortest path over the step's starting configuration space, or Euclidean).
 #pragma once
 

@@ -1,4 +1,4 @@
-// The end of every step, simulated or mirrored from a real robot's (SPEC §6): the collision and
+// The end of every step, simulated or mirrored from a real robot's: the collision and
 // non-movement penalties, the inactivity count, done / truncated, and the running totals.
 #pragma once
 

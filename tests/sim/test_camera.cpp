@@ -21,7 +21,7 @@ struct Ray {
   double direction[3];  // unit
 };
 
-// The ray through the centre of pixel (row, col) of the SPEC camera (60° vertical field of view,
+// The ray through the centre of pixel (row, col) of the robot's camera (60° vertical field of view,
 // 16:9 projection) at `robot`.
 Ray PixelRay(const Pose2& robot, int row, int col, double* forward_out) {
   Vec3f position, forward, up;
