@@ -42,6 +42,7 @@ build_packages=(
   python3-grpcio python3-protobuf python3-numpy python3-yaml python3-matplotlib
   python3-venv python3-pip python3-setuptools python3-wheel
   libcpp-httplib-dev chromium chromium-driver python3-selenium
+  clang-format-14 clang-tidy-14
 )
 
 # What the simulation needs at run time, in the server and in the learner (which also simulates in-process):
