@@ -12,6 +12,32 @@ set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g1")
 
 add_compile_options(-Wall -Wextra)
 
+# CI builds with SAM_WERROR=ON (scripts/test.sh): a warning fails the build there, so the tree stays warning-free.
+option(SAM_WERROR "Treat compiler warnings as errors" OFF)
+if(SAM_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+# Sanitized builds (scripts/sanitize.sh): "address", "undefined", "address,undefined" or "thread".
+set(SAM_SANITIZE "" CACHE STRING "Sanitizers to build with: address, undefined, address,undefined or thread")
+if(SAM_SANITIZE)
+  string(REPLACE "," ";" sam_sanitizers "${SAM_SANITIZE}")
+  foreach(sanitizer IN LISTS sam_sanitizers)
+    if(NOT sanitizer MATCHES "^(address|undefined|thread)$")
+      message(FATAL_ERROR "SAM_SANITIZE=${SAM_SANITIZE}: '${sanitizer}' is not one of address, undefined, thread")
+    endif()
+  endforeach()
+  if("thread" IN_LIST sam_sanitizers AND NOT SAM_SANITIZE STREQUAL "thread")
+    message(FATAL_ERROR "SAM_SANITIZE=${SAM_SANITIZE}: thread cannot be combined with another sanitizer")
+  endif()
+  # Frame pointers keep the reports' stacks whole; -fno-sanitize-recover makes every UBSan finding fail its test.
+  add_compile_options(-fsanitize=${SAM_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${SAM_SANITIZE})
+  if("undefined" IN_LIST sam_sanitizers)
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
+
 option(SAM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SAM_BUILD_LEARNER "Build the LibTorch learner" ON)
 

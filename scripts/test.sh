@@ -1,10 +1,23 @@
 #!/usr/bin/env bash
-# Sets up a fresh Debian 12 machine, builds everything and runs every test. Usage: scripts/test.sh
+# Sets up a fresh Debian 12 machine, checks the formatting, builds everything with warnings as errors,
+# runs every test, then the server and concurrency tests again under ThreadSanitizer.
+#   scripts/test.sh
+# SAM_BUILD_DIR, SAM_BUILD_JOBS and SAM_TEST_JOBS choose the build folder and the parallelism;
+# SAM_SKIP_TSAN=1 leaves out the ThreadSanitizer pass (a quicker local run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 bash scripts/setup.sh
+bash scripts/check_format.sh
 build_dir=${SAM_BUILD_DIR:-build}
-cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSAM_WERROR=ON
 cmake --build "$build_dir" -j "${SAM_BUILD_JOBS:-2}"
 ctest --test-dir "$build_dir" --output-on-failure -j "${SAM_TEST_JOBS:-2}" --timeout 600
+
+# ThreadSanitizer over the code with the most threads: the server (gRPC, the worker pool, shutdown)
+# and the concurrency primitives. Only what those tests need is built (no learner, no bridge).
+if [ "${SAM_SKIP_TSAN:-0}" != 1 ]; then
+  tsan_targets="tests/server/all"
+  [ -d tests/concurrency ] && tsan_targets+=" tests/concurrency/all"
+  SAM_BUILD_DIR=build-tsan SAM_SANITIZE_TARGETS="$tsan_targets" bash scripts/sanitize.sh thread -L 'server|concurrency'
+fi

@@ -1,3 +1,3 @@
 add_executable(concurrency_test_serial_worker test_serial_worker.cpp)
 target_link_libraries(concurrency_test_serial_worker PRIVATE sam_concurrency GTest::gtest GTest::gtest_main)
-gtest_discover_tests(concurrency_test_serial_worker TEST_PREFIX "concurrency.")
+gtest_discover_tests(concurrency_test_serial_worker TEST_PREFIX "concurrency." PROPERTIES LABELS concurrency)
