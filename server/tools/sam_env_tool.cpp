@@ -90,6 +90,9 @@ int main(int argc, char** argv) {
       if (info.done) break;
     }
     std::printf("pictures in %s\n", out_dir.c_str());
+  } catch (const sam::sim::InvalidActionError& error) {  // an --actions index outside the action space
+    std::cerr << "sam_env_tool: " << error.what() << "\n";
+    return sam::cli::kExitBadInput;
   } catch (const std::exception& error) {
     std::cerr << "sam_env_tool: " << error.what() << "\n";
     return sam::cli::ExitCodeFor(error);

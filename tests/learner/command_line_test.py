@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """What a user sees from sam_learner and sam_eval on the command line: results on stdout (a JSON
-parser reads them), logs on stderr with a one-line summary, errors in our words with exit 2,
+parser reads them), logs on stderr with a one-line summary, errors in our words with exit 2 (bad
+flags, configs, environments and model files),
 no run folder left behind when the servers cannot be reached, and Ctrl-C checkpointing.
 
   command_line_test.py --learner build/learner/sam_learner --eval build/learner/sam_eval
@@ -61,6 +62,14 @@ def main():
           result)
     result = run([args.learner, '--env', 'SmallEmty', '--dry-run'])
     check(result.returncode == 2 and "did you mean 'SmallEmpty'" in result.stderr, 'so does a misspelt preset', result)
+    result = run([args.eval, '--random', '--env', 'NoSuchRoom', '--out', str(work / 'bad_env')])
+    check(result.returncode == 2 and 'NoSuchRoom' in result.stderr, 'sam_eval exits 2 for an unknown environment', result)
+
+    # A flag CLI11 does not know, or a value its check refuses: exit 2 (not CLI11's own 105-109).
+    for command in ([args.learner, '--no-such-flag'], [args.eval, '--random', '--episodes', '0'],
+                    [args.learner, '--servers', 'no-port-here', '--env', 'SmallEmpty', '--out', str(work / 'bad')]):
+        result = run(command)
+        check(result.returncode == 2, ' '.join(command[1:]) + ' exits 2', result)
 
     # Servers that cannot be reached leave no empty run folder behind.
     result = run([args.learner, '--env', 'SmallEmpty', '--servers', '127.0.0.1:1', '--out', str(work / 'nothing')])

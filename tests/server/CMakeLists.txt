@@ -1,6 +1,8 @@
 # Server tests: a real sam.v1 server on loopback with the real simulation, the real
 # sam_env_server binary, the Python client against it, and the handler fuzz target.
 
+add_subdirectory(files)
+
 # The helpers every test of an Environment host uses (a real server on loopback, raw calls);
 # the robot bridge's contract tests link it too.
 add_library(sam_server_test_support STATIC test_server.cpp)

@@ -62,6 +62,27 @@ TEST(EnvClient, RemoteEnvironmentClosesItsInstanceWhenDestroyed) {
   EXPECT_EQ(client->GetServerInfo().envs_in_use, 0);
 }
 
+TEST(EnvClient, RpcCodeNameIsGrpcsName) {
+  EXPECT_STREQ(client::RpcCodeName(client::RpcCode::kNotFound), "NOT_FOUND");
+  EXPECT_STREQ(client::RpcCodeName(client::RpcCode::kResourceExhausted), "RESOURCE_EXHAUSTED");
+  EXPECT_STREQ(client::RpcCodeName(static_cast<client::RpcCode>(99)), "UNKNOWN_CODE");
+}
+
+TEST(EnvClient, ParseServerAddressSplitsHostAndPort) {
+  const client::ServerAddress address = client::ParseServerAddress(" sim-1.lab:50051 ");
+  EXPECT_EQ(address.host, "sim-1.lab");
+  EXPECT_EQ(address.port, 50051);
+  EXPECT_EQ(client::ParseServerAddress("[::1]:7").host, "[::1]");
+  try {
+    client::ParseServerAddress("sim-1.lab");
+    ADD_FAILURE() << "an address without a port was taken";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("'sim-1.lab' is not host:port with a port in [1, 65535]"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
 TEST(EnvClient, ParseServerListSplitsAndValidates) {
   EXPECT_EQ(client::ParseServerList("a:50051, b:50052"), (std::vector<std::string>{"a:50051", "b:50052"}));
   EXPECT_EQ(client::ParseServerList("[::1]:7"), (std::vector<std::string>{"[::1]:7"}));

@@ -1,5 +1,6 @@
 // The real sam_env_server binary: --help explains every flag, a bad flag value fails to
-// start with a message, and SIGTERM mid-stepping finishes in-flight steps and exits 0.
+// start with a message and exit code 2 (docs/ERRORS.md), and SIGTERM mid-stepping finishes
+// in-flight steps and exits 0.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -42,19 +43,26 @@ TEST(ServerProcess, UnknownDefaultEnvFailsToStartWithTheName) {
   int status = 0;
   const std::string output =
       RunAndCapture(std::string(SAM_ENV_SERVER_BINARY) + " --port 0 --env NoSuchRoom", &status);
-  EXPECT_NE(status, 0);
+  EXPECT_EQ(status, 2);
   EXPECT_NE(output.find("NoSuchRoom"), std::string::npos) << output;
 }
 
-// The images set SAM_HOST/SAM_PORT as defaults; a flag on the command line must still win.
+TEST(ServerProcess, AnUnknownFlagExitsTwoNamingIt) {
+  int status = 0;
+  const std::string output = RunAndCapture(std::string(SAM_ENV_SERVER_BINARY) + " --no-such-flag", &status);
+  EXPECT_EQ(status, 2);
+  EXPECT_NE(output.find("--no-such-flag"), std::string::npos) << output;
+}
+
 TEST(ServerProcess, AThreadQuotaTheServerCannotUseIsABadFlag) {
   int status = 0;
   const std::string output =
       RunAndCapture(std::string(SAM_ENV_SERVER_BINARY) + " --port 0 --max-threads 2", &status);
-  EXPECT_NE(status, 0);
+  EXPECT_EQ(status, 2);
   EXPECT_NE(output.find("0 (automatic) or in [4, 100000]"), std::string::npos) << output;
 }
 
+// The images set SAM_HOST/SAM_PORT as defaults; a flag on the command line must still win.
 TEST(ServerProcess, SamHostAndSamPortAreDefaults) {
   int status = -1;
   // SAM_PORT=0: any free port, so the ready line differs from the built-in default 50051.
@@ -66,7 +74,7 @@ TEST(ServerProcess, SamHostAndSamPortAreDefaults) {
   EXPECT_EQ(output.find("ready on 127.0.0.1:50051"), std::string::npos) << output;
   // An invalid SAM_PORT is checked like the flag.
   const std::string bad = RunAndCapture("SAM_PORT=70000 " + std::string(SAM_ENV_SERVER_BINARY), &status);
-  EXPECT_NE(status, 0);
+  EXPECT_EQ(status, 2);
   EXPECT_NE(bad.find("--port"), std::string::npos) << bad;
 }
 

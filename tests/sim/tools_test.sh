@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # sam_env_tool writes both pictures per step and one line per step; sam_bench_env prints one
-# JSON line per environment with every field; bad flags fail with a message.
+# JSON line per environment with every field; bad flags fail with a message and exit code 2.
 set -euo pipefail
 tool=$1 bench=$2
 out=$(mktemp -d)
@@ -15,14 +15,21 @@ done
 grep -q '^step   0 action  2352' "$out/scripted.txt"
 grep -q '^step   2 action   100' "$out/scripted.txt"
 "$tool" --forward --steps 2 --out "$out/forward" | grep -q 'action  2352'
-if "$tool" --actions 1,x --out "$out/bad" 2> "$out/bad.txt"; then exit 1; fi
+# The exit code of a command that must fail; 0 when it did not fail.
+exit_code() { local status=0; "$@" > /dev/null || status=$?; echo "$status"; }
+[ "$(exit_code "$tool" --actions 1,x --out "$out/bad" 2> "$out/bad.txt")" -eq 2 ]
 grep -q "'x' is not an integer" "$out/bad.txt"
-if "$tool" --actions 99999 --out "$out/bad" 2> "$out/bad2.txt"; then exit 1; fi
+[ "$(exit_code "$tool" --actions 99999 --out "$out/bad" 2> "$out/bad2.txt")" -eq 2 ]
 grep -q "outside \[0, 9216)" "$out/bad2.txt"
+[ "$(exit_code "$tool" --no-such-flag 2> "$out/bad3.txt")" -eq 2 ]
+grep -q -- "--no-such-flag" "$out/bad3.txt"
 
 "$bench" --env SmallEmpty --env LargeDivider --steps 5 > "$out/bench.txt"
 [ "$(wc -l < "$out/bench.txt")" -eq 2 ]
 for key in env steps median_step_ms p90_step_ms median_reset_ms physics_ms render_ms mapping_ms paths_ms; do
   grep -q "\"$key\":" "$out/bench.txt"
 done
+[ "$(exit_code "$bench" --env NoSuchRoom --steps 1 2> "$out/bad4.txt")" -eq 2 ]
+grep -q "NoSuchRoom" "$out/bad4.txt"
+[ "$(exit_code "$bench" --steps 0 2> "$out/bad5.txt")" -eq 2 ]
 echo "tools test passed"
