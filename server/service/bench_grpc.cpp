@@ -49,7 +49,8 @@ std::vector<int> RandomActions(int count, int num_actions, std::uint64_t seed) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+// A function-try-block: an unknown --env (std::invalid_argument) exits 2, a server that fails 1.
+int main(int argc, char** argv) try {
   spdlog::set_default_logger(spdlog::stderr_color_mt("sam_bench_grpc"));  // logs on stderr, results on stdout
   std::string env_name = "SmallEmpty";
   std::string server_binary = sam::service::ExecutableDirectory() + "/sam_env_server";
@@ -67,13 +68,7 @@ int main(int argc, char** argv) {
   if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   spdlog::set_level(spdlog::level::warn);
 
-  sam::sim::EnvConfig config;
-  try {
-    config = sam::sim::PresetConfig(env_name);
-  } catch (const sam::sim::ConfigError& error) {
-    std::fprintf(stderr, "sam_bench_grpc: %s\n", error.what());
-    return sam::cli::kExitBadInput;
-  }
+  const sam::sim::EnvConfig config = sam::sim::PresetConfig(env_name);
   sam::service::ServerProcess server(server_binary,
                                      {"--env", env_name, "--threads", std::to_string(server_threads), "--max-envs", "16",
                                       "--stats-interval", "0", "--log-level", "warn"});
@@ -195,5 +190,8 @@ int main(int argc, char** argv) {
   }
   const int exit_status = server.Stop();
   std::printf("server exit status after SIGTERM: %d\n", exit_status);
-  return 0;
+  return sam::cli::kExitSuccess;
+} catch (const std::exception& error) {
+  std::fprintf(stderr, "sam_bench_grpc: %s\n", error.what());
+  return sam::cli::ExitCodeFor(error);
 }

@@ -24,7 +24,8 @@ double Percentile(std::vector<double> values, double fraction) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+// A function-try-block: an unknown --env (std::invalid_argument) exits 2, an EGL failure 1.
+int main(int argc, char** argv) try {
   CLI::App app{"sam_bench_env: median step and reset times of each environment (paper config, random actions)"};
   std::vector<std::string> envs = sam::sim::PresetNames();
   int steps = 300;
@@ -35,14 +36,7 @@ int main(int argc, char** argv) {
   if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
 
   for (const std::string& name : envs) {
-    sam::sim::EnvConfig config;
-    try {
-      config = sam::sim::PresetConfig(name);
-    } catch (const sam::sim::ConfigError& error) {
-      std::cerr << "sam_bench_env: " << error.what() << "\n";
-      return sam::cli::kExitBadInput;
-    }
-    sam::sim::Environment env(config);
+    sam::sim::Environment env(sam::sim::PresetConfig(name));
     std::mt19937_64 action_random(seed);
     std::uniform_int_distribution<int> random_action(0, env.spec().num_actions - 1);
     std::vector<double> step_ms, reset_ms, physics_ms, render_ms, mapping_ms, paths_ms, physics_steps, renders, physics_step_us;
@@ -81,5 +75,8 @@ int main(int argc, char** argv) {
     };
     std::cout << line.dump() << std::endl;
   }
-  return 0;
+  return sam::cli::kExitSuccess;
+} catch (const std::exception& error) {
+  std::cerr << "sam_bench_env: " << error.what() << "\n";
+  return sam::cli::ExitCodeFor(error);
 }
