@@ -8,8 +8,10 @@
 
 #include "learner/q_networks/dqn_agent.h"
 #include "learner/replay/replay_buffer.h"
+#include "server/cli/exit_codes.h"
 
-int main(int argc, char** argv) {
+// A function-try-block: an unknown --network size or --device (std::invalid_argument) exits 2.
+int main(int argc, char** argv) try {
   using namespace sam::learner;
   CLI::App app{"Time the learner's training step"};
   std::vector<std::string> sizes{"small", "paper"};
@@ -19,7 +21,7 @@ int main(int argc, char** argv) {
   app.add_option("--device", device, "auto, cpu or cuda");
   app.add_option("--steps", steps, "timed training steps per size");
   app.add_option("--batch-size", batch_size, "minibatch size");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   for (const std::string& size : sizes) {
     DqnSettings settings;
     settings.network = MakeNetworkShape(size, NetworkHead::kDenseActionMap, 4, 1);
@@ -51,5 +53,8 @@ int main(int argc, char** argv) {
                 steps / std::chrono::duration<double>(t1 - t0).count());
     std::fflush(stdout);
   }
-  return 0;
+  return sam::cli::kExitSuccess;
+} catch (const std::exception& error) {
+  std::fprintf(stderr, "sam_learner_benchmark: %s\n", error.what());
+  return sam::cli::ExitCodeFor(error);
 }

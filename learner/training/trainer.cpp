@@ -11,7 +11,6 @@
 #include <spdlog/spdlog.h>
 
 #include "learner/config/epsilon_schedule.h"
-#include "learner/outputs/durable_files.h"
 #include "learner/outputs/q_map_picture.h"
 #include "learner/q_networks/dqn_agent.h"
 #include "learner/replay/replay_buffer.h"
@@ -23,6 +22,7 @@
 #include "learner/training/run_environments.h"
 #include "learner/training/run_logger.h"
 #include "learner/vector_env/vector_env.h"
+#include "server/files/atomic_file.h"
 
 namespace sam::learner {
 namespace fs = std::filesystem;
@@ -84,8 +84,8 @@ class TrainingRun {
     state_.slots.resize(env_->size());
     transitions_per_slot_.assign(env_->size(), 0);
     if (options.resume) LoadCheckpointToResume();
-    WriteFileAtomically((out_ / "config.yml").string(), config_yaml_);
-    WriteFileAtomically((out_ / kEnvironmentsFile).string(), EnvironmentsToJson(options_));
+    files::WriteFileAtomically((out_ / "config.yml").string(), config_yaml_);
+    files::WriteFileAtomically((out_ / kEnvironmentsFile).string(), EnvironmentsToJson(options_));
     logger_ = std::make_unique<RunLogger>(out_, options.resume ? &state_ : nullptr, run_start_);
     if (options.resume) ReplayEpisodesInProgress();
     spdlog::info("run {}: {} on {}, network '{}' ({} parameters) on {}", out_.string(), config_.experiment_name,
@@ -123,7 +123,7 @@ class TrainingRun {
     const bool finished = state_.timestep >= total;
     if (finished) {
       agent_->ExportPolicy((out_ / "policy.pt").string());
-      std::ofstream(out_ / "success").put('\n');
+      files::WriteFileAtomically(out_ / "success", "\n");
     }
     logger_->Flush();
     TrainerResult result;

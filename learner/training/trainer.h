@@ -1,4 +1,4 @@
-// One training run (SPEC §7): the actor loop on a VectorEnv (actor_loop.h), transitions into the
+// One training run (docs/LEARNER.md, "What a run does"): the actor loop on a VectorEnv (actor_loop.h), transitions into the
 // replay buffer, the learner step (learner_step.h: double-DQN updates, target copies), the run
 // logger (run_logger.h: CSV, TensorBoard, pictures) and progress line, checkpoints and resume,
 // and policy.pt at the end.

@@ -34,7 +34,13 @@ std::unique_ptr<VectorEnv> MakeRemoteVectorEnv(const sim::EnvConfig& config, con
     try {
       first = std::make_unique<client::RemoteEnvironment>(channel, request);
     } catch (const std::exception& error) {
-      throw std::runtime_error("cannot create an environment on server " + options.address + ": " + error.what());
+      const std::string message = "cannot create an environment on server " + options.address + ": " + error.what();
+      // A server refusing the config (INVALID_ARGUMENT) is bad input, as a config refused here is.
+      const auto* refused = dynamic_cast<const client::EnvClientError*>(&error);
+      if (refused != nullptr && refused->code() == client::RpcCode::kInvalidArgument) {
+        throw std::invalid_argument(message);
+      }
+      throw std::runtime_error(message);
     }
     auto reconnect = [options, request, slot]() -> std::unique_ptr<sim::EnvironmentInterface> {
       auto instance = std::make_unique<client::RemoteEnvironment>(std::make_shared<client::EnvClient>(options), request);

@@ -35,7 +35,9 @@ client::EnvClientOptions ClientOptionsFor(const std::string& address, const Serv
 inline constexpr std::chrono::milliseconds kFirstRetryDelay{250};
 inline constexpr std::chrono::milliseconds kMaxRetryDelay{1000};
 
-// "host:port" -> one "address:port" per resolved address (IPv4 preferred); literals unchanged.
+// "host:port" -> one "address:port" per resolved address (IPv4 preferred); literals unchanged. Throws
+// std::invalid_argument for an entry client::ParseServerAddress refuses, std::runtime_error for a host
+// that does not resolve.
 std::vector<std::string> ExpandServerAddresses(const std::vector<std::string>& servers);
 
 }  // namespace sam::learner

@@ -18,6 +18,7 @@
 #include <grpcpp/grpcpp.h>
 
 #include "sam/v1/environment.grpc.pb.h"
+#include "server/cli/exit_codes.h"
 #include "server/client/env_client.h"
 #include "server/harness/server_process.h"
 #include "server/sim/config.h"
@@ -48,7 +49,8 @@ std::vector<int> RandomActions(int count, int num_actions, std::uint64_t seed) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+// A function-try-block: an unknown --env (std::invalid_argument) exits 2, a server that fails 1.
+int main(int argc, char** argv) try {
   spdlog::set_default_logger(spdlog::stderr_color_mt("sam_bench_grpc"));  // logs on stderr, results on stdout
   std::string env_name = "SmallEmpty";
   std::string server_binary = sam::service::ExecutableDirectory() + "/sam_env_server";
@@ -63,7 +65,7 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", seconds_per_run, "seconds per throughput run")->capture_default_str();
   app.add_option("--server-threads", server_threads, "the server's --threads")->capture_default_str();
   app.add_option("--seed", seed, "first episode seed; actions are drawn from it too")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   spdlog::set_level(spdlog::level::warn);
 
   const sam::sim::EnvConfig config = sam::sim::PresetConfig(env_name);
@@ -188,5 +190,8 @@ int main(int argc, char** argv) {
   }
   const int exit_status = server.Stop();
   std::printf("server exit status after SIGTERM: %d\n", exit_status);
-  return 0;
+  return sam::cli::kExitSuccess;
+} catch (const std::exception& error) {
+  std::fprintf(stderr, "sam_bench_grpc: %s\n", error.what());
+  return sam::cli::ExitCodeFor(error);
 }
