@@ -21,8 +21,6 @@ ctest --test-dir "$build_dir" --output-on-failure -j "${SAM_TEST_JOBS:-2}" --tim
 # (EnvServerLimits.IdleInstancesAreClosedAndBusyOnesKept, EnvServerConcurrency, EnvServerShutdown on a
 # loaded 2-core machine); run them with scripts/sanitize.sh thread -L server on a quiet one.
 if [ "${SAM_SKIP_TSAN:-0}" != 1 ]; then
-  tsan_targets="tests/server/all"
-  [ -d tests/concurrency ] && tsan_targets+=" tests/concurrency/all"
-  SAM_BUILD_DIR=build-tsan SAM_SANITIZE_TARGETS="$tsan_targets" \
+  SAM_BUILD_DIR=build-tsan SAM_SANITIZE_TARGETS="sam_server_concurrency_tests sam_server_service_tests" \
     bash scripts/sanitize.sh thread '^(concurrency\.|PinnedWorkerPool\.|InstanceRegistry\.|LogRateLimiter\.)'
 fi
