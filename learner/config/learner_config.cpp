@@ -5,130 +5,97 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <charconv>
-#include <cmath>
-#include <functional>
-#include <limits>
-#include <map>
 #include <nlohmann/json.hpp>
-#include <sstream>
+
+#include "server/sim/state.h"
 
 namespace sam::learner {
 namespace {
 
 using sim::FormatDoubleText;
-using sim::IsNullText;
 
 std::string Join(const std::vector<std::string>& names) { return sim::JoinNames(names); }
 std::string FormatDouble(double value) { return FormatDoubleText(value); }
 
-[[noreturn]] void Fail(std::string_view key, std::string_view value, std::string_view origin, std::string_view why) {
-  throw LearnerConfigError("config key '" + std::string(key) + "' (" + std::string(origin) + "): '" +
-                           std::string(value) + "' " + std::string(why));
-}
-
-bool ParseBool(std::string_view key, std::string_view text, std::string_view origin) {
-  if (auto value = sim::ParseBoolText(text)) return *value;
-  Fail(key, text, origin, "is not a boolean (expected true or false)");
-}
-
-double ParseDouble(std::string_view key, std::string_view text, std::string_view origin) {
-  if (auto value = sim::ParseFiniteText(text)) return *value;
-  Fail(key, text, origin, "is not a finite number");
-}
-
-template <typename Int>
-Int ParseInteger(std::string_view key, std::string_view text, std::string_view origin) {
-  if (auto value = sim::ParseIntegerText<Int>(text)) return *value;
-  Fail(key, text, origin, "is not an integer");
-}
-
-struct LearnerKey {
-  std::function<void(LearnerConfig&, std::string_view value, std::string_view origin)> set;
-  std::function<std::string(const LearnerConfig&)> get;
-  enum class Kind { kBool, kNumber, kString, kNullableNumber, kNullableString } kind;
-};
-
-using Kind = LearnerKey::Kind;
-
-#define SAM_INT(field)                                                                                   \
-  {#field, LearnerKey{[](LearnerConfig& c, std::string_view v, std::string_view o) {                     \
-                        c.field = ParseInteger<decltype(c.field)>(#field, v, o);                         \
-                      },                                                                                 \
-                      [](const LearnerConfig& c) { return std::to_string(c.field); }, Kind::kNumber}}
-#define SAM_DOUBLE(field)                                                                                \
-  {#field, LearnerKey{[](LearnerConfig& c, std::string_view v, std::string_view o) {                     \
-                        c.field = ParseDouble(#field, v, o);                                             \
-                      },                                                                                 \
-                      [](const LearnerConfig& c) { return FormatDouble(c.field); }, Kind::kNumber}}
-#define SAM_BOOL(field)                                                                                  \
-  {#field, LearnerKey{[](LearnerConfig& c, std::string_view v, std::string_view o) {                     \
-                        c.field = ParseBool(#field, v, o);                                               \
-                      },                                                                                 \
-                      [](const LearnerConfig& c) { return std::string(c.field ? "true" : "false"); },    \
-                      Kind::kBool}}
-#define SAM_STRING(field)                                                                                \
-  {#field, LearnerKey{[](LearnerConfig& c, std::string_view v, std::string_view) { c.field = std::string(v); }, \
-                      [](const LearnerConfig& c) { return c.field; }, Kind::kString}}
-#define SAM_NULLABLE_STRING(field)                                                                       \
-  {#field, LearnerKey{[](LearnerConfig& c, std::string_view v, std::string_view) {                       \
-                        if (IsNullText(v)) c.field.reset(); else c.field = std::string(v);               \
-                      },                                                                                 \
-                      [](const LearnerConfig& c) { return c.field ? *c.field : std::string("null"); },   \
-                      Kind::kNullableString}}
-
-const std::map<std::string, LearnerKey, std::less<>>& LearnerKeyTable() {
-  static const std::map<std::string, LearnerKey, std::less<>> table = {
-      SAM_STRING(experiment_name),
-      {"policy_type",
-       LearnerKey{[](LearnerConfig& c, std::string_view v, std::string_view o) {
-                    if (v == "dense_action_space") c.policy_type = PolicyType::kDenseActionSpace;
-                    else if (v == "steering_commands") c.policy_type = PolicyType::kSteeringCommands;
-                    else Fail("policy_type", v, o, "is not a policy type (allowed: dense_action_space, steering_commands)");
-                  },
-                  [](const LearnerConfig& c) { return std::string(PolicyTypeName(c.policy_type)); }, Kind::kString}},
-      SAM_INT(num_input_channels),
-      SAM_INT(batch_size),
-      SAM_DOUBLE(discount_factor),
-      SAM_INT(exploration_timesteps),
-      SAM_DOUBLE(final_exploration),
-      {"grad_norm_clipping",
-       LearnerKey{[](LearnerConfig& c, std::string_view v, std::string_view o) {
-                    if (IsNullText(v)) c.grad_norm_clipping.reset();
-                    else c.grad_norm_clipping = ParseDouble("grad_norm_clipping", v, o);
-                  },
-                  [](const LearnerConfig& c) {
-                    return c.grad_norm_clipping ? FormatDouble(*c.grad_norm_clipping) : std::string("null");
-                  },
-                  Kind::kNullableNumber}},
-      SAM_DOUBLE(learning_rate),
-      SAM_DOUBLE(weight_decay),
-      SAM_INT(learning_starts),
-      SAM_INT(replay_buffer_size),
-      SAM_INT(target_update_freq),
-      SAM_INT(total_timesteps),
-      SAM_INT(checkpoint_freq),
-      SAM_BOOL(use_double_dqn),
-      SAM_NULLABLE_STRING(log_dir),
-      SAM_NULLABLE_STRING(checkpoint_dir),
-      SAM_NULLABLE_STRING(checkpoint_path),
-      SAM_NULLABLE_STRING(model_path),
-      SAM_NULLABLE_STRING(run_name),
-      SAM_STRING(logs_dir),
-      SAM_STRING(checkpoints_dir),
-      {"network",
-       LearnerKey{[](LearnerConfig& c, std::string_view v, std::string_view o) {
-                    if (v != "paper" && v != "small") Fail("network", v, o, "is not a network (allowed: paper, small)");
-                    c.network = std::string(v);
-                  },
-                  [](const LearnerConfig& c) { return c.network; }, Kind::kString}},
-      SAM_DOUBLE(momentum),
-      SAM_INT(updates_per_transition),
-      SAM_INT(seed),
-      SAM_INT(visualization_freq_episodes),
-      SAM_INT(log_freq_steps),
-  };
+const std::vector<sim::ConfigField<LearnerConfig>>& LearnerFields() {
+  using C = LearnerConfig;
+  using sim::MemberField;
+  static const std::vector<sim::ConfigField<LearnerConfig>> table = [] {
+    std::vector<sim::ConfigField<LearnerConfig>> fields = {
+        MemberField("experiment_name", &C::experiment_name, "the run's name in the authors' files"),
+        sim::EnumField("policy_type", &C::policy_type, "the action space the policy chooses in",
+                       {{"dense_action_space", PolicyType::kDenseActionSpace},
+                        {"steering_commands", PolicyType::kSteeringCommands}}),
+        MemberField("num_input_channels", &C::num_input_channels, "state channels; must match the environment's"),
+        MemberField("batch_size", &C::batch_size, "transitions per gradient step"),
+        MemberField("discount_factor", &C::discount_factor, "in (0, 1]"),
+        MemberField("exploration_timesteps", &C::exploration_timesteps, "steps over which epsilon decays"),
+        MemberField("final_exploration", &C::final_exploration, "epsilon after the decay, in [0, 1]"),
+        MemberField("grad_norm_clipping", &C::grad_norm_clipping, "gradient norm limit; null = none"),
+        MemberField("learning_rate", &C::learning_rate, "SGD step size"),
+        MemberField("weight_decay", &C::weight_decay, "L2 weight decay"),
+        MemberField("learning_starts", &C::learning_starts, "random warm-up transitions before learning"),
+        MemberField("replay_buffer_size", &C::replay_buffer_size, "transitions kept"),
+        MemberField("target_update_freq", &C::target_update_freq, "steps between target network copies"),
+        MemberField("total_timesteps", &C::total_timesteps, "learning steps after the warm-up"),
+        MemberField("checkpoint_freq", &C::checkpoint_freq, "steps between checkpoints"),
+        MemberField("use_double_dqn", &C::use_double_dqn, "double DQN targets"),
+        MemberField("log_dir", &C::log_dir, "the authors' bookkeeping; --out wins"),
+        MemberField("checkpoint_dir", &C::checkpoint_dir, "the authors' bookkeeping; --out wins"),
+        MemberField("checkpoint_path", &C::checkpoint_path, "the authors' bookkeeping; --out wins"),
+        MemberField("model_path", &C::model_path, "the authors' bookkeeping; --out wins"),
+        MemberField("run_name", &C::run_name, "the authors' bookkeeping; --out wins"),
+        MemberField("logs_dir", &C::logs_dir, "the authors' bookkeeping; --out wins"),
+        MemberField("checkpoints_dir", &C::checkpoints_dir, "the authors' bookkeeping; --out wins"),
+        MemberField("network", &C::network, "paper (ResNet-18 widths) or small (CPU-sized)", {"paper", "small"}),
+        MemberField("momentum", &C::momentum, "SGD momentum"),
+        MemberField("updates_per_transition", &C::updates_per_transition,
+                    "gradient steps per stored transition once learning"),
+        MemberField("seed", &C::seed, "network init, exploration, replay sampling, episode seeds"),
+        MemberField("visualization_freq_episodes", &C::visualization_freq_episodes,
+                    "Q-map picture to TensorBoard every N episodes"),
+        MemberField("log_freq_steps", &C::log_freq_steps, "steps per CSV row and TensorBoard scalars"),
+    };
+    std::sort(fields.begin(), fields.end(), [](const auto& a, const auto& b) { return a.spec.name < b.spec.name; });
+    return fields;
+  }();
   return table;
+}
+
+// The environment's keys, stored in LearnerConfig::env: the same rows, reached through `env`.
+const std::vector<sim::ConfigField<LearnerConfig>>& EnvFields() {
+  static const std::vector<sim::ConfigField<LearnerConfig>> table = [] {
+    std::vector<sim::ConfigField<LearnerConfig>> fields;
+    for (const auto& env_field : sim::EnvConfigFields()) {
+      fields.push_back(sim::ConfigField<LearnerConfig>{
+          env_field.spec, [get = env_field.get](const LearnerConfig& c) { return get(c.env); },
+          [store = env_field.store](LearnerConfig& c, const sim::ConfigValue& v) { store(c.env, v); }});
+    }
+    return fields;
+  }();
+  return table;
+}
+
+// Both tables, sorted by key: what a config file may contain, in the order files are written.
+const std::vector<sim::ConfigField<LearnerConfig>>& AllFields() {
+  static const std::vector<sim::ConfigField<LearnerConfig>> table = [] {
+    std::vector<sim::ConfigField<LearnerConfig>> fields = LearnerFields();
+    fields.insert(fields.end(), EnvFields().begin(), EnvFields().end());
+    std::sort(fields.begin(), fields.end(), [](const auto& a, const auto& b) { return a.spec.name < b.spec.name; });
+    return fields;
+  }();
+  return table;
+}
+
+const sim::ConfigField<LearnerConfig>& FindKey(std::string_view key, std::string_view origin) {
+  if (const auto* field = sim::FindField(AllFields(), key)) return *field;
+  throw LearnerConfigError("unknown config key '" + sim::ExcerptForMessage(key) + "' (" + std::string(origin) + ")" +
+                           sim::DidYouMean(key, AcceptedKeys()) + "; accepted keys: " + Join(AcceptedKeys()));
+}
+
+// A value error with where it came from ("config/x.yml line 12", "--set ...") appended.
+[[noreturn]] void Rethrow(const sim::ConfigError& error, std::string_view origin) {
+  throw LearnerConfigError(std::string(error.what()) + " (" + std::string(origin) + ")");
 }
 
 std::string Where(const std::string& path, const YAML::Mark& mark) {
@@ -149,37 +116,19 @@ std::string_view PolicyTypeName(PolicyType type) {
 }
 
 const std::vector<std::string>& LearnerKeys() {
-  static const std::vector<std::string> keys = [] {
-    std::vector<std::string> names;
-    for (const auto& [name, key] : LearnerKeyTable()) names.push_back(name);
-    return names;
-  }();
+  static const std::vector<std::string> keys = sim::FieldNames(LearnerFields());
   return keys;
 }
 
-std::vector<std::string> AcceptedKeys() {
-  std::vector<std::string> keys = LearnerKeys();
-  for (const auto& key : sim::ConfigKeys()) keys.push_back(key);
-  std::sort(keys.begin(), keys.end());
-  return keys;
-}
+std::vector<std::string> AcceptedKeys() { return sim::FieldNames(AllFields()); }
 
 void SetKey(LearnerConfig& config, std::string_view key, std::string_view value, std::string_view origin) {
-  const auto& table = LearnerKeyTable();
-  if (auto it = table.find(key); it != table.end()) {
-    it->second.set(config, value, origin);
-    return;
+  const auto& field = FindKey(key, origin);
+  try {
+    sim::SetFieldFromText(field, config, value);
+  } catch (const sim::ConfigError& error) {
+    Rethrow(error, origin);
   }
-  if (sim::IsConfigKey(key)) {
-    try {
-      sim::SetConfigValue(config.env, key, value);
-    } catch (const sim::ConfigError& error) {
-      throw LearnerConfigError(std::string(error.what()) + " (" + std::string(origin) + ")");
-    }
-    return;
-  }
-  throw LearnerConfigError("unknown config key '" + sim::ExcerptForMessage(key) + "' (" + std::string(origin) + ")" +
-                           sim::DidYouMean(key, AcceptedKeys()) + "; accepted keys: " + Join(AcceptedKeys()));
 }
 
 void ApplyYamlFile(LearnerConfig& config, const std::string& path) {
@@ -258,79 +207,59 @@ void Validate(const LearnerConfig& config) {
                              "' but use_steering_commands is " + (config.env.use_steering_commands ? "true" : "false") +
                              " (steering_commands goes with use_steering_commands: true)");
   }
-  const int expected_channels = 2 + (config.env.use_distance_to_receptacle_channel ? 1 : 0) +
-                                (config.env.use_shortest_path_to_receptacle_channel ? 1 : 0) +
-                                (config.env.use_shortest_path_channel ? 1 : 0) +
-                                (config.env.use_position_channel ? 2 : 0);
-  if (config.num_input_channels != expected_channels) {
+  const std::vector<std::string> channels = sim::ChannelNames(config.env);
+  if (config.num_input_channels != static_cast<int>(channels.size())) {
     throw LearnerConfigError("config key 'num_input_channels' is " + std::to_string(config.num_input_channels) +
-                             " but the environment's channel keys give " + std::to_string(expected_channels) +
-                             " channels (overhead, robot, then one per use_*_channel key, two for use_position_channel)");
+                             " but the environment's channel keys give " + std::to_string(channels.size()) +
+                             " channels (" + Join(channels) + ")");
   }
 }
 
 std::vector<std::pair<std::string, std::string>> ToKeyValues(const LearnerConfig& config) {
   std::vector<std::pair<std::string, std::string>> values;
-  for (const auto& [name, key] : LearnerKeyTable()) values.emplace_back(name, key.get(config));
-  for (auto& kv : sim::ConfigToKeyValues(config.env)) values.push_back(std::move(kv));
-  std::sort(values.begin(), values.end());
+  for (const auto& field : AllFields()) values.emplace_back(field.spec.name, sim::FieldText(field, config));
   return values;
 }
 
-namespace {
-
-nlohmann::json TypedValue(std::string_view key, const std::string& text) {
-  const auto& table = LearnerKeyTable();
-  Kind kind = Kind::kString;
-  if (auto it = table.find(key); it != table.end()) {
-    kind = it->second.kind;
-  } else {
-    // Environment keys: infer from the text form sim::GetConfigValue writes.
-    if (text == "true" || text == "false") return text == "true";
-    if (text == "null") return nullptr;
-    double number = 0.0;
-    auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), number);
-    if (ec == std::errc() && ptr == text.data() + text.size()) {
-      if (text.find_first_of(".eE") == std::string::npos) return std::stoll(text);
-      return number;  // nlohmann::json prints the shortest text that reads back as this double
-    }
-    return text;
-  }
-  if (text == "null" && (kind == Kind::kNullableNumber || kind == Kind::kNullableString)) return nullptr;
-  switch (kind) {
-    case Kind::kBool: return text == "true";
-    case Kind::kNumber:
-    case Kind::kNullableNumber:
-      if (text.find_first_of(".eE") == std::string::npos) return std::stoll(text);
-      return std::stod(text);
-    default: return text;
-  }
-}
-
-}  // namespace
-
 std::string ToYaml(const LearnerConfig& config) {
-  // One "key: value" line per key, sorted, as the authors' files are written.
+  // One "key: value" line per key, sorted, as the authors' files are written. Numbers,
+  // booleans and null are plain scalars in the shortest text that reads back the same value.
   std::string yaml;
-  for (const auto& [key, text] : ToKeyValues(config)) {
-    const nlohmann::json typed = TypedValue(key, text);
-    std::string value;
-    if (typed.is_string()) {
+  for (const auto& field : AllFields()) {
+    const sim::ConfigValue value = field.get(config);
+    std::string text = sim::FormatValueText(value);
+    if (const auto* string = std::get_if<std::string>(&value)) {
       YAML::Emitter scalar;
-      scalar << text;
-      value = scalar.c_str();
-    } else {
-      value = typed.dump();
+      scalar << *string;
+      text = scalar.c_str();
     }
-    yaml += key + ": " + value + "\n";
+    yaml += field.spec.name + ": " + text + "\n";
   }
   return yaml;
 }
 
 std::string ToJson(const LearnerConfig& config) {
   nlohmann::json json = nlohmann::json::object();
-  for (const auto& [key, text] : ToKeyValues(config)) json[key] = TypedValue(key, text);
+  for (const auto& field : AllFields()) json[field.spec.name] = sim::ValueToJson(field.get(config));
   return json.dump(2);
+}
+
+void ApplyJson(LearnerConfig& config, const std::string& json_text, std::string_view origin) {
+  nlohmann::json json;
+  try {
+    json = nlohmann::json::parse(json_text);
+  } catch (const nlohmann::json::exception& error) {
+    throw LearnerConfigError(std::string(origin) + " is not valid JSON: " + error.what());
+  }
+  if (!json.is_object()) throw LearnerConfigError(std::string(origin) + " must be a JSON object of key: value");
+  for (const auto& [key, value] : json.items()) {
+    const auto& field = FindKey(key, origin);
+    try {
+      sim::SetField(field, config, sim::ValueFromJson(field.spec, value));
+    } catch (const sim::ConfigError& error) {
+      Rethrow(error, origin);
+    }
+  }
 }
 
 LearnerConfig PresetLearnerConfig(std::string_view env_name) {

@@ -66,7 +66,8 @@ struct LearnerConfig {
   int total_timesteps_with_warm_up() const { return learning_starts + total_timesteps; }
 };
 
-// Keys this file owns (the learner's); the environment's come from sim::ConfigKeys().
+// Keys this file owns (the learner's), sorted; the environment's come from sim::ConfigKeys().
+// Both are tables of typed fields (sim::ConfigField): text, YAML and JSON go through them.
 const std::vector<std::string>& LearnerKeys();
 // Both lists, sorted: what a config file may contain.
 std::vector<std::string> AcceptedKeys();
@@ -83,10 +84,13 @@ void ApplyOverrides(LearnerConfig& config, const std::vector<std::string>& key_e
 // Throws LearnerConfigError naming the first impossible value (environment ones included).
 void Validate(const LearnerConfig& config);
 
-// Every key with its text form, learner's then environment's, sorted by key.
+// Every key with its text form (sim::FormatValueText), learner's and environment's, sorted by key.
 std::vector<std::pair<std::string, std::string>> ToKeyValues(const LearnerConfig& config);
 std::string ToYaml(const LearnerConfig& config);
 std::string ToJson(const LearnerConfig& config);  // numbers, booleans and nulls typed
+// Reads a JSON object of keys (ToJson's form) on top of `config`; `origin` names the source in
+// every error. Values are strictly typed: a boolean key takes true or false, not 1 or "true".
+void ApplyJson(LearnerConfig& config, const std::string& json_text, std::string_view origin);
 
 // Default config for a preset environment ("SmallEmpty", ...): the paper's settings.
 LearnerConfig PresetLearnerConfig(std::string_view env_name);

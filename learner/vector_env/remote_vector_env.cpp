@@ -34,7 +34,7 @@ class RemoteVectorEnv : public VectorEnv {
   RemoteVectorEnv(const sim::EnvConfig& config, const std::vector<std::string>& addresses, int envs_per_server,
                   const ServerConnection& connection)
       : addresses_(addresses), envs_per_server_(envs_per_server), secured_(connection.use_tls || !connection.token.empty()) {
-    request_.overrides = sim::ConfigToKeyValues(config);
+    request_.config = config;
     for (const auto& address : addresses) {
       auto shared = std::make_shared<client::EnvClient>(ClientOptionsFor(address, connection));
       for (int k = 0; k < envs_per_server; ++k) {

@@ -1,6 +1,7 @@
 #include "robot_bridge/bridge/bridge_instance_factory.h"
 
 #include "robot_bridge/bridge/bridge_instance.h"
+#include "server/client/env_config_wire.h"
 #include "server/service/config_from_proto.h"
 
 namespace sam::bridge {
@@ -40,7 +41,7 @@ service::BuiltInstance BridgeInstanceFactory::Create(const service::InstanceRequ
   service::BuiltInstance built;
   built.env_name = room;
   built.description = "station " + claim.config().name;
-  service::EnvConfigToProto(config, &built.config);
+  wire::EnvConfigToProto(config, &built.config);
   built.instance = std::make_unique<BridgeInstance>(std::move(claim), std::move(mirror), request.abandon_flag);
   return built;
 }

@@ -2,10 +2,10 @@
 find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
 
-add_library(sam_wire STATIC proto_convert.cpp)
+add_library(sam_wire STATIC proto_convert.cpp env_config_wire.cpp)
 target_include_directories(sam_wire PUBLIC ${SAM_SOURCE_ROOT})
-target_link_libraries(sam_wire PUBLIC sam_proto)
+target_link_libraries(sam_wire PUBLIC sam_proto sam_sim_config)
 
 add_library(sam_env_client STATIC env_client.cpp)
 target_include_directories(sam_env_client PUBLIC ${SAM_SOURCE_ROOT})
-target_link_libraries(sam_env_client PUBLIC gRPC::grpc++ PRIVATE sam_wire sam_proto sam_tls spdlog::spdlog)
+target_link_libraries(sam_env_client PUBLIC gRPC::grpc++ sam_sim_config PRIVATE sam_wire sam_proto sam_tls spdlog::spdlog)

@@ -7,6 +7,7 @@
 #include <charconv>
 
 #include "sam/v1/environment.grpc.pb.h"
+#include "server/client/env_config_wire.h"
 #include "server/client/proto_convert.h"
 #include "server/tls/openssl_lifetime.h"
 
@@ -129,11 +130,12 @@ ServerInfo EnvClient::GetServerInfo() {
 
 CreatedEnv EnvClient::CreateEnv(const EnvRequest& request) {
   v1::CreateEnvRequest wire;
+  if (request.config) *wire.mutable_config() = wire::EnvConfigRequest(*request.config);
   wire.mutable_config()->set_env_name(request.env_name);
-  for (const auto& [key, value] : request.overrides) {
-    v1::ConfigOverride* entry = wire.mutable_config()->add_overrides();
-    entry->set_key(key);
-    entry->set_value(value);
+  try {
+    for (const auto& [key, value] : request.overrides) wire::SetProtoFieldFromText(wire.mutable_config(), key, value);
+  } catch (const sim::ConfigError& error) {
+    throw EnvClientError(RpcCode::kInvalidArgument, "CreateEnv", impl_->options_.address, error.what());
   }
   if (request.seed) wire.set_seed(*request.seed);
   auto response = impl_->Call<v1::CreateEnvRequest, v1::CreateEnvResponse>(

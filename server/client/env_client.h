@@ -86,13 +86,16 @@ struct ServerInfo {
   int envs_in_use = 0;
 };
 
-// How to build an instance: a preset name (empty = the server's --env default), then
-// overrides by config key ("num_cubes" -> "5", "fixed_step_size" -> "null", ...), applied in
-// order with the same names and text form as sam::sim::SetConfigValue.
+// How to build an instance: a preset name (empty = the server's --env default), then `config`
+// (every knob), then overrides by config key ("num_cubes" -> "5", "fixed_step_size" -> "null",
+// ...) in order, with the same names and text form as sam::sim::SetConfigValue. The client
+// sends knobs as typed sam.v1.EnvConfig fields (wire::EnvConfigRequest), and an override with
+// an unknown key or a bad value fails CreateEnv with INVALID_ARGUMENT before anything is sent.
 struct EnvRequest {
   std::string env_name;
   std::vector<std::pair<std::string, std::string>> overrides;
   std::optional<std::uint64_t> seed;  // seeds the instance's generator (else the config's)
+  std::optional<sim::EnvConfig> config;  // exactly this config, whatever the server's presets
 };
 
 struct CreatedEnv {

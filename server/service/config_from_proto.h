@@ -1,11 +1,12 @@
-// sam.v1.EnvConfig <-> sim::EnvConfig. Every typed field of the message is named after a
-// simulation config key and goes through sim::SetConfigValue, so the wire and the simulation
-// validate and parse values the same way.
+// sam.v1.EnvConfig -> sim::EnvConfig on the server. Every typed field of the message is named
+// after a simulation config key and is read as its type through the config table
+// (server/client/env_config_wire.h), so the wire and the simulation check values the same way.
 #pragma once
 
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "sam/v1/environment.pb.h"
 #include "server/sim/config.h"
@@ -13,16 +14,14 @@
 namespace sam::service {
 
 // Preset `env_name` (empty = `default_env_name`), then every present typed field, then
-// `overrides` in order, then `seed` (when present) as random_seed; validated. Throws
-// sim::ConfigError naming the key, the value and what is allowed.
+// `overrides` in order (text, as --set), then `seed` (when present) as random_seed;
+// validated. Throws sim::ConfigError naming the key, the value and what is allowed.
 sim::EnvConfig BuildEnvConfig(const v1::EnvConfig& wire, std::optional<std::uint64_t> seed,
                               const std::string& default_env_name);
 
-// Every knob as a typed field (null knobs left absent). env_name is left to the caller.
-void EnvConfigToProto(const sim::EnvConfig& config, v1::EnvConfig* out);
-
-// The config keys that have no typed field in v1::EnvConfig, and the typed fields that are
-// not config keys (both must be empty: the contract and the simulation are in sync).
+// The config keys that have no typed field of the same name and type in v1::EnvConfig, and
+// the typed fields that are not config keys (both must be empty: the contract and the
+// simulation are in sync).
 std::vector<std::string> ConfigKeysMissingFromProto();
 std::vector<std::string> ProtoFieldsNotConfigKeys();
 

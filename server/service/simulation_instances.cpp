@@ -1,5 +1,6 @@
 #include "server/service/simulation_instances.h"
 
+#include "server/client/env_config_wire.h"
 #include "server/service/config_from_proto.h"
 #include "server/sim/config.h"
 
@@ -61,7 +62,7 @@ BuiltInstance SimulationInstanceFactory::Create(const InstanceRequest& request) 
   auto environment = std::make_unique<sim::Environment>(config);
   environment->SetAbandonFlag(request.abandon_flag);
   built.instance = std::make_unique<SimulationInstance>(std::move(environment));
-  EnvConfigToProto(config, &built.config);
+  sam::wire::EnvConfigToProto(config, &built.config);
   built.description = "seed " + (config.random_seed ? std::to_string(*config.random_seed) : std::string("default"));
   return built;
 }

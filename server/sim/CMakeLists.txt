@@ -1,7 +1,13 @@
+# sam_sim_config: the environment's config table and the typed values every config reader
+# shares; plain C++ (no Bullet, no EGL), so the wire and the learner's config need nothing else.
+add_library(sam_sim_config STATIC config.cpp config_value.cpp)
+target_include_directories(sam_sim_config PUBLIC ${SAM_SOURCE_ROOT})
+target_link_libraries(sam_sim_config PUBLIC nlohmann_json::nlohmann_json)
+set_target_properties(sam_sim_config PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 add_library(sam_sim
   actions.cpp
   camera.cpp
-  config.cpp
   configuration_space.cpp
   egl_context.cpp
   environment.cpp
@@ -17,5 +23,6 @@ add_library(sam_sim
   world.cpp
 )
 target_include_directories(sam_sim PUBLIC ${SAM_SOURCE_ROOT})
-target_link_libraries(sam_sim PRIVATE PkgConfig::BULLET_FLOAT64 nlohmann_json::nlohmann_json OpenGL::EGL OpenGL::OpenGL PUBLIC Threads::Threads)
+target_link_libraries(sam_sim PRIVATE PkgConfig::BULLET_FLOAT64 nlohmann_json::nlohmann_json OpenGL::EGL OpenGL::OpenGL
+                      PUBLIC sam_sim_config Threads::Threads)
 set_target_properties(sam_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)

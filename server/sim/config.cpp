@@ -15,107 +15,17 @@ std::string Join(const std::vector<std::string>& names) { return JoinNames(names
 
 std::string FormatDouble(double value) { return FormatDoubleText(value); }
 
-[[noreturn]] void Fail(std::string_view key, std::string_view text, std::string_view why) {
-  throw ConfigError("config key '" + ExcerptForMessage(key) + "': '" + ExcerptForMessage(text) + "' " +
-                    std::string(why));
-}
-
-bool ParseBool(std::string_view key, std::string_view text) {
-  if (text == "1") return true;
-  if (text == "0") return false;
-  if (auto value = ParseBoolText(text)) return *value;
-  Fail(key, text, "is not a boolean (allowed: true, false)");
-}
-
-double ParseDouble(std::string_view key, std::string_view text) {
-  if (auto value = ParseFiniteText(text)) return *value;
-  Fail(key, text, "is not a finite number (magnitudes below 2.2e-308 other than 0 are refused too)");
-}
-
-template <typename Int>
-Int ParseInteger(std::string_view key, std::string_view text) {
-  if (auto value = ParseIntegerText<Int>(text)) return *value;
-  Fail(key, text,
-       "is not an integer in [" + std::to_string(std::numeric_limits<Int>::min()) + ", " +
-           std::to_string(std::numeric_limits<Int>::max()) + "]");
-}
-
-bool IsNull(std::string_view text) { return IsNullText(text); }
-
-struct KeyAccess {
-  std::string name;
-  std::function<void(EnvConfig&, std::string_view)> set;
-  std::function<std::string(const EnvConfig&)> get;
-};
-
-#define SAM_BOOL_KEY(field)                                                                 \
-  KeyAccess{#field, [](EnvConfig& c, std::string_view t) { c.field = ParseBool(#field, t); }, \
-            [](const EnvConfig& c) { return std::string(c.field ? "true" : "false"); }}
-#define SAM_DOUBLE_KEY(field)                                                                 \
-  KeyAccess{#field, [](EnvConfig& c, std::string_view t) { c.field = ParseDouble(#field, t); }, \
-            [](const EnvConfig& c) { return FormatDouble(c.field); }}
-#define SAM_INT_KEY(field)                                                                          \
-  KeyAccess{#field, [](EnvConfig& c, std::string_view t) { c.field = ParseInteger<int>(#field, t); }, \
-            [](const EnvConfig& c) { return std::to_string(c.field); }}
-
-const std::vector<KeyAccess>& KeyTable() {
-  static const std::vector<KeyAccess> table = {
-      SAM_DOUBLE_KEY(room_length),
-      SAM_DOUBLE_KEY(room_width),
-      SAM_INT_KEY(num_cubes),
-      KeyAccess{"obstacle_config",
-                [](EnvConfig& c, std::string_view t) { c.obstacle_config = ParseObstacleConfig(t); },
-                [](const EnvConfig& c) { return std::string(ObstacleConfigName(c.obstacle_config)); }},
-      SAM_BOOL_KEY(use_distance_to_receptacle_channel),
-      SAM_DOUBLE_KEY(distance_to_receptacle_channel_scale),
-      SAM_BOOL_KEY(use_shortest_path_to_receptacle_channel),
-      SAM_BOOL_KEY(use_shortest_path_channel),
-      SAM_DOUBLE_KEY(shortest_path_channel_scale),
-      SAM_BOOL_KEY(use_position_channel),
-      SAM_DOUBLE_KEY(position_channel_scale),
-      SAM_DOUBLE_KEY(partial_rewards_scale),
-      SAM_BOOL_KEY(use_shortest_path_partial_rewards),
-      SAM_DOUBLE_KEY(collision_penalty),
-      SAM_DOUBLE_KEY(nonmovement_penalty),
-      SAM_BOOL_KEY(use_shortest_path_movement),
-      KeyAccess{"fixed_step_size",
-                [](EnvConfig& c, std::string_view t) {
-                  if (IsNull(t)) {
-                    c.fixed_step_size.reset();
-                  } else {
-                    c.fixed_step_size = ParseDouble("fixed_step_size", t);
-                  }
-                },
-                [](const EnvConfig& c) {
-                  return c.fixed_step_size ? FormatDouble(*c.fixed_step_size) : std::string("null");
-                }},
-      SAM_BOOL_KEY(use_steering_commands),
-      SAM_INT_KEY(steering_commands_num_turns),
-      SAM_DOUBLE_KEY(ministep_size),
-      SAM_INT_KEY(inactivity_cutoff),
-      KeyAccess{"random_seed",
-                [](EnvConfig& c, std::string_view t) {
-                  if (IsNull(t)) {
-                    c.random_seed.reset();
-                  } else {
-                    c.random_seed = ParseInteger<std::uint64_t>("random_seed", t);
-                  }
-                },
-                [](const EnvConfig& c) {
-                  return c.random_seed ? std::to_string(*c.random_seed) : std::string("null");
-                }},
-  };
-  return table;
-}
-
-#undef SAM_BOOL_KEY
-#undef SAM_DOUBLE_KEY
-#undef SAM_INT_KEY
-
-const KeyAccess& FindKey(std::string_view key) {
-  for (const auto& access : KeyTable()) {
-    if (access.name == key) return access;
+std::vector<std::pair<std::string, ObstacleConfig>> ObstacleConfigNames() {
+  std::vector<std::pair<std::string, ObstacleConfig>> names;
+  for (auto config : {ObstacleConfig::kSmallEmpty, ObstacleConfig::kSmallColumns, ObstacleConfig::kLargeColumns,
+                      ObstacleConfig::kLargeDivider}) {
+    names.emplace_back(std::string(ObstacleConfigName(config)), config);
   }
+  return names;
+}
+
+const ConfigField<EnvConfig>& FindKey(std::string_view key) {
+  if (const auto* field = FindField(EnvConfigFields(), key)) return *field;
   throw ConfigError("unknown config key '" + ExcerptForMessage(key) + "'" + DidYouMean(key, ConfigKeys()) +
                     "; allowed: " + Join(ConfigKeys()));
 }
@@ -153,12 +63,48 @@ std::string_view ObstacleConfigName(ObstacleConfig config) {
 }
 
 ObstacleConfig ParseObstacleConfig(std::string_view name) {
-  for (auto config : {ObstacleConfig::kSmallEmpty, ObstacleConfig::kSmallColumns, ObstacleConfig::kLargeColumns,
-                      ObstacleConfig::kLargeDivider}) {
-    if (ObstacleConfigName(config) == name) return config;
+  for (const auto& [text, config] : ObstacleConfigNames()) {
+    if (text == name) return config;
   }
   throw ConfigError("config key 'obstacle_config': unknown value '" + ExcerptForMessage(name) +
                     "' (allowed: small_empty, small_columns, large_columns, large_divider)");
+}
+
+const std::vector<ConfigField<EnvConfig>>& EnvConfigFields() {
+  using C = EnvConfig;
+  static const std::vector<ConfigField<EnvConfig>> table = {
+      MemberField("room_length", &C::room_length, "metres, along x"),
+      MemberField("room_width", &C::room_width, "metres, along y; at most room_length"),
+      MemberField("num_cubes", &C::num_cubes, "cubes at the start of an episode"),
+      EnumField("obstacle_config", &C::obstacle_config, "the room's obstacles", ObstacleConfigNames()),
+      MemberField("use_distance_to_receptacle_channel", &C::use_distance_to_receptacle_channel,
+                  "a Euclidean distance-to-receptacle channel"),
+      MemberField("distance_to_receptacle_channel_scale", &C::distance_to_receptacle_channel_scale,
+                  "scale of the distance-to-receptacle channels"),
+      MemberField("use_shortest_path_to_receptacle_channel", &C::use_shortest_path_to_receptacle_channel,
+                  "the distance-to-receptacle channel follows shortest paths"),
+      MemberField("use_shortest_path_channel", &C::use_shortest_path_channel,
+                  "a shortest-path-from-robot channel"),
+      MemberField("shortest_path_channel_scale", &C::shortest_path_channel_scale,
+                  "scale of the shortest-path-from-robot channel"),
+      MemberField("use_position_channel", &C::use_position_channel, "two position channels (steering baseline)"),
+      MemberField("position_channel_scale", &C::position_channel_scale, "scale of the position channels"),
+      MemberField("partial_rewards_scale", &C::partial_rewards_scale, "0 = no partial rewards"),
+      MemberField("use_shortest_path_partial_rewards", &C::use_shortest_path_partial_rewards,
+                  "partial rewards measure shortest-path distance"),
+      MemberField("collision_penalty", &C::collision_penalty, "subtracted on a collision"),
+      MemberField("nonmovement_penalty", &C::nonmovement_penalty, "subtracted when the robot does not move"),
+      MemberField("use_shortest_path_movement", &C::use_shortest_path_movement,
+                  "drive along the shortest path to the chosen pixel"),
+      MemberField("fixed_step_size", &C::fixed_step_size, "metres per step; null = go to the chosen pixel"),
+      MemberField("use_steering_commands", &C::use_steering_commands,
+                  "steering commands instead of a spatial action map"),
+      MemberField("steering_commands_num_turns", &C::steering_commands_num_turns, "turn directions to choose from"),
+      MemberField("ministep_size", &C::ministep_size, "metres per ministep"),
+      MemberField("inactivity_cutoff", &C::inactivity_cutoff, "steps without a delivered cube that end an episode"),
+      MemberField("random_seed", &C::random_seed, "the instance's generator seed; null = 0"),
+  };
+  return table;
 }
 
 const std::vector<std::string>& PresetNames() {
@@ -185,11 +131,7 @@ EnvConfig PresetConfig(std::string_view env_name) {
 }
 
 const std::vector<std::string>& ConfigKeys() {
-  static const std::vector<std::string> keys = [] {
-    std::vector<std::string> names;
-    for (const auto& access : KeyTable()) names.push_back(access.name);
-    return names;
-  }();
+  static const std::vector<std::string> keys = FieldNames(EnvConfigFields());
   return keys;
 }
 
@@ -199,14 +141,14 @@ bool IsConfigKey(std::string_view key) {
 }
 
 void SetConfigValue(EnvConfig& config, std::string_view key, std::string_view value) {
-  FindKey(key).set(config, value);
+  SetFieldFromText(FindKey(key), config, value);
 }
 
-std::string GetConfigValue(const EnvConfig& config, std::string_view key) { return FindKey(key).get(config); }
+std::string GetConfigValue(const EnvConfig& config, std::string_view key) { return FieldText(FindKey(key), config); }
 
 std::vector<std::pair<std::string, std::string>> ConfigToKeyValues(const EnvConfig& config) {
   std::vector<std::pair<std::string, std::string>> values;
-  for (const auto& access : KeyTable()) values.emplace_back(access.name, access.get(config));
+  for (const auto& field : EnvConfigFields()) values.emplace_back(field.spec.name, FieldText(field, config));
   return values;
 }
 

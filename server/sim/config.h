@@ -10,13 +10,10 @@
 #include <utility>
 #include <vector>
 
-namespace sam::sim {
+#include "server/sim/config_field.h"
+#include "server/sim/config_value.h"
 
-// A bad configuration value or name: the message names the key, the value and what is allowed.
-class ConfigError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
+namespace sam::sim {
 
 enum class ObstacleConfig { kSmallEmpty, kSmallColumns, kLargeColumns, kLargeDivider };
 
@@ -63,10 +60,15 @@ struct EnvConfig {
 const std::vector<std::string>& PresetNames();
 EnvConfig PresetConfig(std::string_view env_name);  // throws ConfigError listing the names
 
+// Every key, in the order of the struct: the one table that text, YAML, JSON and the
+// sam.v1.EnvConfig fields of the same names are read and written through.
+const std::vector<ConfigField<EnvConfig>>& EnvConfigFields();
+
 // Key/value access shared by YAML files, gRPC requests and --set flags.
 const std::vector<std::string>& ConfigKeys();
 bool IsConfigKey(std::string_view key);
-// Parses `value` ("true", "0.25", "null", "large_columns", ...) into `key`; throws ConfigError.
+// Parses `value` ("true", "0.25", "null", "large_columns", ...) into `key` as ParseValueText
+// does; throws ConfigError (an unknown key's message lists the keys and the closest one).
 void SetConfigValue(EnvConfig& config, std::string_view key, std::string_view value);
 std::string GetConfigValue(const EnvConfig& config, std::string_view key);  // same text form
 std::vector<std::pair<std::string, std::string>> ConfigToKeyValues(const EnvConfig& config);

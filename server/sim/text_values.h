@@ -15,9 +15,17 @@ namespace sam::sim {
 
 inline bool IsNullText(std::string_view text) { return text == "null" || text == "~" || text == "None" || text.empty(); }
 
+// The spellings ParseBoolText accepts, true's then false's: YAML 1.2's core schema and 1/0.
+// yes/no/on/off are not among them: YAML 1.1 reads them as booleans and YAML 1.2 as strings,
+// so a file that used them would mean different things to different readers.
+inline const std::vector<std::string>& BoolSpellings() {
+  static const std::vector<std::string> spellings = {"true", "True", "TRUE", "1", "false", "False", "FALSE", "0"};
+  return spellings;
+}
+
 inline std::optional<bool> ParseBoolText(std::string_view text) {
-  if (text == "true" || text == "True") return true;
-  if (text == "false" || text == "False") return false;
+  if (text == "true" || text == "True" || text == "TRUE" || text == "1") return true;
+  if (text == "false" || text == "False" || text == "FALSE" || text == "0") return false;
   return std::nullopt;
 }
 

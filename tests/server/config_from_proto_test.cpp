@@ -2,6 +2,7 @@
 // same name, and each way of setting it (preset, typed field, override, seed) reaches the sim.
 #include <gtest/gtest.h>
 
+#include "server/client/env_config_wire.h"
 #include "server/service/config_from_proto.h"
 
 namespace sam::service {
@@ -48,7 +49,7 @@ TEST(ConfigFromProto, ResolvedConfigRoundTripsThroughTheWire) {
   config.fixed_step_size = 0.125;
   config.random_seed = 123456789012345ULL;
   v1::EnvConfig wire;
-  EnvConfigToProto(config, &wire);
+  sam::wire::EnvConfigToProto(config, &wire);
   wire.set_env_name("SmallEmpty");  // every knob is explicit, so the preset does not matter
   EXPECT_EQ(BuildEnvConfig(wire, std::nullopt, "SmallEmpty"), config);
 }

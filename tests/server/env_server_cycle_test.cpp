@@ -6,7 +6,7 @@
 #include <random>
 
 #include "sam/v1/environment.grpc.pb.h"
-#include "server/service/config_from_proto.h"
+#include "server/client/env_config_wire.h"
 #include "server/sim/config.h"
 #include "server/sim/environment.h"
 #include "tests/server/test_server.h"
@@ -156,7 +156,7 @@ TEST(EnvServerCycle, InstancesReportThePresetTheyWereBuiltFrom) {
   };
   // Every SmallEmpty knob as a typed field and no name, as a learner sends it.
   v1::EnvConfig small_empty_knobs;
-  service::EnvConfigToProto(sim::PresetConfig("SmallEmpty"), &small_empty_knobs);
+  wire::EnvConfigToProto(sim::PresetConfig("SmallEmpty"), &small_empty_knobs);
   const v1::EnvConfig reported = create(small_empty_knobs);
   EXPECT_EQ(reported.env_name(), "SmallEmpty") << "not the server's --env";
   EXPECT_EQ(reported.room_width(), 0.5);
