@@ -76,8 +76,9 @@ const std::vector<sim::ConfigField<LearnerConfig>>& EnvFields() {
   return table;
 }
 
-// Both tables, sorted by key: what a config file may contain, in the order files are written.
-const std::vector<sim::ConfigField<LearnerConfig>>& AllFields() {
+}  // namespace
+
+const std::vector<sim::ConfigField<LearnerConfig>>& LearnerConfigFields() {
   static const std::vector<sim::ConfigField<LearnerConfig>> table = [] {
     std::vector<sim::ConfigField<LearnerConfig>> fields = LearnerFields();
     fields.insert(fields.end(), EnvFields().begin(), EnvFields().end());
@@ -87,8 +88,10 @@ const std::vector<sim::ConfigField<LearnerConfig>>& AllFields() {
   return table;
 }
 
+namespace {
+
 const sim::ConfigField<LearnerConfig>& FindKey(std::string_view key, std::string_view origin) {
-  if (const auto* field = sim::FindField(AllFields(), key)) return *field;
+  if (const auto* field = sim::FindField(LearnerConfigFields(), key)) return *field;
   throw LearnerConfigError("unknown config key '" + sim::ExcerptForMessage(key) + "' (" + std::string(origin) + ")" +
                            sim::DidYouMean(key, AcceptedKeys()) + "; accepted keys: " + Join(AcceptedKeys()));
 }
@@ -120,7 +123,7 @@ const std::vector<std::string>& LearnerKeys() {
   return keys;
 }
 
-std::vector<std::string> AcceptedKeys() { return sim::FieldNames(AllFields()); }
+std::vector<std::string> AcceptedKeys() { return sim::FieldNames(LearnerConfigFields()); }
 
 void SetKey(LearnerConfig& config, std::string_view key, std::string_view value, std::string_view origin) {
   const auto& field = FindKey(key, origin);
@@ -217,7 +220,7 @@ void Validate(const LearnerConfig& config) {
 
 std::vector<std::pair<std::string, std::string>> ToKeyValues(const LearnerConfig& config) {
   std::vector<std::pair<std::string, std::string>> values;
-  for (const auto& field : AllFields()) values.emplace_back(field.spec.name, sim::FieldText(field, config));
+  for (const auto& field : LearnerConfigFields()) values.emplace_back(field.spec.name, sim::FieldText(field, config));
   return values;
 }
 
@@ -225,7 +228,7 @@ std::string ToYaml(const LearnerConfig& config) {
   // One "key: value" line per key, sorted, as the authors' files are written. Numbers,
   // booleans and null are plain scalars in the shortest text that reads back the same value.
   std::string yaml;
-  for (const auto& field : AllFields()) {
+  for (const auto& field : LearnerConfigFields()) {
     const sim::ConfigValue value = field.get(config);
     std::string text = sim::FormatValueText(value);
     if (const auto* string = std::get_if<std::string>(&value)) {
@@ -240,7 +243,7 @@ std::string ToYaml(const LearnerConfig& config) {
 
 std::string ToJson(const LearnerConfig& config) {
   nlohmann::json json = nlohmann::json::object();
-  for (const auto& field : AllFields()) json[field.spec.name] = sim::ValueToJson(field.get(config));
+  for (const auto& field : LearnerConfigFields()) json[field.spec.name] = sim::ValueToJson(field.get(config));
   return json.dump(2);
 }
 

@@ -71,6 +71,8 @@ struct LearnerConfig {
 const std::vector<std::string>& LearnerKeys();
 // Both lists, sorted: what a config file may contain.
 std::vector<std::string> AcceptedKeys();
+// The rows of both tables (the environment's reach LearnerConfig::env), sorted by key.
+const std::vector<sim::ConfigField<LearnerConfig>>& LearnerConfigFields();
 
 // Sets one key from its text form (YAML scalar or --set value). `origin` says where the value
 // came from ("config/x.yml line 12", "--set") and is put in every error message.

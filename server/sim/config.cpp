@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
-#include <limits>
 
 #include "server/sim/constants.h"
 #include "server/sim/text_values.h"

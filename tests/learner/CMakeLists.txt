@@ -6,7 +6,8 @@ if(SAM_BUILD_LEARNER AND TARGET sam_q_networks)
   target_link_libraries(sam_learner_torch_tests PRIVATE sam_q_networks GTest::gtest_main)
   gtest_discover_tests(sam_learner_torch_tests DISCOVERY_TIMEOUT 60)
 
-  add_executable(sam_learner_core_tests replay_buffer_test.cpp learner_config_test.cpp logging_test.cpp)
+  add_executable(sam_learner_core_tests replay_buffer_test.cpp learner_config_test.cpp learner_config_formats_test.cpp
+                                        logging_test.cpp)
   target_link_libraries(sam_learner_core_tests PRIVATE sam_learner_config sam_replay sam_learner_outputs GTest::gtest_main)
   target_compile_definitions(sam_learner_core_tests PRIVATE SAM_SOURCE_DIR="${SAM_SOURCE_ROOT}"
                              SAM_LEARNER_BINARY="$<TARGET_FILE:sam_learner>")

@@ -8,6 +8,7 @@ target_link_libraries(sam_server_test_support PUBLIC sam_env_service sam_env_cli
 
 add_executable(sam_server_tests
   config_from_proto_test.cpp
+  env_config_wire_test.cpp
   env_client_test.cpp
   env_server_concurrency_test.cpp
   env_server_cycle_test.cpp
