@@ -95,7 +95,7 @@ struct EnvRequest {
   std::string env_name;
   std::vector<std::pair<std::string, std::string>> overrides;
   std::optional<std::uint64_t> seed;  // seeds the instance's generator (else the config's)
-  std::optional<sim::EnvConfig> config;  // exactly this config, whatever the server's presets
+  std::optional<sim::EnvConfig> config = std::nullopt;  // exactly this config, whatever the server's presets
 };
 
 struct CreatedEnv {

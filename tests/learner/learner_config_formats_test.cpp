@@ -76,10 +76,10 @@ TEST(LearnerConfigFormats, EveryKeyRoundTripsThroughTextYamlAndJsonBitExactly) {
 }
 
 TEST(LearnerConfigFormats, NullableKeysRoundTripTheirNull) {
-  LearnerConfig config;
+  LearnerConfig config;  // the bookkeeping paths and random_seed are null by default
   config.grad_norm_clipping.reset();
-  config.model_path.reset();
-  config.env.random_seed.reset();
+  ASSERT_FALSE(config.model_path.has_value());
+  ASSERT_FALSE(config.env.random_seed.has_value());
   LearnerConfig from_yaml;
   from_yaml.grad_norm_clipping = 3.0;
   from_yaml.model_path = "x";
