@@ -3,6 +3,7 @@
 // both kinds of key the same booleans.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -75,15 +76,21 @@ TEST(LearnerConfigFormats, EveryKeyRoundTripsThroughTextYamlAndJsonBitExactly) {
   }
 }
 
+TEST(LearnerConfigFormats, EveryKeyIsInTheTableOnceWithADocLine) {
+  const std::vector<std::string> keys = AcceptedKeys();
+  EXPECT_EQ(keys.size(), LearnerKeys().size() + sim::ConfigKeys().size());
+  EXPECT_TRUE(std::is_sorted(keys.begin(), keys.end()));
+  EXPECT_EQ(std::adjacent_find(keys.begin(), keys.end()), keys.end()) << "a key in both tables";
+  for (const auto& field : LearnerConfigFields()) EXPECT_FALSE(field.spec.doc.empty()) << field.spec.name;
+}
+
 TEST(LearnerConfigFormats, NullableKeysRoundTripTheirNull) {
   LearnerConfig config;  // the bookkeeping paths and random_seed are null by default
   config.grad_norm_clipping.reset();
   ASSERT_FALSE(config.model_path.has_value());
   ASSERT_FALSE(config.env.random_seed.has_value());
   LearnerConfig from_yaml;
-  from_yaml.grad_norm_clipping = 3.0;
-  from_yaml.model_path = "x";
-  from_yaml.env.random_seed = 4;
+  ApplyOverrides(from_yaml, {"grad_norm_clipping=3", "model_path=x", "random_seed=4"});
   ApplyYamlFile(from_yaml, WriteTemp("sam_formats_null.yml", ToYaml(config)));
   ExpectBitIdentical(from_yaml, config, "YAML nulls");
   LearnerConfig from_json = from_yaml;

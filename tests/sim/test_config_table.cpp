@@ -44,6 +44,7 @@ TEST(ConfigTable, EachRowReachesItsOwnMemberAndNoOther) {
   ASSERT_EQ(EnvConfigFields().size(), ConfigKeys().size());
   const EnvConfig defaults;
   for (const auto& field : EnvConfigFields()) {
+    EXPECT_FALSE(field.spec.doc.empty()) << field.spec.name << " has no doc line";
     // The last sample differs from every default (a limit, a last allowed name, or null).
     std::vector<ConfigValue> samples = SampleValues(field.spec);
     const auto changed = std::find_if(samples.rbegin(), samples.rend(),
