@@ -66,10 +66,13 @@ struct LearnerConfig {
   int total_timesteps_with_warm_up() const { return learning_starts + total_timesteps; }
 };
 
-// Keys this file owns (the learner's); the environment's come from sim::ConfigKeys().
+// Keys this file owns (the learner's), sorted; the environment's come from sim::ConfigKeys().
+// Both are tables of typed fields (sim::ConfigField): text, YAML and JSON go through them.
 const std::vector<std::string>& LearnerKeys();
 // Both lists, sorted: what a config file may contain.
 std::vector<std::string> AcceptedKeys();
+// The rows of both tables (the environment's reach LearnerConfig::env), sorted by key.
+const std::vector<sim::ConfigField<LearnerConfig>>& LearnerConfigFields();
 
 // Sets one key from its text form (YAML scalar or --set value). `origin` says where the value
 // came from ("config/x.yml line 12", "--set") and is put in every error message.
@@ -83,10 +86,13 @@ void ApplyOverrides(LearnerConfig& config, const std::vector<std::string>& key_e
 // Throws LearnerConfigError naming the first impossible value (environment ones included).
 void Validate(const LearnerConfig& config);
 
-// Every key with its text form, learner's then environment's, sorted by key.
+// Every key with its text form (sim::FormatValueText), learner's and environment's, sorted by key.
 std::vector<std::pair<std::string, std::string>> ToKeyValues(const LearnerConfig& config);
 std::string ToYaml(const LearnerConfig& config);
 std::string ToJson(const LearnerConfig& config);  // numbers, booleans and nulls typed
+// Reads a JSON object of keys (ToJson's form) on top of `config`; `origin` names the source in
+// every error. Values are strictly typed: a boolean key takes true or false, not 1 or "true".
+void ApplyJson(LearnerConfig& config, const std::string& json_text, std::string_view origin);
 
 // Default config for a preset environment ("SmallEmpty", ...): the paper's settings.
 LearnerConfig PresetLearnerConfig(std::string_view env_name);

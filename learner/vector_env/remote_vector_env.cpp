@@ -18,7 +18,7 @@ std::unique_ptr<VectorEnv> MakeRemoteVectorEnv(const sim::EnvConfig& config, con
   }
   const std::vector<std::string> addresses = ExpandServerAddresses(servers);
   client::EnvRequest request;
-  request.overrides = sim::ConfigToKeyValues(config);
+  request.config = config;
   std::vector<std::shared_ptr<client::EnvClient>> channels;
   for (const auto& address : addresses) {
     channels.push_back(std::make_shared<client::EnvClient>(ClientOptionsFor(address, connection)));
