@@ -75,7 +75,7 @@ TEST(TrainingState, EpisodeSeedsAreFixedAndDifferPerRunSlotAndEpisode) {
 }
 
 TEST(TrainingState, AMalformedFileIsRefusedAsMalformed) {
-  for (const std::string text : {std::string("not json"), std::string("{}"), std::string(R"({"timestep": "x"})")}) {
+  for (const std::string& text : {std::string("not json"), std::string("{}"), std::string(R"({"timestep": "x"})")}) {
     try {
       TrainingStateFromJson(text);
       FAIL() << "accepted: " << text;
