@@ -17,7 +17,7 @@ const sim::Observation& BridgeInstance::Reset(std::optional<std::uint64_t>) {
   return observation;
 }
 
-sim::StepResult BridgeInstance::Step(int action) {
+const sim::StepResult& BridgeInstance::Step(int action) {
   if (!reset_done_) {
     throw sim::EpisodeStateError("Step at station '" + station().name +
                                  "' before a successful Reset: Reset first (it waits until the table is set)");

@@ -24,7 +24,7 @@ class BridgeInstance final : public service::HostedInstance {
   // The seed is ignored: a person sets the table, the bridge cannot choose the layout.
   const sim::Observation& Reset(std::optional<std::uint64_t> seed = std::nullopt) override;
   // Throws sim::EpisodeStateError before the first successful Reset.
-  sim::StepResult Step(int action) override;
+  const sim::StepResult& Step(int action) override;
   // The mirror's scene and the station's camera debug view.
   service::InstanceScene Scene() const override;
   void Stop(const std::string& cause) override;

@@ -25,8 +25,10 @@ class StationHardware {
   // is raised (a stopped Step throws sim::StepAbandonedError or returns the state reached).
   // Reset waits until the robot and the cubes are seen (a person sets the table), else throws
   // sim::EpisodeStateError naming what is missing.
+  // Like sim::EnvironmentInterface, both return buffers of their own (the mirror's or the
+  // station's), valid until the next Reset or Step.
   virtual const sim::Observation& Reset(sim::Environment& mirror, const StopSignal& stop) = 0;
-  virtual sim::StepResult Step(sim::Environment& mirror, int action, const StopSignal& stop) = 0;
+  virtual const sim::StepResult& Step(sim::Environment& mirror, int action, const StopSignal& stop) = 0;
   // A PNG of the camera's debug view now (detections, room frame, mirrored state), for GetScene;
   // on the instance's worker.
   virtual std::string CameraViewPng() const = 0;

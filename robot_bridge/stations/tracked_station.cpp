@@ -166,7 +166,7 @@ const sim::Observation& TrackedStation::Reset(sim::Environment& mirror, const St
   const MirrorTable table = MirrorTableFromTracking(config, obstacles_, *scene_.robot, scene_.cubes);
   cube_index_by_tag_ = table.cube_index_by_tag;
   counted_deliveries_.clear();
-  last_info_ = sim::StepInfo{};
+  last_result_.info = sim::StepInfo{};
   inactivity_ = 0;
   const sim::Observation& observation = mirror.ResetToScene(table.scene);
   episode_active_ = true;
@@ -237,7 +237,7 @@ void TrackedStation::WaitUntilStill(const StopSignal& stop, std::uint64_t stops_
   }
 }
 
-sim::StepResult TrackedStation::Step(sim::Environment& mirror, int action, const StopSignal& stop) {
+const sim::StepResult& TrackedStation::Step(sim::Environment& mirror, int action, const StopSignal& stop) {
   if (!episode_active_) {
     throw sim::EpisodeStateError("Step at station '" + name_ + "': the episode has ended (or was stopped); call Reset");
   }
@@ -263,7 +263,7 @@ sim::StepResult TrackedStation::Step(sim::Environment& mirror, int action, const
 
   // The table as tracked now, into the mirror; then the step scored as the simulator scores it.
   sim::StepInfo info;
-  info.steps = last_info_.steps + 1;
+  info.steps = last_result_.info.steps + 1;
   info.collision = outcome == ControlOutcome::kBlocked;
   mirror.SetRobotPose(ClampedIntoRoom(*robot_pose_, config.room_length, config.room_width));
   std::vector<int> delivered;
@@ -307,7 +307,8 @@ sim::StepResult TrackedStation::Step(sim::Environment& mirror, int action, const
     mirror.UpdateMapsFromCurrentPoses();
   }
   mirror.SetRobotPose(final_pose);
-  sim::StepResult result{mirror.UpdateMapsFromCurrentPoses(), {}};
+  // Into the held buffer: a copy without an allocation, beside a real step's seconds of driving.
+  last_result_.observation = mirror.UpdateMapsFromCurrentPoses();
 
   const sim::SceneSnapshot end = mirror.Scene();
   sim::StepEnd step_end;
@@ -317,15 +318,14 @@ sim::StepResult TrackedStation::Step(sim::Environment& mirror, int action, const
   step_end.completed_segments_m = distance_m;
   step_end.turn_rad = sim::HeadingDifference(start.robot.heading_rad, end.robot.heading_rad);
   for (const sim::CubeState& cube : end.cubes) step_end.remaining_cubes += cube.removed ? 0 : 1;
-  sim::FinishStepInfo(config, last_info_, step_end, inactivity_, info);
+  sim::FinishStepInfo(config, last_result_.info, step_end, inactivity_, info);
   info.physics_steps = ticks;
-  last_info_ = info;
+  last_result_.info = info;
   episode_active_ = !info.done;
-  result.info = info;
   spdlog::info("station {}: step {}: {} after {:.2f} m in {:.1f} s ({} frames), reward {:.3f}, {} delivered, {} left",
                name_, info.steps, ControlOutcomeName(outcome), distance_m, clock_.now_s() - start_s, ticks, info.reward,
                info.cubes, step_end.remaining_cubes);
-  return result;
+  return last_result_;
 }
 
 std::string TrackedStation::CameraViewPng() const {

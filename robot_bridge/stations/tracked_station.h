@@ -69,7 +69,7 @@ class TrackedStation final : public StationHardware {
 
   void StopRobot(const std::string& cause) override;
   const sim::Observation& Reset(sim::Environment& mirror, const StopSignal& stop) override;
-  sim::StepResult Step(sim::Environment& mirror, int action, const StopSignal& stop) override;
+  const sim::StepResult& Step(sim::Environment& mirror, int action, const StopSignal& stop) override;
   std::string CameraViewPng() const override;
 
   const std::string& name() const { return name_; }
@@ -115,7 +115,7 @@ class TrackedStation final : public StationHardware {
   std::map<int, int> cube_index_by_tag_;       // tag id -> mirror cube index
   std::set<int> counted_deliveries_;           // tag ids already rewarded this episode
   bool episode_active_ = false;
-  sim::StepInfo last_info_;
+  sim::StepResult last_result_;  // what Step returns; its info is the previous step's at the next
   int inactivity_ = 0;
 };
 

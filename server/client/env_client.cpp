@@ -149,26 +149,38 @@ CreatedEnv EnvClient::CreateEnv(const EnvRequest& request) {
 }
 
 sim::Observation EnvClient::Reset(const std::string& env_id, std::optional<std::uint64_t> seed) {
+  sim::Observation observation;
+  Reset(env_id, seed, observation);
+  return observation;
+}
+
+sim::StepResult EnvClient::Step(const std::string& env_id, int action) {
+  sim::StepResult result;
+  Step(env_id, action, result);
+  return result;
+}
+
+void EnvClient::Reset(const std::string& env_id, std::optional<std::uint64_t> seed, sim::Observation& into) {
   v1::ResetRequest wire;
   wire.set_env_id(env_id);
   if (seed) wire.set_seed(*seed);
   auto response = impl_->Call<v1::ResetRequest, v1::ResetResponse>(
       "Reset", &v1::Environment::Stub::Reset, wire);
   try {
-    return wire::ObservationFromProto(response.observation());
+    wire::ObservationFromProto(response.observation(), into);
   } catch (const std::invalid_argument& error) {
     throw EnvClientError(RpcCode::kDataLoss, "Reset", impl_->options_.address, error.what());
   }
 }
 
-sim::StepResult EnvClient::Step(const std::string& env_id, int action) {
+void EnvClient::Step(const std::string& env_id, int action, sim::StepResult& into) {
   v1::StepRequest wire;
   wire.set_env_id(env_id);
   wire.set_action(action);
   auto response = impl_->Call<v1::StepRequest, v1::StepResponse>(
       "Step", &v1::Environment::Stub::Step, wire);
   try {
-    return wire::StepResultFromProto(response);
+    wire::StepResultFromProto(response, into);
   } catch (const std::invalid_argument& error) {
     throw EnvClientError(RpcCode::kDataLoss, "Step", impl_->options_.address, error.what());
   }
@@ -198,6 +210,10 @@ class EnvClient::StepStream::Impl {
   std::string env_id;
   grpc::ClientContext context;
   std::unique_ptr<grpc::ClientReaderWriter<v1::StepRequest, v1::StepResponse>> stream;
+  // Reused from step to step, so neither the wire message's bytes nor the result reallocate.
+  v1::StepRequest request;
+  v1::StepResponse response;
+  sim::StepResult result;
   bool finished = false;
 
   [[noreturn]] void FinishAndThrow() {
@@ -221,19 +237,18 @@ EnvClient::StepStream::~StepStream() {
   }
 }
 
-sim::StepResult EnvClient::StepStream::Step(int action) {
+const sim::StepResult& EnvClient::StepStream::Step(int action) {
   if (impl_->finished) {
     throw EnvClientError(RpcCode::kFailedPrecondition, "StepStream", impl_->address,
                          "the stream for env_id '" + impl_->env_id + "' is already finished");
   }
-  v1::StepRequest request;
-  request.set_env_id(impl_->env_id);
-  request.set_action(action);
-  if (!impl_->stream->Write(request)) impl_->FinishAndThrow();
-  v1::StepResponse response;
-  if (!impl_->stream->Read(&response)) impl_->FinishAndThrow();
+  impl_->request.set_env_id(impl_->env_id);
+  impl_->request.set_action(action);
+  if (!impl_->stream->Write(impl_->request)) impl_->FinishAndThrow();
+  if (!impl_->stream->Read(&impl_->response)) impl_->FinishAndThrow();
   try {
-    return wire::StepResultFromProto(response);
+    wire::StepResultFromProto(impl_->response, impl_->result);
+    return impl_->result;
   } catch (const std::invalid_argument& error) {
     throw EnvClientError(RpcCode::kDataLoss, "StepStream", impl_->address, error.what());
   }
@@ -276,14 +291,14 @@ RemoteEnvironment::~RemoteEnvironment() {
 const std::string& RemoteEnvironment::address() const { return client_->options().address; }
 
 const sim::Observation& RemoteEnvironment::Reset(std::optional<std::uint64_t> seed) {
-  observation_ = client_->Reset(env_id_, seed);
-  return observation_;
+  client_->Reset(env_id_, seed, result_.observation);
+  result_.info = sim::StepInfo{};
+  return result_.observation;
 }
 
-sim::StepResult RemoteEnvironment::Step(int action) {
-  sim::StepResult result = client_->Step(env_id_, action);
-  observation_ = result.observation;
-  return result;
+const sim::StepResult& RemoteEnvironment::Step(int action) {
+  client_->Step(env_id_, action, result_);
+  return result_;
 }
 
 void RemoteEnvironment::Close() {

@@ -118,6 +118,10 @@ class EnvClient {
   CreatedEnv CreateEnv(const EnvRequest& request);
   sim::Observation Reset(const std::string& env_id, std::optional<std::uint64_t> seed = std::nullopt);
   sim::StepResult Step(const std::string& env_id, int action);
+  // The same, parsed straight into a caller's buffer (its capacity reused): what a caller that
+  // steps in a loop uses. On an error `into` is unchanged.
+  void Reset(const std::string& env_id, std::optional<std::uint64_t> seed, sim::Observation& into);
+  void Step(const std::string& env_id, int action, sim::StepResult& into);
   void CloseEnv(const std::string& env_id);
   // The scene from above (FAILED_PRECONDITION before the instance's first Reset). With
   // `camera_view_png`, also the PNG of a robot bridge's camera view there (empty for the simulator).
@@ -129,7 +133,8 @@ class EnvClient {
     ~StepStream();  // half-closes and finishes the stream
     StepStream(const StepStream&) = delete;
     StepStream& operator=(const StepStream&) = delete;
-    sim::StepResult Step(int action);
+    // The result is the stream's own buffer, valid until its next Step.
+    const sim::StepResult& Step(int action);
     // Ends the stream; throws EnvClientError when the server ended it with an error.
     void Finish();
 
@@ -162,16 +167,16 @@ class RemoteEnvironment : public sim::EnvironmentInterface {
 
   const sim::Observation& Reset(std::optional<std::uint64_t> seed = std::nullopt) override;
   // Throws EnvClientError: INVALID_ARGUMENT for a bad action, FAILED_PRECONDITION before the
-  // first Reset or after done.
-  sim::StepResult Step(int action) override;
-  const sim::Observation& observation() const { return observation_; }
+  // first Reset or after done. The response is parsed straight into the held result.
+  const sim::StepResult& Step(int action) override;
+  const sim::Observation& observation() const { return result_.observation; }
   void Close();  // idempotent
 
  private:
   std::shared_ptr<EnvClient> client_;
   std::string env_id_;
   sim::EnvSpec spec_;
-  sim::Observation observation_;
+  sim::StepResult result_;  // the last Reset's observation or Step's result, returned by reference
   bool closed_ = false;
 };
 

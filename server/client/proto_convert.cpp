@@ -18,11 +18,7 @@ void ObservationToProto(const sim::Observation& observation, v1::Observation* ou
                 observation.data.size() * sizeof(float));
 }
 
-sim::Observation ObservationFromProto(const v1::Observation& proto) {
-  sim::Observation observation;
-  observation.channels = static_cast<int>(proto.channels());
-  observation.height = static_cast<int>(proto.height());
-  observation.width = static_cast<int>(proto.width());
+void ObservationFromProto(const v1::Observation& proto, sim::Observation& out) {
   const std::size_t expected_bytes = static_cast<std::size_t>(proto.channels()) * proto.height() *
                                      proto.width() * sizeof(float);
   if (proto.data().size() != expected_bytes) {
@@ -31,9 +27,11 @@ sim::Observation ObservationFromProto(const v1::Observation& proto) {
                                 std::to_string(proto.height()) + ", " + std::to_string(proto.width()) +
                                 "] needs " + std::to_string(expected_bytes));
   }
-  observation.data.resize(expected_bytes / sizeof(float));
-  if (expected_bytes > 0) std::memcpy(observation.data.data(), proto.data().data(), expected_bytes);
-  return observation;
+  out.channels = static_cast<int>(proto.channels());
+  out.height = static_cast<int>(proto.height());
+  out.width = static_cast<int>(proto.width());
+  out.data.resize(expected_bytes / sizeof(float));
+  if (expected_bytes > 0) std::memcpy(out.data.data(), proto.data().data(), expected_bytes);
 }
 
 void SpecToProto(const sim::EnvSpec& spec, v1::EnvSpec* out) {
@@ -90,10 +88,9 @@ void StepResultToProto(const sim::StepResult& result, v1::StepResponse* out) {
   StepInfoToProto(result.info, out->mutable_info());
 }
 
-sim::StepResult StepResultFromProto(const v1::StepResponse& proto) {
-  sim::StepResult result;
-  result.observation = ObservationFromProto(proto.observation());
-  sim::StepInfo& info = result.info;
+void StepResultFromProto(const v1::StepResponse& proto, sim::StepResult& out) {
+  ObservationFromProto(proto.observation(), out.observation);
+  sim::StepInfo& info = out.info;
   const v1::StepInfo& wire = proto.info();
   info.reward = proto.reward();
   info.done = proto.done();
@@ -110,7 +107,6 @@ sim::StepResult StepResultFromProto(const v1::StepResponse& proto) {
   info.inactivity = wire.inactivity();
   info.physics_steps = wire.physics_steps();
   info.steps = wire.steps();
-  return result;
 }
 
 namespace {

@@ -329,7 +329,7 @@ void RunStep(EnvInstance& instance, const std::atomic<bool>& all_stopped, std::i
              v1::StepResponse* response) {
   HostedInstance& hosted = BeginCall(instance, all_stopped);
   const auto start = std::chrono::steady_clock::now();
-  const sim::StepResult result = hosted.Step(static_cast<int>(action));
+  const sim::StepResult& result = hosted.Step(static_cast<int>(action));
   response->set_server_step_ms(
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   wire::StepResultToProto(result, response);

@@ -34,7 +34,7 @@ const sim::Observation& SimulationInstance::Reset(std::optional<std::uint64_t> s
   return environment_->Reset(seed);
 }
 
-sim::StepResult SimulationInstance::Step(int action) { return environment_->Step(action); }
+const sim::StepResult& SimulationInstance::Step(int action) { return environment_->Step(action); }
 
 InstanceScene SimulationInstance::Scene() const {
   if (!environment_->episode_started()) {

@@ -99,15 +99,15 @@ class Environment::Impl {
     robot_field_version_ = kNoVersion;
     Observe();
     RefreshFieldsAndState();
-    info_ = StepInfo{};
+    result_.info = StepInfo{};
     inactivity_ = 0;
     active_ = true;
     reset_once_ = true;
     timings_.total_ms = MillisecondsSince(start);
-    return observation_;
+    return result_.observation;
   }
 
-  StepResult Step(int action) {
+  const StepResult& Step(int action) {
     if (action < 0 || action >= spec_.num_actions) {
       throw InvalidActionError("Environment::Step: action " + std::to_string(action) + " is outside [0, " +
                                std::to_string(spec_.num_actions) + ")");
@@ -117,7 +117,7 @@ class Environment::Impl {
     timings_ = StepTimings{};
     const auto start = Clock::now();
     StepInfo info;
-    info.steps = info_.steps + 1;
+    info.steps = result_.info.steps + 1;
 
     // Plan.
     const Pose2 initial = world_->RobotPose();
@@ -192,12 +192,12 @@ class Environment::Impl {
     end.completed_segments_m = completed_segments_m;
     end.turn_rad = HeadingDifference(initial.heading_rad, world_->RobotPose().heading_rad);
     for (int c = 0; c < world_->num_cubes(); ++c) end.remaining_cubes += world_->CubeRemoved(c) ? 0 : 1;
-    FinishStepInfo(config_, info_, end, inactivity_, info);
+    FinishStepInfo(config_, result_.info, end, inactivity_, info);
     info.physics_steps = physics_steps;
-    info_ = info;
+    result_.info = info;
     active_ = !info.done;
     timings_.total_ms = MillisecondsSince(start);
-    return StepResult{observation_, info_};
+    return result_;
   }
 
   // --- mirror hooks -------------------------------------------------------------------------
@@ -241,7 +241,7 @@ class Environment::Impl {
     RequireWorld("UpdateMapsFromCurrentPoses");
     Observe();
     RefreshFieldsAndState();
-    return observation_;
+    return result_.observation;
   }
 
   void DriveRobotWithVelocity(double forward_m_per_s, double turn_rad_per_s, double duration_s) {
@@ -286,8 +286,8 @@ class Environment::Impl {
   const EnvConfig config_;
   const EnvSpec spec_;
   std::unique_ptr<World> world_;
-  Observation observation_;
-  StepInfo info_;
+  // The last Reset's or Step's observation and info: Step returns it, Reset its observation.
+  StepResult result_;
   StepTimings timings_;
   bool active_ = false;
   bool reset_once_ = false;
@@ -343,7 +343,7 @@ class Environment::Impl {
       if (NeedsReceptacleField()) EnsureReceptacleField();
     }
     ScopedTimer timer(timings_.mapping_ms);
-    state_builder_.Build(robot, maps_, &robot_field_, &receptacle_field_, observation_);
+    state_builder_.Build(robot, maps_, &robot_field_, &receptacle_field_, result_.observation);
   }
 
   // Turns, then advances, towards each waypoint in turn (SPEC §5).
@@ -425,15 +425,15 @@ const EnvConfig& Environment::config() const { return impl_->config_; }
 const EnvSpec& Environment::spec() const { return impl_->spec_; }
 const Observation& Environment::Reset(std::optional<std::uint64_t> seed) { return impl_->Reset(seed); }
 const Observation& Environment::ResetToScene(const ExplicitScene& scene) { return impl_->ResetToScene(scene); }
-StepResult Environment::Step(int action) { return impl_->Step(action); }
+const StepResult& Environment::Step(int action) { return impl_->Step(action); }
 void Environment::SetAbandonFlag(const std::atomic<bool>* flag) {
   impl_->abandon_ = flag;
   if (impl_->world_) impl_->world_->SetAbandonFlag(flag);
 }
-const Observation& Environment::observation() const { return impl_->observation_; }
+const Observation& Environment::observation() const { return impl_->result_.observation; }
 bool Environment::episode_active() const { return impl_->active_; }
 bool Environment::episode_started() const { return impl_->reset_once_; }
-const StepInfo& Environment::last_info() const { return impl_->info_; }
+const StepInfo& Environment::last_info() const { return impl_->result_.info; }
 const StepTimings& Environment::last_timings() const { return impl_->timings_; }
 SceneSnapshot Environment::Scene() const { return impl_->Scene(); }
 

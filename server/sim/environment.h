@@ -2,8 +2,8 @@
 // read the state. The same object serves the gRPC server, the learner's in-process actors and
 // the robot bridge's mirror (through the mirror hooks at the bottom).
 //
-// Thread safety: one Environment must be used by one thread at a time; distinct Environments
-// may run in parallel threads (each owns its Bullet world and its own EGL context).
+// Threads: the rule of every environment (environment_interface.h); distinct Environments share
+// nothing (each owns its Bullet world and its own EGL context).
 #pragma once
 
 #include <atomic>
@@ -100,7 +100,9 @@ class Environment : public EnvironmentInterface {
 
   // Throws InvalidActionError for an action outside [0, num_actions) and EpisodeStateError before
   // the first Reset or after the episode ended; the environment is unchanged in both cases.
-  StepResult Step(int action) override;
+  // The result is the environment's own (its observation() and last_info()), valid until the
+  // next Reset, ResetToScene, Step or mirror hook that updates the maps.
+  const StepResult& Step(int action) override;
 
   // While `*flag` is true, Reset and Step throw StepAbandonedError at their next physics step.
   // The flag may be raised from any thread; it must outlive the environment (null = none).

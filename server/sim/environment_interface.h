@@ -58,16 +58,23 @@ struct StepResult {
   StepInfo info;
 };
 
+// Threads: an environment is used by one thread at a time, and that may be any thread (nothing
+// in it is tied to the thread that made it; docs/ARCHITECTURE.md, "Threads"). Distinct
+// environments may run in parallel.
 class EnvironmentInterface {
  public:
   virtual ~EnvironmentInterface() = default;
 
   virtual const EnvSpec& spec() const = 0;
+  // Both return the environment's own buffers, not copies: a result stays valid, and unchanged,
+  // until the next Reset or Step on the same environment (copy what must outlive that). The
+  // 147 KB observation is the step's hot data, so no layer copies it on the way through.
+  //
   // Starts a new episode; an implementation that cannot choose its layout (a real room) ignores
   // the seed and says so.
   virtual const Observation& Reset(std::optional<std::uint64_t> seed = std::nullopt) = 0;
   // Throws InvalidActionError (environment.h) for an action outside [0, num_actions).
-  virtual StepResult Step(int action) = 0;
+  virtual const StepResult& Step(int action) = 0;
 };
 
 }  // namespace sam::sim

@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
     env.Reset(seed);
     reset_ms.push_back(env.last_timings().total_ms);
     for (int s = 0; s < steps; ++s) {
-      const sam::sim::StepResult result = env.Step(random_action(action_random));
+      const sam::sim::StepResult& result = env.Step(random_action(action_random));
       const sam::sim::StepTimings& t = env.last_timings();
       step_ms.push_back(t.total_ms);
       physics_ms.push_back(t.physics_ms);

@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
         const auto waypoints = env.PlanAction(action).waypoints_m;
         path.insert(path.end(), waypoints.begin() + 1, waypoints.end() - 1);
       }
-      const sam::sim::StepResult result = env.Step(action);
+      const sam::sim::StepResult& result = env.Step(action);
       const auto& info = result.info;
       path.push_back(env.Scene().robot.position());
       std::snprintf(name, sizeof(name), "/step%04d_scene.png", step);

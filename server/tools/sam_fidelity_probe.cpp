@@ -38,7 +38,7 @@ Json StepRecord(Environment& env, int action) {
   const sam::sim::SceneSnapshot before = env.Scene();
   const double cpu_start_ms = ThreadCpuMs();
   const auto wall_start = std::chrono::steady_clock::now();
-  const sam::sim::StepResult result = env.Step(action);
+  const sam::sim::StepResult& result = env.Step(action);
   const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count();
   const double cpu_ms = ThreadCpuMs() - cpu_start_ms;
   const sam::sim::SceneSnapshot after = env.Scene();

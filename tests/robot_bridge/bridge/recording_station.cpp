@@ -23,7 +23,7 @@ const sim::Observation& RecordingStation::Reset(sim::Environment& mirror, const 
   return mirror.Reset(0);
 }
 
-sim::StepResult RecordingStation::Step(sim::Environment& mirror, int action, const bridge::StopSignal& stop) {
+const sim::StepResult& RecordingStation::Step(sim::Environment& mirror, int action, const bridge::StopSignal& stop) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(drive_s_);
   log_->SetDriving(true);
   while (!stop.raised() && std::chrono::steady_clock::now() < until) {

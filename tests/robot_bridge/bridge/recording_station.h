@@ -48,7 +48,7 @@ class RecordingStation final : public bridge::StationHardware {
 
   void StopRobot(const std::string& cause) override { log_->RecordStop(cause); }
   const sim::Observation& Reset(sim::Environment& mirror, const bridge::StopSignal& stop) override;
-  sim::StepResult Step(sim::Environment& mirror, int action, const bridge::StopSignal& stop) override;
+  const sim::StepResult& Step(sim::Environment& mirror, int action, const bridge::StopSignal& stop) override;
   std::string CameraViewPng() const override { return "camera view of a recording station"; }
 
   RobotLog& log() const { return *log_; }
