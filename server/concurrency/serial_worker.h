@@ -1,6 +1,7 @@
-// One thread that runs submitted tasks in order. Everything that belongs to one simulation
-// instance runs on its worker, so the instance (its EGL context, its Bullet world) is only ever
-// touched by one thread; distinct workers run in parallel.
+// One thread that runs submitted tasks in order. Everything that belongs to one instance runs on
+// its worker, so the instance's calls run in order and one at a time without a lock of their
+// own; distinct workers run in parallel. (An environment is tied to no thread:
+// environment_interface.h; the worker is for the order, not for the EGL context.)
 #pragma once
 
 #include <condition_variable>

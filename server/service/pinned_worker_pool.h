@@ -1,6 +1,6 @@
-// A fixed set of worker threads, each with its own FIFO queue. Work for one simulation instance
-// always goes to the same worker, so an instance's requests run in order on one thread (its
-// EGL context and Bullet world never change threads), while distinct instances run in parallel.
+// A fixed set of worker threads, each with its own FIFO queue. Work for one instance always goes
+// to the same worker, so an instance's requests run in order and one at a time (serial_worker.h),
+// while distinct instances run in parallel on at most num_workers threads.
 #pragma once
 
 #include <future>

@@ -1,7 +1,7 @@
 // Headless OpenGL through EGL. One EGL display per process (surfaceless Mesa on a CPU machine,
 // the EGL device platform where only that exists, e.g. NVIDIA); one OpenGL 3.3 core context per
-// camera, made current only for the duration of a render, so an environment may be stepped from
-// any thread as long as one thread at a time uses it.
+// camera, made current only for the duration of a render and released after it, so the context
+// ties its camera to no thread (the threading rule: environment_interface.h).
 #pragma once
 
 #include <stdexcept>

@@ -212,7 +212,7 @@ class Environment::Impl {
     }
   }
 
-  ActionPlan PlanAction(int action) {
+  ActionPlan PlanAction(int action) const {
     RequireWorld("PlanAction");
     if (action < 0 || action >= spec_.num_actions) {
       throw InvalidActionError("Environment::PlanAction: action " + std::to_string(action) + " is outside [0, " +
@@ -322,7 +322,7 @@ class Environment::Impl {
     cspace_.AddOccupiedPixels(newly_occupied_);
   }
 
-  void EnsureRobotField(const Pose2& robot) {
+  void EnsureRobotField(const Pose2& robot) const {
     const Pixel source = cspace_.NearestFree(geometry_.PositionToPixel(robot.position()));
     if (robot_field_version_ == cspace_.version() && robot_field_.source() == source) return;
     robot_field_.Compute(cspace_.free(), source);
@@ -409,9 +409,11 @@ class Environment::Impl {
   OverheadMap maps_;
   ConfigurationSpace cspace_;
   StateBuilder state_builder_;
-  ShortestPathField robot_field_;
+  // A cache: the field from the robot is a function of the configuration space and the robot's
+  // pixel, refilled when either changed, so the const PlanAction may refill it.
+  mutable ShortestPathField robot_field_;
+  mutable std::uint64_t robot_field_version_ = kNoVersion;
   ShortestPathField receptacle_field_;
-  std::uint64_t robot_field_version_ = kNoVersion;
   std::uint64_t receptacle_field_version_ = kNoVersion;
   int inactivity_ = 0;
   std::vector<CubeRenderPose> cubes_for_render_;

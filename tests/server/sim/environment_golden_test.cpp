@@ -12,7 +12,9 @@
 #include <cstring>
 #include <iomanip>
 #include <sstream>
+#include <functional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "server/sim/config.h"
@@ -82,19 +84,28 @@ constexpr std::uint64_t kSeeds[] = {3, 8};
 constexpr int kSpatialActions[] = {24 * 96 + 48, 60 * 96 + 20, 10 * 96 + 85, 48 * 96 + 5, 40 * 96 + 60, 90 * 96 + 90};
 constexpr int kSteeringActions[] = {0, 5, 17, 9, 3, 12};
 
-Hashes Run(const EnvConfig& config) {
+// Runs one environment call; the default runs it on the calling thread.
+using CallRunner = std::function<void(const std::function<void()>&)>;
+
+void OnThisThread(const std::function<void()>& call) { call(); }
+
+Hashes Run(const EnvConfig& config, const CallRunner& run_call = OnThisThread) {
   Environment environment(config);
   EnvironmentInterface& env = environment;  // through the interface every user sees
   const bool steering = config.use_steering_commands;
   Hashes hashes;
   for (std::uint64_t seed : kSeeds) {
-    hashes.observations.push_back(HashObservation(env.Reset(seed)));
+    run_call([&] { hashes.observations.push_back(HashObservation(env.Reset(seed))); });
     const auto& actions = steering ? kSteeringActions : kSpatialActions;
     for (int action : actions) {
-      const StepResult& result = env.Step(action);
-      hashes.observations.push_back(HashObservation(result.observation));
-      hashes.infos.push_back(HashInfo(result.info));
-      if (result.info.done) break;
+      bool done = false;
+      run_call([&] {
+        const StepResult& result = env.Step(action);
+        hashes.observations.push_back(HashObservation(result.observation));
+        hashes.infos.push_back(HashInfo(result.info));
+        done = result.info.done;
+      });
+      if (done) break;
     }
   }
   return hashes;
@@ -207,6 +218,16 @@ TEST(EnvironmentGolden, SteeringEuclideanVariant) {
         0xfb0950fcb6ae519aULL, 0x4d7626e95054af40ULL, 0x9a746868f568f339ULL,
         0x80f0e1384dfc4a75ULL, 0xe57036fb683d1328ULL, 0x6da640376f240de7ULL,
     }});
+}
+
+// The threading rule (docs/ARCHITECTURE.md, "Threads"): an environment may be called from any
+// thread, one at a time. Every call here runs on a new thread, none on the one that built it.
+TEST(EnvironmentGolden, CallsFromChangingThreadsGiveTheSameBytes) {
+  const EnvConfig config = PresetConfig("SmallColumns");
+  const Hashes on_one_thread = Run(config);
+  const Hashes on_changing_threads = Run(config, [](const std::function<void()>& call) { std::thread(call).join(); });
+  EXPECT_EQ(on_changing_threads.observations, on_one_thread.observations);
+  EXPECT_EQ(on_changing_threads.infos, on_one_thread.infos);
 }
 
 TEST(EnvironmentGolden, TheHashSeesOneFloat) {
