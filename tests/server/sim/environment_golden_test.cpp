@@ -89,7 +89,7 @@ using CallRunner = std::function<void(const std::function<void()>&)>;
 
 void OnThisThread(const std::function<void()>& call) { call(); }
 
-Hashes Run(const EnvConfig& config, const CallRunner& run_call = OnThisThread) {
+Hashes RunEpisodes(const EnvConfig& config, const CallRunner& run_call = OnThisThread) {
   Environment environment(config);
   EnvironmentInterface& env = environment;  // through the interface every user sees
   const bool steering = config.use_steering_commands;
@@ -118,7 +118,7 @@ std::string Listing(const std::vector<std::uint64_t>& values) {
 }
 
 void ExpectHashes(const EnvConfig& config, const Hashes& expected) {
-  const Hashes actual = Run(config);
+  const Hashes actual = RunEpisodes(config);
   EXPECT_EQ(actual.observations, expected.observations) << "observations: {" << Listing(actual.observations) << "}";
   EXPECT_EQ(actual.infos, expected.infos) << "infos: {" << Listing(actual.infos) << "}";
 }
@@ -224,8 +224,8 @@ TEST(EnvironmentGolden, SteeringEuclideanVariant) {
 // thread, one at a time. Every call here runs on a new thread, none on the one that built it.
 TEST(EnvironmentGolden, CallsFromChangingThreadsGiveTheSameBytes) {
   const EnvConfig config = PresetConfig("SmallColumns");
-  const Hashes on_one_thread = Run(config);
-  const Hashes on_changing_threads = Run(config, [](const std::function<void()>& call) { std::thread(call).join(); });
+  const Hashes on_one_thread = RunEpisodes(config);
+  const Hashes on_changing_threads = RunEpisodes(config, [](const std::function<void()>& call) { std::thread(call).join(); });
   EXPECT_EQ(on_changing_threads.observations, on_one_thread.observations);
   EXPECT_EQ(on_changing_threads.infos, on_one_thread.infos);
 }
