@@ -65,7 +65,8 @@ class Environment::Impl {
         receptacle_(ReceptacleCenter(config_.room_length, config_.room_width)),
         maps_(geometry_),
         cspace_(geometry_, config_.room_length, config_.room_width),
-        state_builder_(config_, geometry_, receptacle_) {}
+        state_builder_(config_, geometry_, receptacle_),
+        cube_rewards_(config_, receptacle_) {}
 
   const Observation& Reset(std::optional<std::uint64_t> seed) {
     timings_ = StepTimings{};
@@ -129,19 +130,12 @@ class Environment::Impl {
       plan = PlanWaypoints(config_, initial, blade_target, cspace_, &robot_field_);
     }
 
-    // Distances of the cubes before moving, over the configuration space of the step's start.
-    std::vector<std::optional<double>> initial_distances(world_->num_cubes());
-    std::optional<ConfigurationSpace> start_cspace;
+    // The cubes' partial-reward distances before anything moves (rewards.h).
     if (config_.use_shortest_path_partial_rewards && config_.partial_rewards_scale != 0.0) {
       ScopedTimer timer(timings_.paths_ms);
       EnsureReceptacleField();
-      start_cspace = cspace_;
     }
-    for (int c = 0; c < world_->num_cubes() && config_.partial_rewards_scale != 0.0; ++c) {
-      if (world_->CubeRemoved(c)) continue;
-      initial_distances[c] = CubeDistanceToReceptacle_m(config_, world_->CubePose(c).pose.position(), receptacle_,
-                                                        start_cspace ? &*start_cspace : nullptr, &receptacle_field_);
-    }
+    cube_rewards_.Start(CubesInPlay(), cspace_, receptacle_field_);
 
     // Drive along the waypoints. An abandoned step leaves the world mid-action: the episode ends.
     double distance_m = 0.0;
@@ -157,37 +151,18 @@ class Environment::Impl {
     }
 
     // Cubes: out of play, partial rewards, delivered.
-    double reward = 0.0;
-    for (int c = 0; c < world_->num_cubes(); ++c) {
-      if (world_->CubeRemoved(c)) continue;
-      if (CubeOutOfPlay(world_->CubePose(c).z_m)) {
-        world_->RemoveCube(c);
-        ++info.cubes_out_of_play;
-      }
-    }
-    if (config_.partial_rewards_scale != 0.0) {
-      for (int c = 0; c < world_->num_cubes(); ++c) {
-        if (world_->CubeRemoved(c) || !initial_distances[c]) continue;
-        const auto final_distance = CubeDistanceToReceptacle_m(config_, world_->CubePose(c).pose.position(), receptacle_,
-                                                               start_cspace ? &*start_cspace : nullptr, &receptacle_field_);
-        if (final_distance) reward += config_.partial_rewards_scale * (*initial_distances[c] - *final_distance);
-      }
-    }
-    for (int c = 0; c < world_->num_cubes(); ++c) {
-      if (world_->CubeRemoved(c)) continue;
-      if (CubeInReceptacle(world_->CubePose(c).pose.position(), config_.room_length, config_.room_width)) {
-        world_->RemoveCube(c);
-        ++info.cubes;
-        reward += 1.0;
-      }
-    }
+    const CubeStepOutcome cubes = cube_rewards_.Finish(CubesInPlay(), cspace_, receptacle_field_);
+    for (int c : cubes.out_of_play) world_->RemoveCube(c);
+    for (int c : cubes.delivered) world_->RemoveCube(c);
+    info.cubes_out_of_play = static_cast<int>(cubes.out_of_play.size());
+    info.cubes = static_cast<int>(cubes.delivered.size());
 
     Observe();
     RefreshFieldsAndState();
 
     // Bookkeeping.
     StepEnd end;
-    end.cube_reward = reward;
+    end.cube_reward = cubes.reward;
     end.distance_m = distance_m;
     end.completed_segments_m = completed_segments_m;
     end.turn_rad = HeadingDifference(initial.heading_rad, world_->RobotPose().heading_rad);
@@ -301,6 +276,16 @@ class Environment::Impl {
     return config_.use_shortest_path_to_receptacle_channel || config_.use_shortest_path_partial_rewards;
   }
 
+  const std::vector<CubeInPlay>& CubesInPlay() {
+    cubes_in_play_.clear();
+    for (int c = 0; c < world_->num_cubes(); ++c) {
+      if (world_->CubeRemoved(c)) continue;
+      const BodyPose3 pose = world_->CubePose(c);
+      cubes_in_play_.push_back(CubeInPlay{c, pose.pose.position(), pose.z_m});
+    }
+    return cubes_in_play_;
+  }
+
   // Renders the camera at the robot's pose and adds the view to the maps.
   void Observe() {
     const Pose2 robot = world_->RobotPose();
@@ -319,6 +304,7 @@ class Environment::Impl {
     ScopedTimer timer(timings_.mapping_ms);
     newly_occupied_.clear();
     maps_.Integrate(*image, newly_occupied_);
+    if (!newly_occupied_.empty()) cube_rewards_.BeforeConfigurationSpaceChanges(cspace_);
     cspace_.AddOccupiedPixels(newly_occupied_);
   }
 
@@ -416,7 +402,9 @@ class Environment::Impl {
   ShortestPathField receptacle_field_;
   std::uint64_t receptacle_field_version_ = kNoVersion;
   int inactivity_ = 0;
+  StepCubeRewards cube_rewards_;
   std::vector<CubeRenderPose> cubes_for_render_;
+  std::vector<CubeInPlay> cubes_in_play_;
   std::vector<Pixel> newly_occupied_;
 };
 

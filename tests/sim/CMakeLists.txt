@@ -13,7 +13,7 @@ add_test(NAME sim.tools COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_test.sh
          $<TARGET_FILE:sam_env_tool> $<TARGET_FILE:sam_bench_env>)
 
 # Tests kept beside the module path they cover (tests/server/sim/<module>_test.cpp).
-foreach(module environment_golden)
+foreach(module environment_golden rewards)
   set(target sim_${module}_test)
   add_executable(${target} ${SAM_SOURCE_ROOT}/tests/server/sim/${module}_test.cpp)
   target_include_directories(${target} PRIVATE ${SAM_SOURCE_ROOT})
