@@ -65,7 +65,8 @@ class Environment::Impl {
         receptacle_(ReceptacleCenter(config_.room_length, config_.room_width)),
         maps_(geometry_),
         cspace_(geometry_, config_.room_length, config_.room_width),
-        state_builder_(config_, geometry_, receptacle_) {}
+        state_builder_(config_, geometry_, receptacle_),
+        cube_rewards_(config_, receptacle_) {}
 
   const Observation& Reset(std::optional<std::uint64_t> seed) {
     timings_ = StepTimings{};
@@ -99,15 +100,15 @@ class Environment::Impl {
     robot_field_version_ = kNoVersion;
     Observe();
     RefreshFieldsAndState();
-    info_ = StepInfo{};
+    result_.info = StepInfo{};
     inactivity_ = 0;
     active_ = true;
     reset_once_ = true;
     timings_.total_ms = MillisecondsSince(start);
-    return observation_;
+    return result_.observation;
   }
 
-  StepResult Step(int action) {
+  const StepResult& Step(int action) {
     if (action < 0 || action >= spec_.num_actions) {
       throw InvalidActionError("Environment::Step: action " + std::to_string(action) + " is outside [0, " +
                                std::to_string(spec_.num_actions) + ")");
@@ -117,7 +118,7 @@ class Environment::Impl {
     timings_ = StepTimings{};
     const auto start = Clock::now();
     StepInfo info;
-    info.steps = info_.steps + 1;
+    info.steps = result_.info.steps + 1;
 
     // Plan.
     const Pose2 initial = world_->RobotPose();
@@ -129,19 +130,12 @@ class Environment::Impl {
       plan = PlanWaypoints(config_, initial, blade_target, cspace_, &robot_field_);
     }
 
-    // Distances of the cubes before moving, over the configuration space of the step's start.
-    std::vector<std::optional<double>> initial_distances(world_->num_cubes());
-    std::optional<ConfigurationSpace> start_cspace;
+    // The cubes' partial-reward distances before anything moves (rewards.h).
     if (config_.use_shortest_path_partial_rewards && config_.partial_rewards_scale != 0.0) {
       ScopedTimer timer(timings_.paths_ms);
       EnsureReceptacleField();
-      start_cspace = cspace_;
     }
-    for (int c = 0; c < world_->num_cubes() && config_.partial_rewards_scale != 0.0; ++c) {
-      if (world_->CubeRemoved(c)) continue;
-      initial_distances[c] = CubeDistanceToReceptacle_m(config_, world_->CubePose(c).pose.position(), receptacle_,
-                                                        start_cspace ? &*start_cspace : nullptr, &receptacle_field_);
-    }
+    cube_rewards_.Start(CubesInPlay(), cspace_, receptacle_field_);
 
     // Drive along the waypoints. An abandoned step leaves the world mid-action: the episode ends.
     double distance_m = 0.0;
@@ -157,47 +151,28 @@ class Environment::Impl {
     }
 
     // Cubes: out of play, partial rewards, delivered.
-    double reward = 0.0;
-    for (int c = 0; c < world_->num_cubes(); ++c) {
-      if (world_->CubeRemoved(c)) continue;
-      if (CubeOutOfPlay(world_->CubePose(c).z_m)) {
-        world_->RemoveCube(c);
-        ++info.cubes_out_of_play;
-      }
-    }
-    if (config_.partial_rewards_scale != 0.0) {
-      for (int c = 0; c < world_->num_cubes(); ++c) {
-        if (world_->CubeRemoved(c) || !initial_distances[c]) continue;
-        const auto final_distance = CubeDistanceToReceptacle_m(config_, world_->CubePose(c).pose.position(), receptacle_,
-                                                               start_cspace ? &*start_cspace : nullptr, &receptacle_field_);
-        if (final_distance) reward += config_.partial_rewards_scale * (*initial_distances[c] - *final_distance);
-      }
-    }
-    for (int c = 0; c < world_->num_cubes(); ++c) {
-      if (world_->CubeRemoved(c)) continue;
-      if (CubeInReceptacle(world_->CubePose(c).pose.position(), config_.room_length, config_.room_width)) {
-        world_->RemoveCube(c);
-        ++info.cubes;
-        reward += 1.0;
-      }
-    }
+    const CubeStepOutcome cubes = cube_rewards_.Finish(CubesInPlay(), cspace_, receptacle_field_);
+    for (int c : cubes.out_of_play) world_->RemoveCube(c);
+    for (int c : cubes.delivered) world_->RemoveCube(c);
+    info.cubes_out_of_play = static_cast<int>(cubes.out_of_play.size());
+    info.cubes = static_cast<int>(cubes.delivered.size());
 
     Observe();
     RefreshFieldsAndState();
 
     // Bookkeeping.
     StepEnd end;
-    end.cube_reward = reward;
+    end.cube_reward = cubes.reward;
     end.distance_m = distance_m;
     end.completed_segments_m = completed_segments_m;
     end.turn_rad = HeadingDifference(initial.heading_rad, world_->RobotPose().heading_rad);
     for (int c = 0; c < world_->num_cubes(); ++c) end.remaining_cubes += world_->CubeRemoved(c) ? 0 : 1;
-    FinishStepInfo(config_, info_, end, inactivity_, info);
+    FinishStepInfo(config_, result_.info, end, inactivity_, info);
     info.physics_steps = physics_steps;
-    info_ = info;
+    result_.info = info;
     active_ = !info.done;
     timings_.total_ms = MillisecondsSince(start);
-    return StepResult{observation_, info_};
+    return result_;
   }
 
   // --- mirror hooks -------------------------------------------------------------------------
@@ -212,7 +187,7 @@ class Environment::Impl {
     }
   }
 
-  ActionPlan PlanAction(int action) {
+  ActionPlan PlanAction(int action) const {
     RequireWorld("PlanAction");
     if (action < 0 || action >= spec_.num_actions) {
       throw InvalidActionError("Environment::PlanAction: action " + std::to_string(action) + " is outside [0, " +
@@ -241,7 +216,7 @@ class Environment::Impl {
     RequireWorld("UpdateMapsFromCurrentPoses");
     Observe();
     RefreshFieldsAndState();
-    return observation_;
+    return result_.observation;
   }
 
   void DriveRobotWithVelocity(double forward_m_per_s, double turn_rad_per_s, double duration_s) {
@@ -286,8 +261,8 @@ class Environment::Impl {
   const EnvConfig config_;
   const EnvSpec spec_;
   std::unique_ptr<World> world_;
-  Observation observation_;
-  StepInfo info_;
+  // The last Reset's or Step's observation and info: Step returns it, Reset its observation.
+  StepResult result_;
   StepTimings timings_;
   bool active_ = false;
   bool reset_once_ = false;
@@ -299,6 +274,16 @@ class Environment::Impl {
   bool NeedsRobotField() const { return config_.use_shortest_path_channel || config_.use_shortest_path_movement; }
   bool NeedsReceptacleField() const {
     return config_.use_shortest_path_to_receptacle_channel || config_.use_shortest_path_partial_rewards;
+  }
+
+  const std::vector<CubeInPlay>& CubesInPlay() {
+    cubes_in_play_.clear();
+    for (int c = 0; c < world_->num_cubes(); ++c) {
+      if (world_->CubeRemoved(c)) continue;
+      const BodyPose3 pose = world_->CubePose(c);
+      cubes_in_play_.push_back(CubeInPlay{c, pose.pose.position(), pose.z_m});
+    }
+    return cubes_in_play_;
   }
 
   // Renders the camera at the robot's pose and adds the view to the maps.
@@ -319,10 +304,11 @@ class Environment::Impl {
     ScopedTimer timer(timings_.mapping_ms);
     newly_occupied_.clear();
     maps_.Integrate(*image, newly_occupied_);
+    if (!newly_occupied_.empty()) cube_rewards_.BeforeConfigurationSpaceChanges(cspace_);
     cspace_.AddOccupiedPixels(newly_occupied_);
   }
 
-  void EnsureRobotField(const Pose2& robot) {
+  void EnsureRobotField(const Pose2& robot) const {
     const Pixel source = cspace_.NearestFree(geometry_.PositionToPixel(robot.position()));
     if (robot_field_version_ == cspace_.version() && robot_field_.source() == source) return;
     robot_field_.Compute(cspace_.free(), source);
@@ -343,7 +329,7 @@ class Environment::Impl {
       if (NeedsReceptacleField()) EnsureReceptacleField();
     }
     ScopedTimer timer(timings_.mapping_ms);
-    state_builder_.Build(robot, maps_, &robot_field_, &receptacle_field_, observation_);
+    state_builder_.Build(robot, maps_, &robot_field_, &receptacle_field_, result_.observation);
   }
 
   // Turns, then advances, towards each waypoint in turn.
@@ -409,12 +395,16 @@ class Environment::Impl {
   OverheadMap maps_;
   ConfigurationSpace cspace_;
   StateBuilder state_builder_;
-  ShortestPathField robot_field_;
+  // A cache: the field from the robot is a function of the configuration space and the robot's
+  // pixel, refilled when either changed, so the const PlanAction may refill it.
+  mutable ShortestPathField robot_field_;
+  mutable std::uint64_t robot_field_version_ = kNoVersion;
   ShortestPathField receptacle_field_;
-  std::uint64_t robot_field_version_ = kNoVersion;
   std::uint64_t receptacle_field_version_ = kNoVersion;
   int inactivity_ = 0;
+  StepCubeRewards cube_rewards_;
   std::vector<CubeRenderPose> cubes_for_render_;
+  std::vector<CubeInPlay> cubes_in_play_;
   std::vector<Pixel> newly_occupied_;
 };
 
@@ -425,15 +415,15 @@ const EnvConfig& Environment::config() const { return impl_->config_; }
 const EnvSpec& Environment::spec() const { return impl_->spec_; }
 const Observation& Environment::Reset(std::optional<std::uint64_t> seed) { return impl_->Reset(seed); }
 const Observation& Environment::ResetToScene(const ExplicitScene& scene) { return impl_->ResetToScene(scene); }
-StepResult Environment::Step(int action) { return impl_->Step(action); }
+const StepResult& Environment::Step(int action) { return impl_->Step(action); }
 void Environment::SetAbandonFlag(const std::atomic<bool>* flag) {
   impl_->abandon_ = flag;
   if (impl_->world_) impl_->world_->SetAbandonFlag(flag);
 }
-const Observation& Environment::observation() const { return impl_->observation_; }
+const Observation& Environment::observation() const { return impl_->result_.observation; }
 bool Environment::episode_active() const { return impl_->active_; }
 bool Environment::episode_started() const { return impl_->reset_once_; }
-const StepInfo& Environment::last_info() const { return impl_->info_; }
+const StepInfo& Environment::last_info() const { return impl_->result_.info; }
 const StepTimings& Environment::last_timings() const { return impl_->timings_; }
 SceneSnapshot Environment::Scene() const { return impl_->Scene(); }
 

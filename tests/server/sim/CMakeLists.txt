@@ -6,6 +6,7 @@ add_executable(sam_server_sim_tests
   config_table_test.cpp
   config_test.cpp
   configuration_space_test.cpp
+  environment_golden_test.cpp
   environment_test.cpp
   explicit_scene_test.cpp
   layout_test.cpp
