@@ -48,7 +48,8 @@ TEST(ProtoConvert, ObservationsTravelAsLittleEndianFloat32BytesInChwOrder) {
   ObservationToProto(with_two, &proto);
   EXPECT_EQ(std::memcmp(proto.data().data() + 23 * 4, two, 4), 0);
 
-  const sim::Observation back = ObservationFromProto(proto);
+  sim::Observation back;
+  ObservationFromProto(proto, back);
   EXPECT_EQ(back.channels, 2);
   EXPECT_EQ(back.height, 3);
   EXPECT_EQ(back.width, 4);
@@ -62,7 +63,8 @@ TEST(ProtoConvert, AnEmptyObservationRoundTrips) {
   v1::Observation proto;
   ObservationToProto(sim::Observation{}, &proto);
   EXPECT_TRUE(proto.data().empty());
-  const sim::Observation back = ObservationFromProto(proto);
+  sim::Observation back;
+  ObservationFromProto(proto, back);
   EXPECT_EQ(back.channels, 0);
   EXPECT_TRUE(back.data.empty());
 }
@@ -73,8 +75,10 @@ TEST(ProtoConvert, ObservationBytesThatDoNotFitTheShapeAreRefusedNamingBoth) {
   proto.set_height(2);
   proto.set_width(2);
   proto.set_data(std::string(7, '\0'));
+  sim::Observation out;
+  out.data = {1.0f};
   try {
-    ObservationFromProto(proto);
+    ObservationFromProto(proto, out);
     FAIL() << "7 bytes for a [1, 2, 2] observation were accepted";
   } catch (const std::invalid_argument& error) {
     const std::string message = error.what();
@@ -82,6 +86,7 @@ TEST(ProtoConvert, ObservationBytesThatDoNotFitTheShapeAreRefusedNamingBoth) {
     EXPECT_NE(message.find("[1, 2, 2]"), std::string::npos) << message;
     EXPECT_NE(message.find("needs 16"), std::string::npos) << message;
   }
+  EXPECT_EQ(out.data, std::vector<float>{1.0f}) << "a refused observation leaves the buffer as it was";
 }
 
 TEST(ProtoConvert, SpecsRoundTripEveryFieldForBothActionKinds) {
@@ -190,7 +195,8 @@ TEST(ProtoConvert, StepResultsRoundTripEveryFieldWithRewardDoneAndTruncatedBesid
   EXPECT_EQ(proto.info().cubes_out_of_play(), IntLimits::min());
   EXPECT_EQ(proto.info().steps(), -1);
   EXPECT_EQ(proto.observation().data().size(), step.observation.data.size() * 4);
-  const sim::StepResult back = StepResultFromProto(proto);
+  sim::StepResult back;
+  StepResultFromProto(proto, back);
   ExpectSameInfo(back.info, step.info);
   ASSERT_EQ(back.observation.data.size(), step.observation.data.size());
   EXPECT_EQ(std::memcmp(back.observation.data.data(), step.observation.data.data(), step.observation.data.size() * 4), 0);
@@ -203,7 +209,8 @@ TEST(ProtoConvert, StepResultsRoundTripEveryFieldWithRewardDoneAndTruncatedBesid
   opposite.info.ministeps = -Limits::max();
   v1::StepResponse again;
   StepResultToProto(opposite, &again);
-  sim::StepResult opposite_back = StepResultFromProto(again);
+  sim::StepResult opposite_back;
+  StepResultFromProto(again, opposite_back);
   EXPECT_TRUE(std::isnan(opposite_back.info.reward));
   opposite.info.reward = opposite_back.info.reward = 0.0;  // NaN equals nothing
   ExpectSameInfo(opposite_back.info, opposite.info);
