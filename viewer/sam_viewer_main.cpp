@@ -1,15 +1,15 @@
 // sam_viewer: watch and drive one instance of any sam.v1 server in a browser. Flags only; the
 // session is viewer/viewer_session.h, the HTTP side viewer/viewer_http.h.
-#include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <csignal>
 #include <iostream>
 #include <thread>
 
-#include "learner/vector_env/server_flags.h"
 #include "learner/q_networks/torchscript_policy.h"
+#include "learner/vector_env/server_flags.h"
 #include "server/cli/exit_codes.h"
 #include "viewer/viewer_http.h"
 
@@ -31,10 +31,13 @@ int main(int argc, char** argv) {
   app.add_option("--env", options.request.env_name, "preset to create (default: the server's --env)");
   app.add_option("--seed", seed, "seed of the first episode");
   app.add_option("--model", model, "policy.pt (TorchScript) for the greedy action, the Q map and running");
-  app.add_option("--device", device, "where the model runs: cpu, cuda or auto")->check(CLI::IsMember({"auto", "cpu", "cuda"}));
+  app.add_option("--device", device, "where the model runs: cpu, cuda or auto")
+      ->check(CLI::IsMember({"auto", "cpu", "cuda"}));
   app.add_option("--host", host, "address the page is served on; 127.0.0.1 = this machine only");
-  app.add_option("--port", port, "HTTP port; 0 = any free port (printed in the ready line)")->check(CLI::Range(0, 65535));
-  app.add_option("--run-interval", run_interval_ms, "milliseconds between two steps while running")->check(CLI::NonNegativeNumber);
+  app.add_option("--port", port, "HTTP port; 0 = any free port (printed in the ready line)")
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--run-interval", run_interval_ms, "milliseconds between two steps while running")
+      ->check(CLI::NonNegativeNumber);
   connection_flags.AddTo(app);
   if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   try {
@@ -45,7 +48,8 @@ int main(int argc, char** argv) {
     viewer::ViewerSession session(client, options);
     if (!model.empty()) {
       const auto& spec = session.spec();
-      session.SetModel(std::make_unique<learner::TorchScriptPolicy>(model, spec.channels, spec.height, spec.width, device),
+      session.SetModel(std::make_unique<learner::TorchScriptPolicy>(model, spec.channels, spec.height, spec.width,
+                                                                    device),
                        model);
     }
     viewer::ViewerHttpServer http(session, host, port);

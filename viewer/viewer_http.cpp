@@ -37,8 +37,8 @@ httplib::Server::Handler Answer(Handler handler) {
     try {
       handler(request, response);
     } catch (const nlohmann::json::exception& error) {
-      SendJson(response, {{"error", {{"code", "INVALID_ARGUMENT"}, {"message", std::string("bad JSON: ") + error.what()}}}},
-               400);
+      SendJson(response,
+               {{"error", {{"code", "INVALID_ARGUMENT"}, {"message", std::string("bad JSON: ") + error.what()}}}}, 400);
     } catch (const std::exception& error) {
       SendJson(response, {{"error", ErrorJson(error)}}, HttpStatusOf(error));
     }
@@ -75,52 +75,57 @@ class ViewerHttpServer::Impl {
 
   void Routes() {
     server.Get("/", Answer([](const httplib::Request&, httplib::Response& response) {
-      response.set_content(ViewerPage(), "text/html; charset=utf-8");
-    }));
+                 response.set_content(ViewerPage(), "text/html; charset=utf-8");
+               }));
     server.Get("/api/state", Answer([this](const httplib::Request&, httplib::Response& response) {
-      SendJson(response, session.State());
-    }));
-    server.Get(R"(/api/channel/(\d+)\.png)", Answer([this](const httplib::Request& request, httplib::Response& response) {
-      SendPng(response, session.ChannelPng(std::stoi(request.matches[1].str())));
-    }));
+                 SendJson(response, session.State());
+               }));
+    server.Get(R"(/api/channel/(\d+)\.png)",
+               Answer([this](const httplib::Request& request, httplib::Response& response) {
+                 SendPng(response, session.ChannelPng(std::stoi(request.matches[1].str())));
+               }));
     server.Get("/api/scene.png", Answer([this](const httplib::Request&, httplib::Response& response) {
-      SendPng(response, session.ScenePng());
-    }));
+                 SendPng(response, session.ScenePng());
+               }));
     server.Get("/api/qmap.png", Answer([this](const httplib::Request&, httplib::Response& response) {
-      SendPng(response, session.QMapPng());
-    }));
+                 SendPng(response, session.QMapPng());
+               }));
     server.Get("/api/camera.png", Answer([this](const httplib::Request&, httplib::Response& response) {
-      const std::string png = session.CameraPng();
-      if (png.empty()) throw ViewerError("NOT_FOUND", "the server sends no camera view (only a robot bridge does)");
-      response.set_header("Cache-Control", "no-store");
-      response.set_content(png, "image/png");
-    }));
+                 const std::string png = session.CameraPng();
+                 if (png.empty())
+                   throw ViewerError("NOT_FOUND", "the server sends no camera view (only a robot bridge does)");
+                 response.set_header("Cache-Control", "no-store");
+                 response.set_content(png, "image/png");
+               }));
     server.Post("/api/step", Answer([this](const httplib::Request& request, httplib::Response& response) {
-      const nlohmann::json body = JsonBody(request);
-      if (body.contains("pixel")) {
-        const auto& pixel = body.at("pixel");
-        if (!pixel.is_array() || pixel.size() != 2) throw ViewerError("INVALID_ARGUMENT", "pixel is [row, col]");
-        SendJson(response, session.StepPixel(pixel.at(0).get<int>(), pixel.at(1).get<int>()));
-      } else if (body.contains("action")) {
-        SendJson(response, session.Step(body.at("action").get<int>()));
-      } else if (body.value("greedy", false)) {
-        SendJson(response, session.StepGreedy());
-      } else if (body.contains("steer")) {
-        SendJson(response, session.StepSteer(SteerNamed(body.at("steer").get<std::string>())));
-      } else {
-        throw ViewerError("INVALID_ARGUMENT", R"(step with {"action": N}, {"pixel": [row, col]}, {"greedy": true} or {"steer": "left"})");
-      }
-    }));
+                  const nlohmann::json body = JsonBody(request);
+                  if (body.contains("pixel")) {
+                    const auto& pixel = body.at("pixel");
+                    if (!pixel.is_array() || pixel.size() != 2)
+                      throw ViewerError("INVALID_ARGUMENT", "pixel is [row, col]");
+                    SendJson(response, session.StepPixel(pixel.at(0).get<int>(), pixel.at(1).get<int>()));
+                  } else if (body.contains("action")) {
+                    SendJson(response, session.Step(body.at("action").get<int>()));
+                  } else if (body.value("greedy", false)) {
+                    SendJson(response, session.StepGreedy());
+                  } else if (body.contains("steer")) {
+                    SendJson(response, session.StepSteer(SteerNamed(body.at("steer").get<std::string>())));
+                  } else {
+                    throw ViewerError(
+                        "INVALID_ARGUMENT",
+                        R"(step with {"action": N}, {"pixel": [row, col]}, {"greedy": true} or {"steer": "left"})");
+                  }
+                }));
     server.Post("/api/reset", Answer([this](const httplib::Request& request, httplib::Response& response) {
-      const nlohmann::json body = JsonBody(request);
-      std::optional<std::uint64_t> seed;
-      if (body.contains("seed") && !body.at("seed").is_null()) seed = body.at("seed").get<std::uint64_t>();
-      SendJson(response, session.Reset(seed));
-    }));
+                  const nlohmann::json body = JsonBody(request);
+                  std::optional<std::uint64_t> seed;
+                  if (body.contains("seed") && !body.at("seed").is_null()) seed = body.at("seed").get<std::uint64_t>();
+                  SendJson(response, session.Reset(seed));
+                }));
     server.Post("/api/run", Answer([this](const httplib::Request& request, httplib::Response& response) {
-      session.SetRunning(JsonBody(request).at("on").get<bool>());
-      SendJson(response, session.State());
-    }));
+                  session.SetRunning(JsonBody(request).at("on").get<bool>());
+                  SendJson(response, session.State());
+                }));
   }
 };
 

@@ -44,7 +44,8 @@ nlohmann::json ErrorJson(const std::exception& error) {
   if (const auto* rpc = dynamic_cast<const client::EnvClientError*>(&error)) {
     return {{"code", client::RpcCodeName(rpc->code())}, {"message", rpc->server_message()}, {"rpc", rpc->rpc()}};
   }
-  if (const auto* own = dynamic_cast<const ViewerError*>(&error)) return {{"code", own->code()}, {"message", own->what()}};
+  if (const auto* own = dynamic_cast<const ViewerError*>(&error))
+    return {{"code", own->code()}, {"message", own->what()}};
   return {{"code", "INTERNAL"}, {"message", error.what()}};
 }
 
@@ -117,7 +118,8 @@ nlohmann::json ViewerSession::Step(int action) {
 nlohmann::json ViewerSession::StepPixel(int row, int col) {
   return Guarded([&] {
     if (spec_.action_kind != sim::ActionKind::kSpatialMap) {
-      throw ViewerError("FAILED_PRECONDITION", "this environment takes steering commands, not pixels: use the arrow keys");
+      throw ViewerError("FAILED_PRECONDITION",
+                        "this environment takes steering commands, not pixels: use the arrow keys");
     }
     if (row < 0 || row >= spec_.height || col < 0 || col >= spec_.width) {
       throw ViewerError("INVALID_ARGUMENT", "pixel (" + std::to_string(row) + ", " + std::to_string(col) +
@@ -135,7 +137,8 @@ nlohmann::json ViewerSession::StepGreedy() {
 nlohmann::json ViewerSession::StepSteer(Steer steer) {
   return Guarded([&] {
     if (spec_.action_kind != sim::ActionKind::kSteeringCommands) {
-      throw ViewerError("FAILED_PRECONDITION", "this environment takes pixels of the spatial action map: click the state");
+      throw ViewerError("FAILED_PRECONDITION",
+                        "this environment takes pixels of the spatial action map: click the state");
     }
     return StepLocked(SteeringAction(steer, spec_.num_actions), "steer");
   });
@@ -150,7 +153,8 @@ nlohmann::json ViewerSession::Reset(std::optional<std::uint64_t> seed) {
 
 void ViewerSession::SetRunning(bool on) {
   Guarded([&] {
-    if (on && !model_) throw ViewerError("FAILED_PRECONDITION", "running needs a model: start sam_viewer with --model policy.pt");
+    if (on && !model_)
+      throw ViewerError("FAILED_PRECONDITION", "running needs a model: start sam_viewer with --model policy.pt");
     if (on && done_) throw ViewerError("FAILED_PRECONDITION", "the episode is over: reset first");
     running_ = on;
   });
@@ -256,7 +260,9 @@ const std::vector<float>& ViewerSession::QValuesLocked() {
 }
 
 int ViewerSession::GreedyActionLocked() {
-  if (!model_) throw ViewerError("FAILED_PRECONDITION", "the greedy action needs a model: start sam_viewer with --model policy.pt");
+  if (!model_)
+    throw ViewerError("FAILED_PRECONDITION",
+                      "the greedy action needs a model: start sam_viewer with --model policy.pt");
   const auto& q = QValuesLocked();
   return learner::Argmax(q.data(), static_cast<int>(q.size()));
 }
@@ -267,7 +273,8 @@ nlohmann::json ViewerSession::StateLocked() {
                          {"width", spec_.width},
                          {"channel_names", spec_.channel_names},
                          {"num_actions", spec_.num_actions},
-                         {"action_kind", spec_.action_kind == sim::ActionKind::kSpatialMap ? "spatial_map" : "steering"}};
+                         {"action_kind",
+                          spec_.action_kind == sim::ActionKind::kSpatialMap ? "spatial_map" : "steering"}};
   nlohmann::json state = {{"server", address()},
                           {"env_id", env_id_},
                           {"env_name", options_.request.env_name},

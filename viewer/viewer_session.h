@@ -38,10 +38,10 @@ class ViewerError : public std::runtime_error {
 };
 
 struct SessionOptions {
-  client::EnvRequest request;               // preset (empty = the server's default) and overrides
-  std::optional<std::uint64_t> seed;        // of the first episode; later resets take their own
+  client::EnvRequest request;                   // preset (empty = the server's default) and overrides
+  std::optional<std::uint64_t> seed;            // of the first episode; later resets take their own
   std::chrono::milliseconds run_interval{100};  // pause between two steps of the run loop
-  int picture_scale = 4;                    // screen pixels per state pixel in the channel and Q pictures
+  int picture_scale = 4;                        // screen pixels per state pixel in the channel and Q pictures
 };
 
 enum class Steer { kLeft, kForward, kRight, kBack };
@@ -108,11 +108,11 @@ class ViewerSession {
   std::optional<int> last_action_;
   std::string last_action_how_;  // "pixel", "greedy", "steer", "action", "run"
   bool done_ = false;
-  std::uint64_t version_ = 0;    // counts observations: the page reloads pictures when it changes
+  std::uint64_t version_ = 0;  // counts observations: the page reloads pictures when it changes
   std::uint64_t episode_ = 0;
   std::optional<std::uint64_t> episode_seed_;
-  int total_steps_ = 0;          // steps through this viewer, all episodes
-  nlohmann::json last_error_;    // null or {code, message, rpc}
+  int total_steps_ = 0;        // steps through this viewer, all episodes
+  nlohmann::json last_error_;  // null or {code, message, rpc}
 
   // Scene (GetScene) of the current observation; unavailable once the server says UNIMPLEMENTED.
   bool scene_supported_ = true;

@@ -10,9 +10,9 @@
 namespace sam::learner {
 
 struct ConfigSources {
-  std::string env_name;                 // preset ("SmallEmpty", ...); empty = SmallEmpty
-  std::string config_path;              // experiment YAML; empty = none
-  std::vector<std::string> overrides;   // "key=value"
+  std::string env_name;                // preset ("SmallEmpty", ...); empty = SmallEmpty
+  std::string config_path;             // experiment YAML; empty = none
+  std::vector<std::string> overrides;  // "key=value"
 };
 
 LearnerConfig LoadConfig(const ConfigSources& sources);  // throws LearnerConfigError

@@ -106,10 +106,12 @@ std::string Where(const std::string& path, const YAML::Mark& mark) {
 }
 
 void RequirePositive(std::string_view key, double value) {
-  if (!(value > 0)) throw LearnerConfigError("config key '" + std::string(key) + "' must be > 0, got " + FormatDouble(value));
+  if (!(value > 0))
+    throw LearnerConfigError("config key '" + std::string(key) + "' must be > 0, got " + FormatDouble(value));
 }
 void RequireNonNegative(std::string_view key, double value) {
-  if (!(value >= 0)) throw LearnerConfigError("config key '" + std::string(key) + "' must be >= 0, got " + FormatDouble(value));
+  if (!(value >= 0))
+    throw LearnerConfigError("config key '" + std::string(key) + "' must be >= 0, got " + FormatDouble(value));
 }
 
 }  // namespace
@@ -145,8 +147,8 @@ void ApplyYamlFile(LearnerConfig& config, const std::string& path) {
   }
   if (root.IsNull()) return;
   if (!root.IsMap()) {
-    throw LearnerConfigError("config file '" + path + "' must be a mapping of key: value (" +
-                             Where(path, root.Mark()) + ")");
+    throw LearnerConfigError("config file '" + path + "' must be a mapping of key: value (" + Where(path, root.Mark()) +
+                             ")");
   }
   for (const auto& entry : root) {
     const std::string key = entry.first.as<std::string>();
@@ -182,11 +184,13 @@ void Validate(const LearnerConfig& config) {
   RequirePositive("batch_size", config.batch_size);
   RequirePositive("num_input_channels", config.num_input_channels);
   if (!(config.discount_factor > 0 && config.discount_factor <= 1)) {
-    throw LearnerConfigError("config key 'discount_factor' must be in (0, 1], got " + FormatDouble(config.discount_factor));
+    throw LearnerConfigError("config key 'discount_factor' must be in (0, 1], got " +
+                             FormatDouble(config.discount_factor));
   }
   RequireNonNegative("exploration_timesteps", config.exploration_timesteps);
   if (!(config.final_exploration >= 0 && config.final_exploration <= 1)) {
-    throw LearnerConfigError("config key 'final_exploration' must be in [0, 1], got " + FormatDouble(config.final_exploration));
+    throw LearnerConfigError("config key 'final_exploration' must be in [0, 1], got " +
+                             FormatDouble(config.final_exploration));
   }
   if (config.grad_norm_clipping) RequirePositive("grad_norm_clipping", *config.grad_norm_clipping);
   RequirePositive("learning_rate", config.learning_rate);

@@ -53,12 +53,12 @@ struct LearnerConfig {
   std::string checkpoints_dir = "checkpoints";
 
   // --- Ours -----------------------------------------------------------------------------------
-  std::string network = "paper";       // "paper" (ResNet-18 widths) or "small" (CPU-sized)
+  std::string network = "paper";  // "paper" (ResNet-18 widths) or "small" (CPU-sized)
   double momentum = 0.9;
-  int updates_per_transition = 1;      // gradient steps per stored transition once learning
-  std::uint64_t seed = 0;              // network init, exploration, replay sampling, episode seeds
+  int updates_per_transition = 1;        // gradient steps per stored transition once learning
+  std::uint64_t seed = 0;                // network init, exploration, replay sampling, episode seeds
   int visualization_freq_episodes = 10;  // Q-map picture to TensorBoard every N episodes
-  int log_freq_steps = 100;            // per-100-step CSV row and TensorBoard scalars
+  int log_freq_steps = 100;              // per-100-step CSV row and TensorBoard scalars
 
   // --- The environment's keys (sam::sim::ConfigKeys()) ----------------------------------------
   sim::EnvConfig env;

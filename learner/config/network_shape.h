@@ -16,10 +16,10 @@ enum class NetworkHead {
 struct NetworkShape {
   NetworkHead head = NetworkHead::kDenseActionMap;
   int input_channels = 4;
-  int stem_channels = 64;                          // 7x7 stride-2 conv
+  int stem_channels = 64;                                // 7x7 stride-2 conv
   std::array<int, 4> stage_channels{64, 128, 256, 512};  // two BasicBlocks each, all stride 1
-  std::array<int, 2> head_channels{128, 32};       // dense head: 1x1 convs before the last
-  int num_outputs = 1;                             // dense: Q channels (1); steering: commands
+  std::array<int, 2> head_channels{128, 32};             // dense head: 1x1 convs before the last
+  int num_outputs = 1;                                   // dense: Q channels (1); steering: commands
 };
 
 // size: "paper" or "small"; throws std::invalid_argument naming the size otherwise.

@@ -28,7 +28,8 @@ class EpisodeVideo::Impl {
   int frame_count = 0;
 };
 
-EpisodeVideo::EpisodeVideo(std::string path_stem, int pixels_per_metre, double frames_per_s) : impl_(std::make_unique<Impl>()) {
+EpisodeVideo::EpisodeVideo(std::string path_stem, int pixels_per_metre, double frames_per_s)
+    : impl_(std::make_unique<Impl>()) {
   impl_->stem = std::move(path_stem);
   impl_->ppm = pixels_per_metre;
   impl_->fps = frames_per_s;

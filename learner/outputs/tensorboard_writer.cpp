@@ -20,7 +20,9 @@ void Varint(std::string& out, std::uint64_t value) {
   }
   out.push_back(static_cast<char>(value));
 }
-void Tag(std::string& out, int field, int wire_type) { Varint(out, (static_cast<std::uint64_t>(field) << 3) | wire_type); }
+void Tag(std::string& out, int field, int wire_type) {
+  Varint(out, (static_cast<std::uint64_t>(field) << 3) | wire_type);
+}
 void Bytes(std::string& out, int field, const void* data, std::size_t size) {
   Tag(out, field, 2);
   Varint(out, size);
@@ -102,9 +104,8 @@ TensorBoardWriter::TensorBoardWriter(const std::string& directory) {
   char host[256] = "localhost";
   gethostname(host, sizeof(host) - 1);
   const double now = WallTimeNow();
-  path_ = (std::filesystem::path(directory) /
-           ("events.out.tfevents." + std::to_string(static_cast<std::int64_t>(now)) + "." + host + "." +
-            std::to_string(getpid())))
+  path_ = (std::filesystem::path(directory) / ("events.out.tfevents." + std::to_string(static_cast<std::int64_t>(now)) +
+                                               "." + host + "." + std::to_string(getpid())))
               .string();
   out_.open(path_, std::ios::binary | std::ios::app);
   if (!out_) throw std::runtime_error("cannot create TensorBoard event file '" + path_ + "'");

@@ -15,8 +15,8 @@ class TensorBoardWriter {
   // Creates `directory` and a new event file in it. Throws std::runtime_error naming the path.
   explicit TensorBoardWriter(const std::string& directory);
   void AddScalar(const std::string& tag, double value, std::int64_t step);
-  void AddPngImage(const std::string& tag, const std::vector<unsigned char>& png, int height, int width,
-                   int channels, std::int64_t step);
+  void AddPngImage(const std::string& tag, const std::vector<unsigned char>& png, int height, int width, int channels,
+                   std::int64_t step);
   void Flush();
   const std::string& path() const { return path_; }
 

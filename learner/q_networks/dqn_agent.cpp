@@ -17,8 +17,8 @@ class DqnAgent::Impl {
         online((torch::manual_seed(settings.init_seed), QNetwork(settings.network))),
         target(QNetwork(settings.network)),
         optimizer(online->parameters(), torch::optim::SGDOptions(settings.learning_rate)
-                                             .momentum(settings.momentum)
-                                             .weight_decay(settings.weight_decay)) {
+                                            .momentum(settings.momentum)
+                                            .weight_decay(settings.weight_decay)) {
     online->to(device);
     target->to(device);
     CopyOnlineToTarget();
@@ -34,8 +34,7 @@ class DqnAgent::Impl {
 
   torch::Tensor Input(const float* data, int count, const DqnSettings& settings) const {
     return torch::from_blob(const_cast<float*>(data),
-                            {count, settings.network.input_channels, settings.height, settings.width},
-                            torch::kFloat32)
+                            {count, settings.network.input_channels, settings.height, settings.width}, torch::kFloat32)
         .to(device);
   }
 
@@ -66,19 +65,22 @@ TrainStepStats DqnAgent::TrainStep(const TransitionBatch& batch) {
   auto options = torch::TensorOptions().dtype(torch::kFloat32);
   torch::Tensor states = impl_->Input(batch.states.data(), n, settings_);
   torch::Tensor next_states = impl_->Input(batch.next_states.data(), n, settings_);
-  torch::Tensor actions = torch::from_blob(const_cast<std::int64_t*>(batch.actions.data()), {n}, torch::kInt64).to(impl_->device);
+  torch::Tensor actions =
+      torch::from_blob(const_cast<std::int64_t*>(batch.actions.data()), {n}, torch::kInt64).to(impl_->device);
   torch::Tensor rewards = torch::from_blob(const_cast<float*>(batch.rewards.data()), {n}, options).to(impl_->device);
-  torch::Tensor ministeps = torch::from_blob(const_cast<float*>(batch.ministeps.data()), {n}, options).to(impl_->device);
-  torch::Tensor nonterminal = torch::from_blob(const_cast<float*>(batch.nonterminal.data()), {n}, options).to(impl_->device);
+  torch::Tensor ministeps =
+      torch::from_blob(const_cast<float*>(batch.ministeps.data()), {n}, options).to(impl_->device);
+  torch::Tensor nonterminal =
+      torch::from_blob(const_cast<float*>(batch.nonterminal.data()), {n}, options).to(impl_->device);
 
   torch::Tensor targets;
   {
     torch::NoGradGuard no_grad;
     torch::Tensor q_target_next = impl_->target->forward(next_states).reshape({n, -1});
-    torch::Tensor q_online_next = settings_.use_double_dqn ? impl_->online->forward(next_states).reshape({n, -1})
-                                                           : q_target_next;
-    targets = DqnTargets(rewards, ministeps, nonterminal, q_online_next, q_target_next,
-                         settings_.discount_factor, settings_.use_double_dqn);
+    torch::Tensor q_online_next =
+        settings_.use_double_dqn ? impl_->online->forward(next_states).reshape({n, -1}) : q_target_next;
+    targets = DqnTargets(rewards, ministeps, nonterminal, q_online_next, q_target_next, settings_.discount_factor,
+                         settings_.use_double_dqn);
   }
   torch::Tensor q = impl_->online->forward(states).reshape({n, -1});
   torch::Tensor loss = ChosenActionLoss(q, actions, targets);

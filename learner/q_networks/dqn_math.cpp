@@ -2,9 +2,9 @@
 
 namespace sam::learner {
 
-torch::Tensor DqnTargets(const torch::Tensor& rewards, const torch::Tensor& ministeps,
-                         const torch::Tensor& nonterminal, const torch::Tensor& q_online_next,
-                         const torch::Tensor& q_target_next, double discount_factor, bool double_dqn) {
+torch::Tensor DqnTargets(const torch::Tensor& rewards, const torch::Tensor& ministeps, const torch::Tensor& nonterminal,
+                         const torch::Tensor& q_online_next, const torch::Tensor& q_target_next, double discount_factor,
+                         bool double_dqn) {
   torch::NoGradGuard no_grad;
   torch::Tensor next_values;
   if (double_dqn) {

@@ -9,9 +9,9 @@ namespace sam::learner {
 // r + discount^ministeps * Q_target(s', argmax_a Q_online(s', a)) for nonterminal transitions,
 // r for terminal ones. With double_dqn false: r + discount^ministeps * max_a Q_target(s', a).
 // q_*_next: (N, A); rewards, ministeps, nonterminal: (N,).
-torch::Tensor DqnTargets(const torch::Tensor& rewards, const torch::Tensor& ministeps,
-                         const torch::Tensor& nonterminal, const torch::Tensor& q_online_next,
-                         const torch::Tensor& q_target_next, double discount_factor, bool double_dqn);
+torch::Tensor DqnTargets(const torch::Tensor& rewards, const torch::Tensor& ministeps, const torch::Tensor& nonterminal,
+                         const torch::Tensor& q_online_next, const torch::Tensor& q_target_next, double discount_factor,
+                         bool double_dqn);
 
 // Huber (smooth L1, beta 1) loss between Q(s, a) of the chosen actions and the targets,
 // averaged over the batch. q: (N, A); actions: (N,) int64; targets: (N,) (not differentiated).

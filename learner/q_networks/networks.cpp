@@ -4,8 +4,7 @@ namespace sam::learner {
 namespace {
 
 torch::nn::Conv2d Conv(int in, int out, int kernel, int stride, int padding, bool bias) {
-  return torch::nn::Conv2d(
-      torch::nn::Conv2dOptions(in, out, kernel).stride(stride).padding(padding).bias(bias));
+  return torch::nn::Conv2d(torch::nn::Conv2dOptions(in, out, kernel).stride(stride).padding(padding).bias(bias));
 }
 
 }  // namespace

@@ -18,7 +18,8 @@ namespace {
 
 std::string ParameterName(const std::string& dotted) {
   std::string name = dotted;
-  for (char& c : name) if (c == '.') c = '_';
+  for (char& c : name)
+    if (c == '.') c = '_';
   return name;
 }
 
@@ -85,7 +86,8 @@ TorchScriptPolicy::TorchScriptPolicy(const std::string& path, int channels, int 
   // Our words first; LibTorch's own message (a C++ stack of its internals) only as a last line.
   std::error_code ignored;
   if (!std::filesystem::exists(path, ignored)) {
-    throw std::invalid_argument("model '" + path + "' does not exist; give the policy.pt that sam_learner wrote "
+    throw std::invalid_argument("model '" + path +
+                                "' does not exist; give the policy.pt that sam_learner wrote "
                                 "in its run folder (runs/<run>/policy.pt)");
   }
   if (std::filesystem::is_directory(path, ignored)) {
@@ -96,8 +98,10 @@ TorchScriptPolicy::TorchScriptPolicy(const std::string& path, int channels, int 
   } catch (const c10::Error& error) {
     std::string detail = error.what_without_backtrace();
     detail = detail.substr(0, detail.find('\n'));
-    throw std::invalid_argument("model '" + path + "' is not a TorchScript policy (a policy.pt written by "
-                                "sam_learner, or any torch.jit module mapping 1xCxHxW states to Q values): " + detail);
+    throw std::invalid_argument("model '" + path +
+                                "' is not a TorchScript policy (a policy.pt written by "
+                                "sam_learner, or any torch.jit module mapping 1xCxHxW states to Q values): " +
+                                detail);
   }
   impl_->module.eval();
   // One forward on zeros tells the number of actions (pixels or commands).

@@ -160,9 +160,7 @@ void ReplayBuffer::DecodeFrame(FrameId id, float* out) const {
   for (int c = 0; c < shape_.channels; ++c) {
     float* channel = out + c * plane;
     switch (frame.encodings[c]) {
-      case Encoding::kTemplate:
-        std::memcpy(channel, template_.data() + c * plane, plane * sizeof(float));
-        break;
+      case Encoding::kTemplate: std::memcpy(channel, template_.data() + c * plane, plane * sizeof(float)); break;
       case Encoding::kEighths:
         for (std::size_t i = 0; i < plane; ++i) channel[i] = static_cast<float>(raw[offset + i]) / 8.0f;
         offset += plane;
@@ -194,8 +192,12 @@ void ReplayBuffer::Sample(int batch_size, std::mt19937_64& rng, TransitionBatch*
   const int n = size();
   for (int j = n - batch_size; j < n; ++j) {
     const int t = std::uniform_int_distribution<int>(0, j)(rng);
-    if (seen.insert(t).second) chosen.push_back(t);
-    else { seen.insert(j); chosen.push_back(j); }
+    if (seen.insert(t).second)
+      chosen.push_back(t);
+    else {
+      seen.insert(j);
+      chosen.push_back(j);
+    }
   }
   const std::size_t floats = shape_.floats();
   batch->size = batch_size;
@@ -217,13 +219,11 @@ void ReplayBuffer::Sample(int batch_size, std::mt19937_64& rng, TransitionBatch*
   }
 }
 
-int ReplayBuffer::frames_in_use() const {
-  return static_cast<int>(frames_.size() - free_frames_.size());
-}
+int ReplayBuffer::frames_in_use() const { return static_cast<int>(frames_.size() - free_frames_.size()); }
 
 std::size_t ReplayBuffer::bytes_in_use() const {
-  std::size_t bytes = template_.size() * sizeof(float) + transitions_.capacity() * sizeof(Transition) +
-                      frames_.size() * sizeof(Frame);
+  std::size_t bytes =
+      template_.size() * sizeof(float) + transitions_.capacity() * sizeof(Transition) + frames_.size() * sizeof(Frame);
   for (const Frame& frame : frames_) bytes += frame.bytes.capacity() + frame.encodings.capacity();
   return bytes;
 }
@@ -313,7 +313,7 @@ void ReplayBuffer::Load(std::istream& in) {
       }
       expected_raw += frame.encodings[c] == Encoding::kEighths ? plane
                       : frame.encodings[c] == Encoding::kFloat ? plane * sizeof(float)
-                                                                : 0;
+                                                               : 0;
     }
     frame.raw_size = ReadPod<std::uint64_t>(in);
     if (frame.raw_size != expected_raw) {
@@ -367,8 +367,8 @@ void ReplayBuffer::Load(std::istream& in) {
     const Transition& t = transitions[i];
     if (!valid(t.state) || (t.next_state != kNoFrame && !valid(t.next_state))) {
       fail("transition " + std::to_string(i) + " refers to frames " + std::to_string(t.state) + " -> " +
-           std::to_string(t.next_state) + "; each must be a referenced frame in [0, " + std::to_string(slots) +
-           ")" + " (the next state may also be " + std::to_string(kNoFrame) + ")");
+           std::to_string(t.next_state) + "; each must be a referenced frame in [0, " + std::to_string(slots) + ")" +
+           " (the next state may also be " + std::to_string(kNoFrame) + ")");
     }
     if (t.action < 0 || !std::isfinite(t.reward) || !std::isfinite(t.ministeps) || t.ministeps < 0) {
       fail("transition " + std::to_string(i) + " has action " + std::to_string(t.action) + ", reward " +

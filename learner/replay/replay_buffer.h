@@ -42,12 +42,12 @@ struct Transition {
 struct TransitionBatch {
   int size = 0;
   ObservationShape shape;
-  std::vector<float> states;        // size * shape.floats()
-  std::vector<float> next_states;   // size * shape.floats(); zeros where terminal
+  std::vector<float> states;       // size * shape.floats()
+  std::vector<float> next_states;  // size * shape.floats(); zeros where terminal
   std::vector<std::int64_t> actions;
   std::vector<float> rewards;
   std::vector<float> ministeps;
-  std::vector<float> nonterminal;   // 1 = bootstrap from next_states, 0 = episode ended
+  std::vector<float> nonterminal;  // 1 = bootstrap from next_states, 0 = episode ended
 };
 
 class ReplayBuffer {

@@ -15,9 +15,9 @@ namespace sam::learner {
 struct SlotState {
   bool needs_reset = true;
   std::uint64_t episode_seed = 0;
-  std::int64_t episodes_started = 0;   // on this slot; feeds the next episode's seed
-  std::vector<int> episode_actions;    // actions since the reset, to replay on resume
-  FrameId current_frame = kNoFrame;    // held reference to the current observation
+  std::int64_t episodes_started = 0;  // on this slot; feeds the next episode's seed
+  std::vector<int> episode_actions;   // actions since the reset, to replay on resume
+  FrameId current_frame = kNoFrame;   // held reference to the current observation
   double episode_reward = 0.0;
   int episode_cubes = 0;
   double episode_distance_m = 0.0;

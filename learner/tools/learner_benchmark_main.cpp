@@ -45,12 +45,12 @@ int main(int argc, char** argv) try {
     const auto t1 = std::chrono::steady_clock::now();
     for (int i = 0; i < steps; ++i) agent.QValues(batch.states.data(), 1);
     const auto t2 = std::chrono::steady_clock::now();
-    std::printf("{\"network\": \"%s\", \"device\": \"%s\", \"parameters\": %lld, \"train_step_s\": %.4f, "
-                "\"forward_1_s\": %.5f, \"train_steps_per_s\": %.2f}\n",
-                size.c_str(), agent.device_name().c_str(), static_cast<long long>(agent.parameter_count()),
-                std::chrono::duration<double>(t1 - t0).count() / steps,
-                std::chrono::duration<double>(t2 - t1).count() / steps,
-                steps / std::chrono::duration<double>(t1 - t0).count());
+    std::printf(
+        "{\"network\": \"%s\", \"device\": \"%s\", \"parameters\": %lld, \"train_step_s\": %.4f, "
+        "\"forward_1_s\": %.5f, \"train_steps_per_s\": %.2f}\n",
+        size.c_str(), agent.device_name().c_str(), static_cast<long long>(agent.parameter_count()),
+        std::chrono::duration<double>(t1 - t0).count() / steps, std::chrono::duration<double>(t2 - t1).count() / steps,
+        steps / std::chrono::duration<double>(t1 - t0).count());
     std::fflush(stdout);
   }
   return sam::cli::kExitSuccess;

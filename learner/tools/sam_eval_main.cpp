@@ -1,7 +1,7 @@
 // sam_eval: evaluates a TorchScript policy as the paper does (docs/LEARNER.md, "Evaluate"). Flags only.
-#include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -10,9 +10,9 @@
 #include <sstream>
 
 #include "learner/config/config_loading.h"
+#include "learner/q_networks/torchscript_policy.h"
 #include "learner/training/evaluation.h"
 #include "learner/vector_env/server_flags.h"
-#include "learner/q_networks/torchscript_policy.h"
 #include "learner/vector_env/vector_env.h"
 #include "server/cli/exit_codes.h"
 #include "server/files/atomic_file.h"

@@ -1,7 +1,7 @@
 // sam_learner: trains a policy (docs/LEARNER.md). Flags only; the work is in trainer.h.
-#include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <atomic>
 #include <csignal>
@@ -10,8 +10,8 @@
 #include <iostream>
 
 #include "learner/config/config_loading.h"
-#include "learner/vector_env/server_flags.h"
 #include "learner/training/trainer.h"
+#include "learner/vector_env/server_flags.h"
 #include "server/cli/exit_codes.h"
 
 namespace {
@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
   app.add_option("--set", sources.overrides, "key=value override (repeatable)");
   app.add_option("--out", options.out_dir, "run directory (default runs/<timestamp>-<experiment>)");
   app.add_option("--resume", resume_dir, "continue the run in this directory from its latest checkpoint");
-  app.add_option("--envs", options.num_envs, "in-process environment instances stepped in parallel")->check(CLI::PositiveNumber);
+  app.add_option("--envs", options.num_envs, "in-process environment instances stepped in parallel")
+      ->check(CLI::PositiveNumber);
   server_flags.AddTo(app);
   app.add_option("--device", options.device, "auto, cpu or cuda")->check(CLI::IsMember({"auto", "cpu", "cuda"}));
   app.add_option("--stop-after", options.stop_after_transitions, "stop after this many transitions (for tests)");
@@ -46,7 +47,8 @@ int main(int argc, char** argv) {
   if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   try {
     if (!resume_dir.empty()) {
-      if (!sources.config_path.empty()) throw std::invalid_argument("--resume uses the run's own config.yml; drop --config");
+      if (!sources.config_path.empty())
+        throw std::invalid_argument("--resume uses the run's own config.yml; drop --config");
       sources.config_path = (std::filesystem::path(resume_dir) / "config.yml").string();
       if (!std::filesystem::exists(sources.config_path)) {
         throw std::invalid_argument("--resume " + resume_dir + ": no config.yml there");
@@ -73,11 +75,12 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, OnInterrupt);
     std::signal(SIGTERM, OnInterrupt);
     const TrainerResult result = Train(options);
-    std::printf("{\"transitions\": %lld, \"total_transitions\": %lld, \"episodes\": %lld, \"lost_episodes\": %lld, "
-                "\"wall_s\": %.1f, \"replay_bytes_per_transition\": %.0f, \"interrupted\": %s, \"out\": \"%s\"}\n",
-                static_cast<long long>(result.transitions), static_cast<long long>(result.total_transitions),
-                static_cast<long long>(result.episodes), static_cast<long long>(result.lost_episodes), result.wall_s,
-                result.replay_bytes_per_transition, result.interrupted ? "true" : "false", options.out_dir.c_str());
+    std::printf(
+        "{\"transitions\": %lld, \"total_transitions\": %lld, \"episodes\": %lld, \"lost_episodes\": %lld, "
+        "\"wall_s\": %.1f, \"replay_bytes_per_transition\": %.0f, \"interrupted\": %s, \"out\": \"%s\"}\n",
+        static_cast<long long>(result.transitions), static_cast<long long>(result.total_transitions),
+        static_cast<long long>(result.episodes), static_cast<long long>(result.lost_episodes), result.wall_s,
+        result.replay_bytes_per_transition, result.interrupted ? "true" : "false", options.out_dir.c_str());
     return result.interrupted ? sam::cli::kExitInterrupted : sam::cli::kExitSuccess;
   } catch (const std::exception& error) {  // a bad flag or config value (LearnerConfigError, sim::ConfigError) exits 2
     spdlog::error("{}", error.what());

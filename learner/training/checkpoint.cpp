@@ -7,8 +7,8 @@
 #include <numeric>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include "learner/outputs/durable_files.h"
 #include "server/files/atomic_file.h"
@@ -21,8 +21,8 @@ constexpr const char* kManifest = "manifest.json";
 constexpr const char* kState = "state.json";
 constexpr const char* kReplay = "replay_buffer.bin";
 const std::vector<std::string>& CheckpointFiles() {
-  static const std::vector<std::string> files = {"online_network.pt", "target_network.pt", "optimizer.pt",
-                                                 kReplay, kState, "config.yml"};
+  static const std::vector<std::string> files = {
+      "online_network.pt", "target_network.pt", "optimizer.pt", kReplay, kState, "config.yml"};
   return files;
 }
 
@@ -88,7 +88,8 @@ void VerifyManifest(const fs::path& dir) {
     for (const std::string& file : CheckpointFiles()) {
       const auto& entry = manifest.at("files").at(file);
       const FileDigest listed{entry.at("bytes").get<std::uint64_t>(),
-                              static_cast<std::uint32_t>(std::stoul(entry.at("crc32c").get<std::string>(), nullptr, 16))};
+                              static_cast<std::uint32_t>(
+                                  std::stoul(entry.at("crc32c").get<std::string>(), nullptr, 16))};
       if (!fs::exists(dir / file)) throw CorruptCheckpointError(checkpoint, file, "is missing");
       const FileDigest actual = DigestFile((dir / file).string());
       if (!(actual == listed)) {
@@ -265,10 +266,9 @@ TrainingState LoadCheckpoint(const std::string& checkpoint_path, const Checkpoin
     throw CorruptCheckpointError(checkpoint_path, kState, error.what());
   }
   if (static_cast<int>(state.slots.size()) != expected.num_slots) {
-    throw std::runtime_error("checkpoint " + checkpoint_path + " was written with " +
-                             std::to_string(state.slots.size()) +
-                             " environment instances; resume with the same number (got " +
-                             std::to_string(expected.num_slots) + ")");
+    throw std::runtime_error(
+        "checkpoint " + checkpoint_path + " was written with " + std::to_string(state.slots.size()) +
+        " environment instances; resume with the same number (got " + std::to_string(expected.num_slots) + ")");
   }
   try {
     agent.Load(checkpoint_path);

@@ -2,8 +2,7 @@
 
 namespace sam::learner {
 
-LearnerStep::LearnerStep(DqnAgent& agent, ReplayBuffer& replay, const LearnerConfig& config,
-                         std::size_t loss_window)
+LearnerStep::LearnerStep(DqnAgent& agent, ReplayBuffer& replay, const LearnerConfig& config, std::size_t loss_window)
     : agent_(agent), replay_(replay), config_(config), loss_window_(loss_window) {}
 
 const std::vector<TrainStepStats>& LearnerStep::Learn(std::int64_t transition, std::mt19937_64& replay_rng) {

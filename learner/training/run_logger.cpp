@@ -16,9 +16,9 @@ RunLogger::RunLogger(const std::filesystem::path& out, const TrainingState* resu
                                                                     "distance_m", "steps", "wall_s", "lost"},
                                            keep, resumed ? resumed->episodes + resumed->lost_episodes : -1);
   steps_csv_ = std::make_unique<CsvLog>((out_ / "steps.csv").string(),
-                                        std::vector<std::string>{"timestep", "episodes", "epsilon", "loss",
-                                                                 "td_error", "q_min", "q_max", "grad_norm",
-                                                                 "steps_per_s", "cubes_per_episode_recent"},
+                                        std::vector<std::string>{"timestep", "episodes", "epsilon", "loss", "td_error",
+                                                                 "q_min", "q_max", "grad_norm", "steps_per_s",
+                                                                 "cubes_per_episode_recent"},
                                         keep);
   train_tb_ = std::make_unique<TensorBoardWriter>((out_ / "tensorboard" / "train").string());
   visual_tb_ = std::make_unique<TensorBoardWriter>((out_ / "tensorboard" / "visualization").string());

@@ -45,9 +45,15 @@ class RunLogger {
   struct Meter {
     double sum = 0.0;
     int count = 0;
-    void Add(double v) { sum += v; ++count; }
+    void Add(double v) {
+      sum += v;
+      ++count;
+    }
     double Mean() const;
-    void Reset() { sum = 0.0; count = 0; }
+    void Reset() {
+      sum = 0.0;
+      count = 0;
+    }
   };
 
   std::filesystem::path out_;

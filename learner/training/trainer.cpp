@@ -90,9 +90,10 @@ class TrainingRun {
     if (options.resume) ReplayEpisodesInProgress();
     spdlog::info("run {}: {} on {}, network '{}' ({} parameters) on {}", out_.string(), config_.experiment_name,
                  env_->Describe(), config_.network, agent_->parameter_count(), agent_->device_name());
-    spdlog::info("budget: {} random warm-up transitions (learning_starts) + {} learning transitions "
-                 "(total_timesteps, as in the authors' files) = {} transitions in all",
-                 config_.learning_starts, config_.total_timesteps, config_.total_timesteps_with_warm_up());
+    spdlog::info(
+        "budget: {} random warm-up transitions (learning_starts) + {} learning transitions "
+        "(total_timesteps, as in the authors' files) = {} transitions in all",
+        config_.learning_starts, config_.total_timesteps, config_.total_timesteps_with_warm_up());
   }
 
   TrainerResult Go() {
@@ -116,9 +117,10 @@ class TrainingRun {
     if (interrupted) {
       SaveCheckpoint((out_ / "checkpoints").string(), *agent_, *replay_, state_, config_yaml_);
       agent_->ExportPolicy((out_ / "policy.pt").string());
-      spdlog::warn("interrupted at transition {} of {}; checkpoint saved in {} (policy.pt is the policy so far); "
-                   "continue with: sam_learner --resume {}",
-                   state_.timestep, total, (out_ / "checkpoints").string(), out_.string());
+      spdlog::warn(
+          "interrupted at transition {} of {}; checkpoint saved in {} (policy.pt is the policy so far); "
+          "continue with: sam_learner --resume {}",
+          state_.timestep, total, (out_ / "checkpoints").string(), out_.string());
     }
     const bool finished = state_.timestep >= total;
     if (finished) {
@@ -140,9 +142,9 @@ class TrainingRun {
     result.total_transitions = total;
     result.interrupted = interrupted;
     for (const SlotState& slot : state_.slots) result.steps_in_progress += slot.needs_reset ? 0 : slot.episode_steps;
-    spdlog::info("run {}: {} transitions, {} episodes in {}; replay {:.0f} bytes/transition ({:.1f} MB)",
-                 out_.string(), result.transitions, result.episodes, FormatDuration(result.wall_s),
-                 result.replay_bytes_per_transition, result.replay_bytes / 1e6);
+    spdlog::info("run {}: {} transitions, {} episodes in {}; replay {:.0f} bytes/transition ({:.1f} MB)", out_.string(),
+                 result.transitions, result.episodes, FormatDuration(result.wall_s), result.replay_bytes_per_transition,
+                 result.replay_bytes / 1e6);
     return result;
   }
 
@@ -242,8 +244,8 @@ class TrainingRun {
     logger_->EpisodeFinished(state_, slot);
     state_.recent_cubes.push_back(slot.episode_cubes);
     if (state_.recent_cubes.size() > 20) state_.recent_cubes.erase(state_.recent_cubes.begin());
-    if (config_.policy_type == PolicyType::kDenseActionSpace && state_.episodes % config_.visualization_freq_episodes == 0 &&
-        replay_->size() > 0) {
+    if (config_.policy_type == PolicyType::kDenseActionSpace &&
+        state_.episodes % config_.visualization_freq_episodes == 0 && replay_->size() > 0) {
       // The most recent stored state, its Q map and the greedy pixel.
       const Transition& latest = replay_->transition((replay_->total_pushed() - 1) % replay_->capacity());
       const sim::Observation state = replay_->FrameObservation(latest.state);
@@ -294,8 +296,10 @@ class TrainingRun {
         continue;
       }
       if (env_->observation(s).data != replay_->FrameObservation(slot.current_frame).data) {
-        spdlog::warn("slot {}: replaying {} actions did not reproduce the checkpointed observation; "
-                     "continuing from the replayed state", s, slot.episode_actions.size());
+        spdlog::warn(
+            "slot {}: replaying {} actions did not reproduce the checkpointed observation; "
+            "continuing from the replayed state",
+            s, slot.episode_actions.size());
         replay_->ReleaseFrame(slot.current_frame);
         slot.current_frame = replay_->AddFrame(env_->observation(s));
       }

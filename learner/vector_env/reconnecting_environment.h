@@ -32,8 +32,8 @@ class ReconnectingEnvironment : public sim::EnvironmentInterface {
 
   // `first`: the instance made at start (its spec is this one's). `slot` names the slot in log
   // lines and, with `retry_seed`, seeds the jitter.
-  ReconnectingEnvironment(std::unique_ptr<sim::EnvironmentInterface> first, Reconnect reconnect,
-                          std::string address, int slot, std::uint64_t retry_seed);
+  ReconnectingEnvironment(std::unique_ptr<sim::EnvironmentInterface> first, Reconnect reconnect, std::string address,
+                          int slot, std::uint64_t retry_seed);
 
   const sim::EnvSpec& spec() const override { return spec_; }
   // Throws InstanceLostError while lost; client::EnvClientError for a bad action

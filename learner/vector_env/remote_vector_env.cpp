@@ -43,7 +43,8 @@ std::unique_ptr<VectorEnv> MakeRemoteVectorEnv(const sim::EnvConfig& config, con
       throw std::runtime_error(message);
     }
     auto reconnect = [options, request, slot]() -> std::unique_ptr<sim::EnvironmentInterface> {
-      auto instance = std::make_unique<client::RemoteEnvironment>(std::make_shared<client::EnvClient>(options), request);
+      auto instance =
+          std::make_unique<client::RemoteEnvironment>(std::make_shared<client::EnvClient>(options), request);
       spdlog::info("slot {}: reconnected to {} (instance {})", slot, options.address, instance->env_id());
       return instance;
     };

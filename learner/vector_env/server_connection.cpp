@@ -39,8 +39,9 @@ client::EnvClientOptions ClientOptionsFor(const std::string& address, const Serv
   options.connect_timeout = std::chrono::milliseconds(10000);
   options.token = connection.token;
   options.use_tls = connection.use_tls;
-  options.tls_root_certs_pem =
-      connection.use_tls && !connection.tls_root_cert_path.empty() ? ReadPem(connection.tls_root_cert_path) : std::string();
+  options.tls_root_certs_pem = connection.use_tls && !connection.tls_root_cert_path.empty()
+                                   ? ReadPem(connection.tls_root_cert_path)
+                                   : std::string();
   options.tls_server_name_override = connection.tls_server_name;
   return options;
 }

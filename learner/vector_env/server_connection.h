@@ -13,7 +13,7 @@ namespace sam::learner {
 
 // How to reach secured servers, and how lost ones are retried.
 struct ServerConnection {
-  std::string token;               // sent as "authorization: Bearer <token>"; empty = none
+  std::string token;  // sent as "authorization: Bearer <token>"; empty = none
   bool use_tls = false;
   std::string tls_root_cert_path;  // PEM of the CA or self-signed certificate; empty = system roots
   std::string tls_server_name;     // name the certificate must carry, instead of the address's host

@@ -67,7 +67,8 @@ std::vector<SlotOutcome> VectorEnv::Run(const std::vector<SlotCommand>& commands
     const SlotCommand& command = commands[k];
     assert(command.slot >= 0 && command.slot < size());
     Slot* slot = slots_[command.slot].get();
-    done.push_back(slot->worker.Submit([this, &command, slot, &outcome = outcomes[k]] { RunOne(command, *slot, outcome); }));
+    done.push_back(
+        slot->worker.Submit([this, &command, slot, &outcome = outcomes[k]] { RunOne(command, *slot, outcome); }));
   }
   WaitForAll(done);  // an exception other than InstanceLostError is a bug: it propagates
   return outcomes;

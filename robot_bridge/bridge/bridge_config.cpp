@@ -63,8 +63,7 @@ double PositiveSeconds(const YAML::Node& map, const std::string& key, const Plac
   const YAML::Node value = map[key];
   if (!value) return fallback;
   double seconds = 0.0;
-  if (!value.IsScalar() || !YAML::convert<double>::decode(value, seconds) || !(seconds > 0.0) ||
-      seconds > 1e6) {
+  if (!value.IsScalar() || !YAML::convert<double>::decode(value, seconds) || !(seconds > 0.0) || seconds > 1e6) {
     place.Fail("timing." + key, "must be a number of seconds in (0, 1e6], got " + Quoted(value));
   }
   return seconds;
@@ -81,8 +80,8 @@ std::string Resolved(const std::string& text, const std::filesystem::path& base_
 }
 
 // Makes `map[key]` absolute when it is a relative path.
-void ResolvePathKey(YAML::Node map, const std::string& key, const std::filesystem::path& base_dir,
-                    const Place& place, const std::string& prefix) {
+void ResolvePathKey(YAML::Node map, const std::string& key, const std::filesystem::path& base_dir, const Place& place,
+                    const std::string& prefix) {
   YAML::Node value = map[key];
   if (!value) return;
   if (!value.IsScalar() || value.Scalar().empty()) {
@@ -110,8 +109,8 @@ StationConfig ParseStation(const YAML::Node& node, std::size_t index, const std:
   }
 
   station.camera = RequiredMap(node, "camera", place);
-  if (const YAML::Node source = station.camera["source"]; source && source.IsScalar() && !IsDeviceIndex(source.Scalar()) &&
-                                                            source.Scalar().rfind("/dev/", 0) != 0) {
+  if (const YAML::Node source = station.camera["source"];
+      source && source.IsScalar() && !IsDeviceIndex(source.Scalar()) && source.Scalar().rfind("/dev/", 0) != 0) {
     ResolvePathKey(station.camera, "source", base_dir, place, "camera.");
   }
   ResolvePathKey(station.camera, "calibration", base_dir, place, "camera.");
@@ -132,8 +131,8 @@ StationConfig ParseStation(const YAML::Node& node, std::size_t index, const std:
     if (scene.room_length_m != preset.room_length || scene.room_width_m != preset.room_width) {
       place.Fail("scene", "the measured room is " + sim::FormatDoubleText(scene.room_length_m) + " x " +
                               sim::FormatDoubleText(scene.room_width_m) + " m, but room " + station.room + " is " +
-                              sim::FormatDoubleText(preset.room_length) + " x " + sim::FormatDoubleText(preset.room_width) +
-                              " m; measure the table the preset describes");
+                              sim::FormatDoubleText(preset.room_length) + " x " +
+                              sim::FormatDoubleText(preset.room_width) + " m; measure the table the preset describes");
     }
   }
   if (const YAML::Node tracking = node["tracking"]) {

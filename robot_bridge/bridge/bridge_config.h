@@ -43,7 +43,7 @@ struct StationConfig {
   // starting with '~' is left to the robot part).
   YAML::Node camera;
   YAML::Node robot;
-  YAML::Node tracking;  // the optional tracker tuning (the vision part parses it); IsNull() when absent
+  YAML::Node tracking;              // the optional tracker tuning (the vision part parses it); IsNull() when absent
   std::filesystem::path tags_path;  // the tag layout file, absolute
   // Optional: a measured room (server/sim/explicit_scene.h JSON; its obstacles are what the mirror
   // is given, its robot and cubes are ignored); "" = the preset's walls and corner fillets.
@@ -52,7 +52,7 @@ struct StationConfig {
 };
 
 struct BridgeConfig {
-  std::filesystem::path path;  // the file it was read from ("" when built in code)
+  std::filesystem::path path;           // the file it was read from ("" when built in code)
   std::vector<StationConfig> stations;  // at least one; names unique
 };
 

@@ -1,7 +1,7 @@
 #include "robot_bridge/bridge/robot_bridge_host.h"
 
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include "robot_bridge/bridge/bridge_instance_factory.h"
 #include "robot_bridge/bridge/station_pool.h"
@@ -18,17 +18,17 @@ int RunRobotBridge(int argc, char** argv, const StationAssembly& assembly) {
   std::string config_path;
   StationRunOptions run;
 
-  CLI::App app{"sam_robot_bridge: the sam.v1.Environment service served by tracked real robots: each "
-               "instance is one station (a room with its camera, tags and robot) of the bridge config."};
-  auto* config_option = app.add_option("--config", config_path, "bridge config YAML: the stations")
-                            ->check(CLI::ExistingFile);
-  auto* fake_option =
-      app.add_flag("--fake-world", run.fake_world,
-                   "serve a station whose real world is a second simulation seen by a synthetic camera "
-                   "(no hardware; with --config, its stations are simulated)");
-  app.add_flag("--real-time", run.real_time, "run the fake world at wall-clock speed (to watch it)")->needs(fake_option);
-  service::AddServerFlags(app, flags,
-                          "room used when CreateEnv names none (default: the first station's room)");
+  CLI::App app{
+      "sam_robot_bridge: the sam.v1.Environment service served by tracked real robots: each "
+      "instance is one station (a room with its camera, tags and robot) of the bridge config."};
+  auto* config_option =
+      app.add_option("--config", config_path, "bridge config YAML: the stations")->check(CLI::ExistingFile);
+  auto* fake_option = app.add_flag("--fake-world", run.fake_world,
+                                   "serve a station whose real world is a second simulation seen by a synthetic camera "
+                                   "(no hardware; with --config, its stations are simulated)");
+  app.add_flag("--real-time", run.real_time, "run the fake world at wall-clock speed (to watch it)")
+      ->needs(fake_option);
+  service::AddServerFlags(app, flags, "room used when CreateEnv names none (default: the first station's room)");
   if (const auto exit_code = cli::ParseFlags(app, argc, argv)) return *exit_code;
 
   service::EnvServerOptions options;

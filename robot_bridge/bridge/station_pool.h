@@ -78,7 +78,7 @@ class StationPool {
 
   std::vector<Station> stations_;  // fixed after construction
   mutable std::mutex mutex_;
-  std::vector<bool> claimed_;  // guarded by mutex_
+  std::vector<bool> claimed_;                      // guarded by mutex_
   mutable std::vector<StopSignal*> stop_signals_;  // of the claims; guarded by mutex_
 };
 

@@ -14,9 +14,7 @@ void StopSignal::Clear() {
   raised_.store(false);
 }
 
-bool StopSignal::raised() const {
-  return raised_.load() || (abandon_flag_ != nullptr && abandon_flag_->load());
-}
+bool StopSignal::raised() const { return raised_.load() || (abandon_flag_ != nullptr && abandon_flag_->load()); }
 
 std::string StopSignal::cause() const {
   std::lock_guard lock(mutex_);

@@ -33,8 +33,10 @@ std::string_view ControlOutcomeName(ControlOutcome outcome) {
 WaypointController::WaypointController(const RobotLimits& limits, const WaypointControllerOptions& options)
     : limits_(limits), options_(options) {}
 
-void WaypointController::Start(const std::vector<sim::Vec2>& waypoints_m, bool backs_up_to_last_waypoint, double now_s) {
-  if (waypoints_m.empty()) throw std::invalid_argument("WaypointController::Start: no waypoints (the first is the start)");
+void WaypointController::Start(const std::vector<sim::Vec2>& waypoints_m, bool backs_up_to_last_waypoint,
+                               double now_s) {
+  if (waypoints_m.empty())
+    throw std::invalid_argument("WaypointController::Start: no waypoints (the first is the start)");
   waypoints_m_ = waypoints_m;
   backs_up_ = backs_up_to_last_waypoint;
   start_s_ = now_s;
@@ -100,8 +102,10 @@ ControlCommand WaypointController::Update(const sim::Pose2& robot, double pose_s
     error_rad = sim::WrapHeading(error_rad + std::numbers::pi);
   }
 
-  if (phase_ == ControlPhase::kTurning && std::abs(error_rad) <= options_.aligned_heading_rad) phase_ = ControlPhase::kDriving;
-  if (phase_ == ControlPhase::kDriving && std::abs(error_rad) > options_.return_heading_rad) phase_ = ControlPhase::kTurning;
+  if (phase_ == ControlPhase::kTurning && std::abs(error_rad) <= options_.aligned_heading_rad)
+    phase_ = ControlPhase::kDriving;
+  if (phase_ == ControlPhase::kDriving && std::abs(error_rad) > options_.return_heading_rad)
+    phase_ = ControlPhase::kTurning;
 
   const double turn_rad_per_s = std::clamp(options_.heading_gain_per_s * error_rad, -limits_.max_turn_rate_rad_per_s,
                                            limits_.max_turn_rate_rad_per_s);
@@ -110,8 +114,8 @@ ControlCommand WaypointController::Update(const sim::Pose2& robot, double pose_s
     const double min_rate = std::min(options_.min_turn_rate_rad_per_s, limits_.max_turn_rate_rad_per_s);
     wheels = Wheels(0.0, std::abs(turn_rad_per_s) < min_rate ? std::copysign(min_rate, error_rad) : turn_rad_per_s);
   } else {
-    const double fraction =
-        std::clamp(DistanceToNextStop_m(robot.position()) / options_.slow_down_distance_m, options_.min_speed_fraction, 1.0);
+    const double fraction = std::clamp(DistanceToNextStop_m(robot.position()) / options_.slow_down_distance_m,
+                                       options_.min_speed_fraction, 1.0);
     wheels = Wheels(direction * fraction * limits_.max_wheel_speed_m_per_s, turn_rad_per_s);
   }
   if (Blocked(robot, now_s)) return Finish(ControlOutcome::kBlocked);
@@ -153,7 +157,8 @@ bool WaypointController::Blocked(const sim::Pose2& robot, double now_s) {
   // that turned one way and then back has made progress although it ends where it began.
   for (const Sample& sample : commanded_history_) {
     if (sim::Distance(oldest.pose.position(), sample.pose.position()) > options_.progress_distance_m ||
-        std::abs(sim::HeadingDifference(oldest.pose.heading_rad, sample.pose.heading_rad)) > options_.progress_turn_rad) {
+        std::abs(sim::HeadingDifference(oldest.pose.heading_rad, sample.pose.heading_rad)) >
+            options_.progress_turn_rad) {
       return false;
     }
   }

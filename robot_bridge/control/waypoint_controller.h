@@ -21,20 +21,21 @@
 namespace sam::bridge {
 
 struct WaypointControllerOptions {
-  double goal_tolerance_m = 0.01;           // done this close to the last waypoint
-  double waypoint_tolerance_m = 0.02;       // an intermediate waypoint is passed this close (or once past it)
-  double aligned_heading_rad = 0.087;       // turning in place ends within 5° of the waypoint's bearing
-  double return_heading_rad = 0.524;        // driving stops and turns in place again past 30°
-  double heading_gain_per_s = 3.0;          // turn rate per radian of heading error
-  double min_turn_rate_rad_per_s = 0.3;     // turning in place no slower than this
-  double slow_down_distance_m = 0.08;       // within this of a stop (the last waypoint or a sharp turn) the speed falls linearly
-  double min_speed_fraction = 0.1;          // ... down to this fraction of the top speed
-  double reverse_near_goal_m = 0.03;        // this close to the goal, back up to it rather than turn round
-  double blocked_after_s = 1.5;             // commanded for this long with no progress: blocked
-  double progress_distance_m = 0.01;        // progress is getting this far from where the window began ...
-  double progress_turn_rad = 0.1;           // ... or turning this far from it, within blocked_after_s
-  double timeout_s = 30.0;                  // the whole action
-  double pose_timeout_s = 0.5;              // an older pose stops the wheels until a fresh one comes
+  double goal_tolerance_m = 0.01;        // done this close to the last waypoint
+  double waypoint_tolerance_m = 0.02;    // an intermediate waypoint is passed this close (or once past it)
+  double aligned_heading_rad = 0.087;    // turning in place ends within 5° of the waypoint's bearing
+  double return_heading_rad = 0.524;     // driving stops and turns in place again past 30°
+  double heading_gain_per_s = 3.0;       // turn rate per radian of heading error
+  double min_turn_rate_rad_per_s = 0.3;  // turning in place no slower than this
+  double slow_down_distance_m =
+      0.08;  // within this of a stop (the last waypoint or a sharp turn) the speed falls linearly
+  double min_speed_fraction = 0.1;    // ... down to this fraction of the top speed
+  double reverse_near_goal_m = 0.03;  // this close to the goal, back up to it rather than turn round
+  double blocked_after_s = 1.5;       // commanded for this long with no progress: blocked
+  double progress_distance_m = 0.01;  // progress is getting this far from where the window began ...
+  double progress_turn_rad = 0.1;     // ... or turning this far from it, within blocked_after_s
+  double timeout_s = 30.0;            // the whole action
+  double pose_timeout_s = 0.5;        // an older pose stops the wheels until a fresh one comes
 };
 
 enum class ControlOutcome { kActive, kReached, kBlocked, kTimedOut, kStopped };
@@ -43,9 +44,9 @@ std::string_view ControlOutcomeName(ControlOutcome outcome);  // "active", "reac
 enum class ControlPhase { kTurning, kDriving };
 
 struct ControlCommand {
-  WheelSpeeds wheels;                        // within the robot's limits; zero unless kActive
+  WheelSpeeds wheels;  // within the robot's limits; zero unless kActive
   ControlOutcome outcome = ControlOutcome::kActive;
-  bool pose_stale = false;                   // the pose was older than pose_timeout_s: wheels zero
+  bool pose_stale = false;  // the pose was older than pose_timeout_s: wheels zero
 };
 
 class WaypointController {
@@ -57,7 +58,9 @@ class WaypointController {
   // backwards). Throws std::invalid_argument for an empty list.
   void Start(const std::vector<sim::Vec2>& waypoints_m, bool backs_up_to_last_waypoint, double now_s);
   // The same for what the mirror planned (sim::Environment's ActionPlan).
-  void Start(const sim::ActionPlan& plan, double now_s) { Start(plan.waypoints_m, plan.backs_up_to_last_waypoint, now_s); }
+  void Start(const sim::ActionPlan& plan, double now_s) {
+    Start(plan.waypoints_m, plan.backs_up_to_last_waypoint, now_s);
+  }
 
   // One control step from the robot's tracked pose, seen at `pose_stamp_s`. A pose older than
   // pose_timeout_s gives zero speeds (logged once, with the ages, when the wait begins); the
@@ -69,7 +72,7 @@ class WaypointController {
 
   ControlOutcome outcome() const { return outcome_; }
   ControlPhase phase() const { return phase_; }
-  std::size_t target_index() const { return target_; }  // the waypoint driven to now
+  std::size_t target_index() const { return target_; }             // the waypoint driven to now
   double distance_driven_m() const { return distance_driven_m_; }  // from tracked poses, to 5 mm
   double elapsed_s(double now_s) const { return now_s - start_s_; }
 

@@ -43,16 +43,19 @@ IniSections ParseIni(const std::string& text, const std::string& source_name) {
       continue;
     }
     if (trimmed.front() == '[') {
-      if (trimmed.back() != ']') throw sim::ConfigError(where + ": section header '" + sim::ExcerptForMessage(trimmed) + "' lacks its ']'");
+      if (trimmed.back() != ']')
+        throw sim::ConfigError(where + ": section header '" + sim::ExcerptForMessage(trimmed) + "' lacks its ']'");
       section = &sections[Trim(trimmed.substr(1, trimmed.size() - 2))];
       last_value = nullptr;
       continue;
     }
     const auto separator = trimmed.find_first_of("=:");
     if (separator == std::string::npos) {
-      throw sim::ConfigError(where + ": '" + sim::ExcerptForMessage(trimmed) + "' is neither [section] nor key = value");
+      throw sim::ConfigError(where + ": '" + sim::ExcerptForMessage(trimmed) +
+                             "' is neither [section] nor key = value");
     }
-    if (section == nullptr) throw sim::ConfigError(where + ": key '" + sim::ExcerptForMessage(trimmed) + "' comes before any [section]");
+    if (section == nullptr)
+      throw sim::ConfigError(where + ": key '" + sim::ExcerptForMessage(trimmed) + "' comes before any [section]");
     last_value = &((*section)[Lower(Trim(trimmed.substr(0, separator)))] = Trim(trimmed.substr(separator + 1)));
   }
   return sections;

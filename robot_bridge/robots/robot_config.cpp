@@ -47,8 +47,11 @@ std::vector<std::string> KeyNames() {
 }
 
 std::string ScalarText(const YAML::Node& node, const std::string& key) {
-  if (!node.IsScalar()) throw ConfigError("robot." + key + " must be a single value, got a " +
-                                          (node.IsMap() ? "mapping" : node.IsSequence() ? "list" : "null"));
+  if (!node.IsScalar())
+    throw ConfigError("robot." + key + " must be a single value, got a " +
+                      (node.IsMap()        ? "mapping"
+                       : node.IsSequence() ? "list"
+                                           : "null"));
   return node.Scalar();
 }
 
@@ -96,7 +99,8 @@ RobotConfig ParseRobotConfig(const YAML::Node& robot, const std::filesystem::pat
   } else if (driver_text == "simulated") {
     config.driver = RobotDriverKind::kSimulated;
   } else {
-    throw ConfigError("robot.driver '" + sim::ExcerptForMessage(driver_text) + "' is not a driver; allowed: vector, simulated" +
+    throw ConfigError("robot.driver '" + sim::ExcerptForMessage(driver_text) +
+                      "' is not a driver; allowed: vector, simulated" +
                       sim::DidYouMean(driver_text, {"vector", "simulated"}));
   }
   const bool vector = config.driver == RobotDriverKind::kVector;
@@ -105,25 +109,27 @@ RobotConfig ParseRobotConfig(const YAML::Node& robot, const std::filesystem::pat
     const std::string key = entry.first.Scalar();
     const auto found = Keys().find(key);
     if (found == Keys().end()) {
-      throw ConfigError("robot." + sim::ExcerptForMessage(key) + " is not a robot key" + sim::DidYouMean(key, KeyNames()) +
-                        "; allowed: " + sim::JoinNames(KeyNames()));
+      throw ConfigError("robot." + sim::ExcerptForMessage(key) + " is not a robot key" +
+                        sim::DidYouMean(key, KeyNames()) + "; allowed: " + sim::JoinNames(KeyNames()));
     }
     if ((found->second == Applies::kVector && !vector) || (found->second == Applies::kSimulated && vector)) {
-      throw ConfigError("robot." + key + " applies only to driver: " +
-                        (found->second == Applies::kVector ? "vector" : "simulated") + ", this robot's driver is " +
-                        driver_text);
+      throw ConfigError("robot." + key +
+                        " applies only to driver: " + (found->second == Applies::kVector ? "vector" : "simulated") +
+                        ", this robot's driver is " + driver_text);
     }
   }
 
   if (const YAML::Node name = robot["name"]) config.name = ScalarText(name, "name");
   if (vector && config.name.empty()) {
-    throw ConfigError("robot.name is required for driver: vector: the robot's name as in sdk_config.ini, e.g. Vector-A1B2");
+    throw ConfigError(
+        "robot.name is required for driver: vector: the robot's name as in sdk_config.ini, e.g. Vector-A1B2");
   }
   if (config.name.empty()) config.name = "simulated";
 
   config.limits.track_width_m = vector ? kVectorTrackWidth_m : 2 * sim::kRobotHalfWidth_m;
   const double top_speed_m_per_s = vector ? kVectorTopWheelSpeed_m_per_s : 1.0;
-  if (auto v = Number(robot, "max_wheel_speed_m_per_s", 0.0, top_speed_m_per_s, true)) config.limits.max_wheel_speed_m_per_s = *v;
+  if (auto v = Number(robot, "max_wheel_speed_m_per_s", 0.0, top_speed_m_per_s, true))
+    config.limits.max_wheel_speed_m_per_s = *v;
   if (auto v = Number(robot, "max_turn_rate_rad_per_s", 0.0, 20.0, true)) config.limits.max_turn_rate_rad_per_s = *v;
   if (auto v = Number(robot, "max_wheel_acceleration_m_per_s2", 0.0, 10.0, true)) {
     config.limits.max_wheel_acceleration_m_per_s2 = *v;
@@ -137,11 +143,13 @@ RobotConfig ParseRobotConfig(const YAML::Node& robot, const std::filesystem::pat
     if (auto v = Number(robot, "control_grant_timeout_s", 0.0, 600.0, true)) config.control_grant_timeout_s = *v;
   } else {
     if (auto v = Number(robot, "command_latency_s", 0.0, 1.0, false)) config.simulated.command_latency_s = *v;
-    if (auto v = Number(robot, "wheel_speed_noise_m_per_s", 0.0, 0.1, false)) config.simulated.wheel_speed_noise_m_per_s = *v;
+    if (auto v = Number(robot, "wheel_speed_noise_m_per_s", 0.0, 0.1, false))
+      config.simulated.wheel_speed_noise_m_per_s = *v;
     if (const YAML::Node seed = robot["seed"]) {
       const std::string text = ScalarText(seed, "seed");
       const std::optional<std::uint64_t> value = sim::ParseIntegerText<std::uint64_t>(text);
-      if (!value) throw ConfigError("robot.seed must be an integer in [0, 2^64), got '" + sim::ExcerptForMessage(text) + "'");
+      if (!value)
+        throw ConfigError("robot.seed must be an integer in [0, 2^64), got '" + sim::ExcerptForMessage(text) + "'");
       config.simulated.seed = *value;
     }
   }

@@ -28,7 +28,7 @@ struct RobotConfig {
   std::filesystem::path sdk_config_path;  // Vector only; absolute
   double control_grant_timeout_s = 10.0;  // Vector only: how long to wait for behavior control
   RobotLimits limits;
-  SimulatedRobotOptions simulated;        // simulated only
+  SimulatedRobotOptions simulated;  // simulated only
 };
 
 // Parses the `robot:` mapping. Keys: driver (vector | simulated, required), name (required for

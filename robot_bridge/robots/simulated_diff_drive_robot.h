@@ -46,8 +46,8 @@ class SimulatedDiffDriveRobot : public RobotDriver {
   mutable std::mutex mutex_;
   double time_s_ = 0.0;
   std::deque<Command> pending_;
-  WheelSpeeds target_;     // the command in effect
-  WheelSpeeds wheels_;     // without noise
+  WheelSpeeds target_;  // the command in effect
+  WheelSpeeds wheels_;  // without noise
   WheelSpeeds noise_;
   double next_noise_s_ = 0.0;
   sim::Random random_;

@@ -52,8 +52,12 @@ struct VectorDriver::Connection {
   bool control_finished = false;  // guarded by control_write_mutex: no writes after Finish
 };
 
-VectorDriver::VectorDriver(const VectorEndpoint& endpoint, const RobotLimits& limits, const VectorDriverOptions& options)
-    : RobotDriver(endpoint.name, limits), endpoint_(endpoint), options_(options), connection_(std::make_unique<Connection>()) {
+VectorDriver::VectorDriver(const VectorEndpoint& endpoint, const RobotLimits& limits,
+                           const VectorDriverOptions& options)
+    : RobotDriver(endpoint.name, limits),
+      endpoint_(endpoint),
+      options_(options),
+      connection_(std::make_unique<Connection>()) {
   const std::string robot = "Vector '" + endpoint_.name + "' at " + endpoint_.address;
   sam::tls::InitialiseOpenSslWithoutExitCleanup();
   grpc::SslCredentialsOptions tls;
@@ -83,7 +87,8 @@ VectorDriver::VectorDriver(const VectorEndpoint& endpoint, const RobotLimits& li
                      "; run `python3 -m anki_vector.configure` again for a new one");
   }
   if (!version_status.ok()) throw RobotError(robot + ": ProtocolVersion failed: " + StatusText(version_status));
-  if (version.result() != vector::ProtocolVersionResponse::SUCCESS || version.host_version() < kMinHostProtocolVersion) {
+  if (version.result() != vector::ProtocolVersionResponse::SUCCESS ||
+      version.host_version() < kMinHostProtocolVersion) {
     throw RobotError(robot + " does not support protocol version " + std::to_string(kClientProtocolVersion) +
                      " (it speaks version " + std::to_string(version.host_version()) + ")");
   }
@@ -104,9 +109,10 @@ VectorDriver::VectorDriver(const VectorEndpoint& endpoint, const RobotLimits& li
     const std::string why = fault_ ? *fault_ : "no answer";
     lock.unlock();
     CloseControlStream();
-    throw RobotError(robot + " did not grant behavior control " +
-                     (answered ? "(" + why + ")" : "within " + std::to_string(options_.control_grant_timeout_s) + " s") +
-                     ": is another SDK program holding it?");
+    throw RobotError(
+        robot + " did not grant behavior control " +
+        (answered ? "(" + why + ")" : "within " + std::to_string(options_.control_grant_timeout_s) + " s") +
+        ": is another SDK program holding it?");
   }
   spdlog::info("robot '{}': connected to {} and holding behavior control", endpoint_.name, endpoint_.address);
 }
@@ -218,7 +224,8 @@ void VectorDriver::SendStop() {
   vector::StopAllMotorsResponse stop_response;
   grpc::ClientContext stop_context;
   stop_context.set_deadline(DeadlineAfter(options_.call_timeout_s));
-  const grpc::Status stop = connection_->stub->StopAllMotors(&stop_context, vector::StopAllMotorsRequest(), &stop_response);
+  const grpc::Status stop =
+      connection_->stub->StopAllMotors(&stop_context, vector::StopAllMotorsRequest(), &stop_response);
   if (!drive.ok() && !stop.ok()) {
     throw RobotError("robot '" + endpoint_.name + "': DriveWheels(0, 0) failed with " + StatusText(drive) +
                      " and StopAllMotors with " + StatusText(stop));

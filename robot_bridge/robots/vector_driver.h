@@ -18,11 +18,11 @@
 namespace sam::bridge {
 
 struct VectorEndpoint {
-  std::string name;          // the robot's name: the TLS target name its certificate carries
-  std::string address;       // "ip:port"; the robot listens on 443
-  std::string cert_pem;      // the only certificate trusted
-  std::string cert_source;   // where cert_pem came from, for messages
-  std::string guid;          // the client token
+  std::string name;         // the robot's name: the TLS target name its certificate carries
+  std::string address;      // "ip:port"; the robot listens on 443
+  std::string cert_pem;     // the only certificate trusted
+  std::string cert_source;  // where cert_pem came from, for messages
+  std::string guid;         // the client token
 };
 
 // The endpoint of an sdk_config.ini entry: its ip with `port`, its certificate file read.

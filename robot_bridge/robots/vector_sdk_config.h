@@ -8,11 +8,11 @@
 namespace sam::bridge {
 
 struct VectorSdkEntry {
-  std::string serial;                 // the section name
-  std::string name;                   // "Vector-A1B2": the TLS name of the robot's certificate
-  std::string ip;                     // the robot's address on the local network
-  std::filesystem::path cert_path;    // the robot's certificate (PEM), as the SDK downloaded it
-  std::string guid;                   // the client token: "authorization: Bearer <guid>"
+  std::string serial;               // the section name
+  std::string name;                 // "Vector-A1B2": the TLS name of the robot's certificate
+  std::string ip;                   // the robot's address on the local network
+  std::filesystem::path cert_path;  // the robot's certificate (PEM), as the SDK downloaded it
+  std::string guid;                 // the client token: "authorization: Bearer <guid>"
 };
 
 // The entry whose name is `robot_name` (exactly, else ignoring case, as the SDK matches), or whose

@@ -39,8 +39,9 @@ TrackedStationParts RealStationParts(const StationConfig& station, Clock& clock)
   parts.timing = station.timing;
   const CameraConfig camera = ParseCameraConfig(station.camera, kResolvedPaths);
   if (camera.calibration_path.empty()) {
-    throw BridgeConfigError("key 'camera.calibration': missing; a real station needs the camera's calibration file "
-                            "(sam_bridge_tool calibrate writes one)");
+    throw BridgeConfigError(
+        "key 'camera.calibration': missing; a real station needs the camera's calibration file "
+        "(sam_bridge_tool calibrate writes one)");
   }
   parts.intrinsics = LoadCameraIntrinsics(camera.calibration_path);
   parts.frame_period_s = 1.0 / camera.frames_per_s;
@@ -53,8 +54,8 @@ TrackedStationParts RealStationParts(const StationConfig& station, Clock& clock)
   }
   std::unique_ptr<RobotDriver> driver = ConnectVector(robot);
   std::unique_ptr<CameraSource> source = OpenCameraSource(camera, [&clock] { return clock.now_s(); });
-  parts.devices =
-      std::make_unique<CameraStationDevices>(std::move(source), std::move(driver), clock, station.timing.pose_timeout_s);
+  parts.devices = std::make_unique<CameraStationDevices>(std::move(source), std::move(driver), clock,
+                                                         station.timing.pose_timeout_s);
   return parts;
 }
 

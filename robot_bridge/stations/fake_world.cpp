@@ -35,7 +35,8 @@ bool FakeWorld::ClearOfCornerTags(const sim::RoomLayout& layout) const {
     const double tag_reach_m = corner.size_m / std::sqrt(2.0);
     if (sim::Distance(layout.robot_start.position(), corner.center_m) < tag_reach_m + sim::kRobotRadius_m) return false;
     for (const sim::Pose2& cube : layout.cube_starts) {
-      if (sim::Distance(cube.position(), corner.center_m) < tag_reach_m + sim::kCubeWidth_m / std::sqrt(2.0)) return false;
+      if (sim::Distance(cube.position(), corner.center_m) < tag_reach_m + sim::kCubeWidth_m / std::sqrt(2.0))
+        return false;
     }
   }
   return true;
@@ -118,7 +119,8 @@ void FakeWorld::EndAction() {
   for (std::size_t c = 0; c < scene.cubes.size(); ++c) {
     const sim::CubeState& cube = scene.cubes[c];
     if (cube.removed) continue;
-    if (sim::CubeInReceptacle(cube.pose.position(), room_.room_length, room_.room_width) || sim::CubeOutOfPlay(cube.z_m)) {
+    if (sim::CubeInReceptacle(cube.pose.position(), room_.room_length, room_.room_width) ||
+        sim::CubeOutOfPlay(cube.z_m)) {
       spdlog::info("fake world: cube tag {} taken away ({})", TagOfCube(static_cast<int>(c)),
                    sim::CubeOutOfPlay(cube.z_m) ? "out of play" : "in the receptacle");
       world_.RemoveCube(static_cast<int>(c));
@@ -139,8 +141,9 @@ void FakeWorld::PlaceCube(int tag_id, const sim::Pose2& pose) {
 }
 
 std::string FakeWorld::Describe() const {
-  return "fake world of a " + sim::FormatDoubleText(room_.room_length) + " x " + sim::FormatDoubleText(room_.room_width) +
-         " m room, " + sim::FormatDoubleText(options_.frames_per_s) + " frames/s";
+  return "fake world of a " + sim::FormatDoubleText(room_.room_length) + " x " +
+         sim::FormatDoubleText(room_.room_width) + " m room, " + sim::FormatDoubleText(options_.frames_per_s) +
+         " frames/s";
 }
 
 }  // namespace sam::bridge

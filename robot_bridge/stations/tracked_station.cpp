@@ -1,7 +1,7 @@
 #include "robot_bridge/stations/tracked_station.h"
 
-#include <opencv2/imgcodecs.hpp>
 #include <spdlog/spdlog.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -123,14 +123,16 @@ std::string TrackedStation::WhatIsMissing(const TrackedScene& scene) const {
     for (const CornerTag& corner : tracker_.layout().corners) {
       if (!seen.count(corner.id)) unseen.push_back(corner.id);
     }
-    add("no room frame (" + scene.room_frame_problem + (unseen.empty() ? "" : "; corner tags unseen: " + JoinIds(unseen)) +
-        ")");
+    add("no room frame (" + scene.room_frame_problem +
+        (unseen.empty() ? "" : "; corner tags unseen: " + JoinIds(unseen)) + ")");
   }
   if (!scene.robot) {
     add("no robot: its tag " + std::to_string(tracker_.layout().robot.id) +
-        (seen.count(tracker_.layout().robot.id) ? " is seen but not placed (no room frame or a bad size)" : " is unseen"));
+        (seen.count(tracker_.layout().robot.id) ? " is seen but not placed (no room frame or a bad size)"
+                                                : " is unseen"));
   }
-  if (scene.cubes.empty()) add("no cubes: none of the cube tags " + JoinIds(tracker_.layout().cubes.ids) + " is tracked");
+  if (scene.cubes.empty())
+    add("no cubes: none of the cube tags " + JoinIds(tracker_.layout().cubes.ids) + " is tracked");
   return missing;
 }
 
@@ -141,7 +143,8 @@ const sim::Observation& TrackedStation::Reset(sim::Environment& mirror, const St
   if (config.room_length != room_.room_length || config.room_width != room_.room_width) {
     throw sim::ConfigError("station '" + name_ + "' has a room of " + sim::FormatDoubleText(room_.room_length) + " x " +
                            sim::FormatDoubleText(room_.room_width) + " m; the request's config asks for " +
-                           sim::FormatDoubleText(config.room_length) + " x " + sim::FormatDoubleText(config.room_width) +
+                           sim::FormatDoubleText(config.room_length) + " x " +
+                           sim::FormatDoubleText(config.room_width) +
                            " m (room_length, room_width cannot be changed at a real station)");
   }
   StopWheels();
@@ -159,8 +162,8 @@ const sim::Observation& TrackedStation::Reset(sim::Environment& mirror, const St
     if (set_frames >= reset_confirm_frames_) break;
     if (clock_.now_s() - start_s > timing_.reset_timeout_s) {
       throw sim::EpisodeStateError("Reset at station '" + name_ + "': the table was not seen set within " +
-                                   sim::FormatDoubleText(timing_.reset_timeout_s) + " s (timing.reset_timeout_s): " +
-                                   WhatIsMissing(scene));
+                                   sim::FormatDoubleText(timing_.reset_timeout_s) +
+                                   " s (timing.reset_timeout_s): " + WhatIsMissing(scene));
     }
   }
   const MirrorTable table = MirrorTableFromTracking(config, obstacles_, *scene_.robot, scene_.cubes);
@@ -198,8 +201,9 @@ ControlOutcome TrackedStation::Drive(const sim::ActionPlan& plan, const StopSign
     if (command.outcome != ControlOutcome::kActive) return command.outcome;
     if (command.pose_stale) {
       if (!held_for_stale_pose) {
-        robot.Stop("station " + name_ + ": the robot's tracked pose is " + sim::FormatDoubleText(now_s - robot_stamp_s_) +
-                   " s old (timing.pose_timeout_s " + sim::FormatDoubleText(timing_.pose_timeout_s) + " s)");
+        robot.Stop("station " + name_ + ": the robot's tracked pose is " +
+                   sim::FormatDoubleText(now_s - robot_stamp_s_) + " s old (timing.pose_timeout_s " +
+                   sim::FormatDoubleText(timing_.pose_timeout_s) + " s)");
         held_for_stale_pose = true;
       }
       continue;

@@ -41,7 +41,7 @@ namespace sam::bridge {
 
 struct TrackedStationParts {
   std::string name;
-  sim::EnvConfig room;  // the station's room preset: its size
+  sim::EnvConfig room;                   // the station's room preset: its size
   std::vector<sim::Obstacle> obstacles;  // the room's static obstacles the mirror is given
   StationTiming timing;
   TagLayout layout;
@@ -110,10 +110,10 @@ class TrackedStation final : public StationHardware {
   cv::Mat frame_bgr_;   // the newest frame
   std::optional<sim::Pose2> robot_pose_;
   double robot_stamp_s_ = 0.0;
-  std::map<int, sim::Pose2> last_cube_poses_;  // by tag id, the last pose each was tracked at
+  std::map<int, sim::Pose2> last_cube_poses_;    // by tag id, the last pose each was tracked at
   std::vector<sim::Pose2> views_along_the_way_;  // robot poses the step's maps add a view from
-  std::map<int, int> cube_index_by_tag_;       // tag id -> mirror cube index
-  std::set<int> counted_deliveries_;           // tag ids already rewarded this episode
+  std::map<int, int> cube_index_by_tag_;         // tag id -> mirror cube index
+  std::set<int> counted_deliveries_;             // tag ids already rewarded this episode
   bool episode_active_ = false;
   sim::StepResult last_result_;  // what Step returns; its info is the previous step's at the next
   int inactivity_ = 0;

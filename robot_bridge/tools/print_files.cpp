@@ -1,7 +1,7 @@
 #include "robot_bridge/tools/print_files.h"
 
-#include <opencv2/imgcodecs.hpp>
 #include <zlib.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include <cassert>
 #include <cmath>
@@ -19,7 +19,8 @@ std::string Deflate(const cv::Mat& gray) {
   assert(gray.type() == CV_8UC1 && gray.isContinuous());
   uLongf size = compressBound(static_cast<uLong>(gray.total()));
   std::string out(size, '\0');
-  const int status = compress2(reinterpret_cast<Bytef*>(out.data()), &size, gray.data, static_cast<uLong>(gray.total()), 9);
+  const int status =
+      compress2(reinterpret_cast<Bytef*>(out.data()), &size, gray.data, static_cast<uLong>(gray.total()), 9);
   if (status != Z_OK) throw std::runtime_error("zlib compress2 failed with status " + std::to_string(status));
   out.resize(size);
   return out;
@@ -84,8 +85,10 @@ std::string ImagePagesPdf(const std::vector<cv::Mat>& gray_pages, double dots_pe
     const std::string pixels = Deflate(continuous);
     begin_object(page_object + 2);
     pdf += "<< /Type /XObject /Subtype /Image /Width " + std::to_string(page.cols) + " /Height " +
-           std::to_string(page.rows) + " /ColorSpace /DeviceGray /BitsPerComponent 8 /Interpolate false"
-           " /Filter /FlateDecode /Length " + std::to_string(pixels.size()) + " >>\nstream\n";
+           std::to_string(page.rows) +
+           " /ColorSpace /DeviceGray /BitsPerComponent 8 /Interpolate false"
+           " /Filter /FlateDecode /Length " +
+           std::to_string(pixels.size()) + " >>\nstream\n";
     pdf += pixels;
     pdf += "\nendstream\nendobj\n";
   }

@@ -61,8 +61,10 @@ void RunTags(const std::string& layout_path, const std::string& out_dir, double 
     sam::files::WriteFileAtomically(path, ImagePagesPdf(pages, dpi));
     std::printf("wrote %s\n", path.c_str());
   }
-  std::printf("%zu page(s) of %s tags at %g dpi: print at 100%% scale (no fitting to the page), then check the "
-              "100 mm bar\n", pages.size(), layout.family.c_str(), dpi);
+  std::printf(
+      "%zu page(s) of %s tags at %g dpi: print at 100%% scale (no fitting to the page), then check the "
+      "100 mm bar\n",
+      pages.size(), layout.family.c_str(), dpi);
 }
 
 void RunCalibrate(const std::string& images_dir, const CalibrationBoard& board, const std::string& out_path) {
@@ -100,8 +102,7 @@ void RunDetect(const std::string& image_path, const std::string& family, double 
   std::cout << DetectionsJson(detector.Detect(image)).dump() << std::endl;
 }
 
-void RunTrack(const std::string& config_path, const std::string& station_name, const std::string& out_dir,
-              int frames) {
+void RunTrack(const std::string& config_path, const std::string& station_name, const std::string& out_dir, int frames) {
   const StationVision station = LoadStationVision(config_path, station_name);
   const CameraIntrinsics intrinsics = LoadCameraIntrinsics(station.camera.calibration_path);
   SceneTracker tracker(station.layout, intrinsics, station.tracking);
@@ -113,7 +114,8 @@ void RunTrack(const std::string& config_path, const std::string& station_name, c
   style.room_length_m = station.room_length_m;
   style.room_width_m = station.room_width_m;
   fs::create_directories(out_dir);
-  std::printf("station %s: %s, room %s\n", station.name.c_str(), source->Describe().c_str(), station.room_preset.c_str());
+  std::printf("station %s: %s, room %s\n", station.name.c_str(), source->Describe().c_str(),
+              station.room_preset.c_str());
   int written = 0;
   for (; frames <= 0 || written < frames; ++written) {
     const std::optional<CameraFrame> frame = source->Read();
@@ -124,7 +126,8 @@ void RunTrack(const std::string& config_path, const std::string& station_name, c
     sam::pictures::WriteImage((fs::path(out_dir) / name).string(), DrawTrackingView(frame->bgr, scene, tracker, style));
     std::printf("frame %d t %.3f s: %zu tags, robot ", written, scene.stamp_s, scene.detections.size());
     if (scene.robot) {
-      std::printf("(%.4f, %.4f) m %.1f deg", scene.robot->x_m, scene.robot->y_m, scene.robot->heading_rad * 180 / 3.14159265358979);
+      std::printf("(%.4f, %.4f) m %.1f deg", scene.robot->x_m, scene.robot->y_m,
+                  scene.robot->heading_rad * 180 / 3.14159265358979);
     } else {
       std::printf("not seen");
     }
@@ -137,7 +140,8 @@ void RunTrack(const std::string& config_path, const std::string& station_name, c
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"sam_bridge_tool: tag sheets, camera calibration, tag detection and tracking views for the robot bridge"};
+  CLI::App app{
+      "sam_bridge_tool: tag sheets, camera calibration, tag detection and tracking views for the robot bridge"};
   app.require_subcommand(1);
 
   std::string layout_path, tags_out, tags_format = "both", page = "a4";
@@ -153,7 +157,8 @@ int main(int argc, char** argv) {
   CalibrationBoard board;
   CLI::App* calibrate = app.add_subcommand("calibrate", "calibrate a camera from chessboard or ChArUco photographs");
   calibrate->add_option("--images", images_dir, "folder of photographs of the board")->required();
-  calibrate->add_option("--board", board_kind, "chessboard or charuco")->check(CLI::IsMember({"chessboard", "charuco"}));
+  calibrate->add_option("--board", board_kind, "chessboard or charuco")
+      ->check(CLI::IsMember({"chessboard", "charuco"}));
   calibrate->add_option("--squares-x", board.squares_x, "squares along the board's width")->check(CLI::Range(3, 100));
   calibrate->add_option("--squares-y", board.squares_y, "squares along the board's height")->check(CLI::Range(3, 100));
   calibrate->add_option("--square-m", board.square_m, "square side, metres")->check(CLI::PositiveNumber);

@@ -80,7 +80,8 @@ std::vector<cv::Mat> RenderTagSheets(const std::vector<TagSheetItem>& items, con
     }
     int width = pattern;
     for (const std::string& line : lines) {
-      width = std::max(width, cv::getTextSize(line, cv::FONT_HERSHEY_SIMPLEX, font_scale, font_thickness, nullptr).width);
+      width =
+          std::max(width, cv::getTextSize(line, cv::FONT_HERSHEY_SIMPLEX, font_scale, font_thickness, nullptr).width);
     }
     const int line_step = label * 3 / 2;
     const int height = pattern + gap / 2 + label + line_step * static_cast<int>(lines.size() - 1);

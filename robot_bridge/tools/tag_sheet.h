@@ -15,7 +15,7 @@ namespace sam::bridge {
 struct TagSheetItem {
   int id = 0;
   double size_m = 0.0;  // the black square's edge
-  std::string label;  // lines separated by '\n'
+  std::string label;    // lines separated by '\n'
 };
 
 // Corners first (with their room positions), then the robot, then the cubes.

@@ -30,11 +30,11 @@ struct TagDetection {
 
 struct DetectorOptions {
   std::string family = "tag36h11";
-  double decimate = 2.0;       // quad_decimate: >= 1; larger is faster and less precise (corners are refined at full size)
+  double decimate = 2.0;  // quad_decimate: >= 1; larger is faster and less precise (corners are refined at full size)
   double blur_sigma_px = 0.0;  // quad_sigma: Gaussian blur before finding quads, >= 0
   int threads = 1;             // 1..64
   bool refine_edges = true;
-  int max_hamming_bits = 2;    // bits the library may correct: 0..3
+  int max_hamming_bits = 2;  // bits the library may correct: 0..3
 };
 
 class AprilTagDetector {

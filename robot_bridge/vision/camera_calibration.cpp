@@ -31,12 +31,14 @@ void CheckBoard(const CalibrationBoard& board) {
                             std::to_string(board.squares_x) + " x " + std::to_string(board.squares_y));
   }
   if (!(board.square_m > 0)) {
-    throw VisionConfigError("calibration board square size must be > 0 m, got " + sim::FormatDoubleText(board.square_m));
+    throw VisionConfigError("calibration board square size must be > 0 m, got " +
+                            sim::FormatDoubleText(board.square_m));
   }
   if (board.kind == CalibrationBoardKind::kCharuco) {
     if (!(board.marker_m > 0) || board.marker_m >= board.square_m) {
       throw VisionConfigError("ChArUco marker size must be > 0 and smaller than the square (" +
-                              sim::FormatDoubleText(board.square_m) + " m), got " + sim::FormatDoubleText(board.marker_m));
+                              sim::FormatDoubleText(board.square_m) + " m), got " +
+                              sim::FormatDoubleText(board.marker_m));
     }
     if (!Dictionaries().count(board.dictionary)) {
       throw VisionConfigError("unknown ArUco dictionary '" + sim::ExcerptForMessage(board.dictionary) + "'" +
@@ -124,7 +126,8 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationImage>& images, c
       std::vector<int> marker_ids;
       cv::aruco::detectMarkers(gray, charuco->dictionary, marker_corners, marker_ids);
       cv::Mat corners, ids;
-      if (!marker_ids.empty()) cv::aruco::interpolateCornersCharuco(marker_corners, marker_ids, gray, charuco, corners, ids);
+      if (!marker_ids.empty())
+        cv::aruco::interpolateCornersCharuco(marker_corners, marker_ids, gray, charuco, corners, ids);
       if (ids.total() < static_cast<std::size_t>(kMinCharucoCorners)) {
         result.rejected.push_back(view.name);
         continue;
@@ -133,8 +136,8 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationImage>& images, c
       charuco_ids.push_back(ids);
     } else {
       std::vector<cv::Point2f> corners;
-      const bool found = cv::findChessboardCorners(
-          gray, inner_corners, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
+      const bool found = cv::findChessboardCorners(gray, inner_corners, corners,
+                                                   cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
       if (!found) {
         result.rejected.push_back(view.name);
         continue;
@@ -149,7 +152,8 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationImage>& images, c
   if (static_cast<int>(result.used.size()) < min_views) {
     throw VisionConfigError("calibration found the board in " + std::to_string(result.used.size()) + " of " +
                             std::to_string(images.size()) + " images, at least " + std::to_string(min_views) +
-                            " needed" + (result.rejected.empty() ? "" : "; not found in: " + sim::JoinNames(result.rejected)));
+                            " needed" +
+                            (result.rejected.empty() ? "" : "; not found in: " + sim::JoinNames(result.rejected)));
   }
   cv::Mat matrix, distortion;
   if (charuco) {

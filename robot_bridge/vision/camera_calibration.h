@@ -18,7 +18,7 @@ struct CalibrationBoard {
   int squares_x = 10;  // squares along the board's width (a chessboard has one inner corner fewer)
   int squares_y = 7;
   double square_m = 0.025;
-  double marker_m = 0.018;               // ChArUco only: the markers inside the white squares
+  double marker_m = 0.018;                  // ChArUco only: the markers inside the white squares
   std::string dictionary = "DICT_5X5_100";  // ChArUco only
 
   // An image of the board, `pixels_per_square` per square, with a white margin of one square.

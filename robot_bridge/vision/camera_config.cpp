@@ -41,7 +41,8 @@ CameraConfig ParseCameraConfig(const YAML::Node& camera, const std::filesystem::
   const bool all_digits = source.find_first_not_of("0123456789") == std::string::npos;
   if (all_digits) {
     const std::optional<int> index = sim::ParseIntegerText<int>(source);
-    if (!index) throw VisionConfigError("camera.source device index '" + sim::ExcerptForMessage(source) + "' is too large");
+    if (!index)
+      throw VisionConfigError("camera.source device index '" + sim::ExcerptForMessage(source) + "' is too large");
     config.kind = CameraSourceKind::kDeviceIndex;
     config.device_index = *index;
   } else if (source.rfind("/dev/", 0) == 0) {
@@ -64,14 +65,10 @@ CameraConfig ParseCameraConfig(const YAML::Node& camera, const std::filesystem::
 
 std::string DescribeCameraSource(const CameraConfig& config) {
   switch (config.kind) {
-    case CameraSourceKind::kDeviceIndex:
-      return "camera device " + std::to_string(config.device_index);
-    case CameraSourceKind::kDevicePath:
-      return "camera device " + config.path.string();
-    case CameraSourceKind::kVideoFile:
-      return "video file " + config.path.string();
-    case CameraSourceKind::kImageFolder:
-      return "image folder " + config.path.string();
+    case CameraSourceKind::kDeviceIndex: return "camera device " + std::to_string(config.device_index);
+    case CameraSourceKind::kDevicePath: return "camera device " + config.path.string();
+    case CameraSourceKind::kVideoFile: return "video file " + config.path.string();
+    case CameraSourceKind::kImageFolder: return "image folder " + config.path.string();
   }
   return "camera";
 }

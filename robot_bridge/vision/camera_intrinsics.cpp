@@ -14,8 +14,8 @@ bool IsDistortionCount(int count) { return count == 4 || count == 5 || count == 
 
 CameraIntrinsics CameraIntrinsics::Pinhole(double focal_px, cv::Size image_size) {
   CameraIntrinsics intrinsics;
-  intrinsics.camera_matrix = {focal_px, 0, (image_size.width - 1) / 2.0, 0, focal_px, (image_size.height - 1) / 2.0,
-                              0, 0, 1};
+  intrinsics.camera_matrix = {focal_px, 0, (image_size.width - 1) / 2.0, 0, focal_px, (image_size.height - 1) / 2.0, 0,
+                              0,        1};
   intrinsics.image_size = image_size;
   return intrinsics;
 }

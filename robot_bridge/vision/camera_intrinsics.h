@@ -10,7 +10,7 @@
 namespace sam::bridge {
 
 struct CameraIntrinsics {
-  cv::Matx33d camera_matrix = cv::Matx33d::eye();  // [fx 0 cx; 0 fy cy; 0 0 1], pixels
+  cv::Matx33d camera_matrix = cv::Matx33d::eye();                  // [fx 0 cx; 0 fy cy; 0 0 1], pixels
   cv::Mat distortion_coefficients = cv::Mat::zeros(1, 5, CV_64F);  // 1xN CV_64F, OpenCV's order (k1 k2 p1 p2 k3 ...)
   cv::Size image_size;
 

@@ -12,7 +12,8 @@ CameraPose LookAt(const cv::Point3d& eye_m, const cv::Point3d& target_m, const c
   const cv::Vec3d down = cv::normalize(down_raw);
   const cv::Vec3d right = down.cross(forward);
   CameraPose pose;
-  pose.rotation = cv::Matx33d(right[0], right[1], right[2], down[0], down[1], down[2], forward[0], forward[1], forward[2]);
+  pose.rotation =
+      cv::Matx33d(right[0], right[1], right[2], down[0], down[1], down[2], forward[0], forward[1], forward[2]);
   pose.translation_m = -(pose.rotation * eye);
   return pose;
 }

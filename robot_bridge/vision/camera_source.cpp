@@ -26,22 +26,25 @@ class ImageFolderSource final : public CameraSource {
  public:
   ImageFolderSource(const std::filesystem::path& folder, double frames_per_s)
       : folder_(folder), frames_per_s_(frames_per_s) {
-    static constexpr std::array<const char*, 9> kExtensions = {".png", ".jpg", ".jpeg", ".bmp", ".tif",
-                                                                ".tiff", ".pgm", ".ppm", ".webp"};
+    static constexpr std::array<const char*, 9> kExtensions = {".png",  ".jpg", ".jpeg", ".bmp", ".tif",
+                                                               ".tiff", ".pgm", ".ppm",  ".webp"};
     std::error_code error;
     if (!std::filesystem::is_directory(folder, error)) {
       throw CameraError("image folder '" + folder.string() + "' does not exist or is not a folder");
     }
     for (const auto& entry : std::filesystem::directory_iterator(folder, error)) {
       std::string extension = entry.path().extension().string();
-      std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
-      if (entry.is_regular_file() && std::find(kExtensions.begin(), kExtensions.end(), extension) != kExtensions.end()) {
+      std::transform(extension.begin(), extension.end(), extension.begin(),
+                     [](unsigned char c) { return std::tolower(c); });
+      if (entry.is_regular_file() &&
+          std::find(kExtensions.begin(), kExtensions.end(), extension) != kExtensions.end()) {
         files_.push_back(entry.path());
       }
     }
     if (error) throw CameraError("cannot list image folder '" + folder.string() + "': " + error.message());
     if (files_.empty()) {
-      throw CameraError("image folder '" + folder.string() + "' holds no images (.png, .jpg, .bmp, .tif, .pgm, .ppm, .webp)");
+      throw CameraError("image folder '" + folder.string() +
+                        "' holds no images (.png, .jpg, .bmp, .tif, .pgm, .ppm, .webp)");
     }
     std::sort(files_.begin(), files_.end());
   }
@@ -68,10 +71,13 @@ class ImageFolderSource final : public CameraSource {
 class VideoCaptureSource final : public CameraSource {
  public:
   VideoCaptureSource(const CameraConfig& config, std::function<double()> now_s)
-      : description_(DescribeCameraSource(config)), live_(config.kind != CameraSourceKind::kVideoFile),
-        frames_per_s_(config.frames_per_s), now_s_(std::move(now_s)) {
-    const bool opened = config.kind == CameraSourceKind::kDeviceIndex ? capture_.open(config.device_index, cv::CAP_ANY)
-                                                                      : capture_.open(config.path.string(), cv::CAP_ANY);
+      : description_(DescribeCameraSource(config)),
+        live_(config.kind != CameraSourceKind::kVideoFile),
+        frames_per_s_(config.frames_per_s),
+        now_s_(std::move(now_s)) {
+    const bool opened = config.kind == CameraSourceKind::kDeviceIndex
+                            ? capture_.open(config.device_index, cv::CAP_ANY)
+                            : capture_.open(config.path.string(), cv::CAP_ANY);
     if (!opened || !capture_.isOpened()) throw CameraError("cv::VideoCapture cannot open " + description_);
     if (config.width_px) {
       capture_.set(cv::CAP_PROP_FRAME_WIDTH, *config.width_px);

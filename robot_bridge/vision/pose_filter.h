@@ -10,14 +10,14 @@
 namespace sam::bridge {
 
 struct PoseFilterOptions {
-  double deadband_m = 0.0015;        // smaller moves (and turns below deadband_rad) keep the held pose
-  double deadband_rad = 0.013;       // about 0.75 degrees
-  double smoothing = 0.6;            // weight of a new measurement outside the deadband, (0, 1]; 1 = none
+  double deadband_m = 0.0015;   // smaller moves (and turns below deadband_rad) keep the held pose
+  double deadband_rad = 0.013;  // about 0.75 degrees
+  double smoothing = 0.6;       // weight of a new measurement outside the deadband, (0, 1]; 1 = none
   double max_speed_m_per_s = 0.5;
   double max_turn_rate_rad_per_s = 6.0;
-  double jump_slack_m = 0.01;        // allowed beyond max speed x time (noise, frame timing)
+  double jump_slack_m = 0.01;  // allowed beyond max speed x time (noise, frame timing)
   double jump_slack_rad = 0.15;
-  int confirm_jump_frames = 3;       // a jump seen this many frames in a row is taken
+  int confirm_jump_frames = 3;  // a jump seen this many frames in a row is taken
 };
 
 // Throws VisionConfigError naming the option and what is allowed.

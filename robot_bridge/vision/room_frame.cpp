@@ -101,7 +101,9 @@ std::optional<RoomFrame> RoomFrame::Fit(const std::vector<TagDetection>& undisto
   return frame;
 }
 
-cv::Point2d RoomFrame::ImageFromFloor(sim::Vec2 floor_m) const { return Apply(room_to_image_, floor_m.x_m, floor_m.y_m); }
+cv::Point2d RoomFrame::ImageFromFloor(sim::Vec2 floor_m) const {
+  return Apply(room_to_image_, floor_m.x_m, floor_m.y_m);
+}
 
 sim::Vec2 RoomFrame::FloorFromImage(cv::Point2d undistorted_px) const {
   const cv::Point2d p = Apply(image_to_room_, undistorted_px.x, undistorted_px.y);

@@ -25,8 +25,8 @@ std::array<sim::Vec2, 4> TagCornersInTagFrame(double size_m);
 std::array<sim::Vec2, 4> CornerTagRoomCorners(const CornerTag& tag);
 
 struct RoomFrameFitOptions {
-  int min_corner_tags = 3;                   // seen this frame
-  double max_rms_reprojection_px = 3.0;      // a worse fit means a tag moved or a position is mismeasured
+  int min_corner_tags = 3;               // seen this frame
+  double max_rms_reprojection_px = 3.0;  // a worse fit means a tag moved or a position is mismeasured
 };
 
 class RoomFrame {
@@ -62,8 +62,8 @@ class RoomFrame {
 };
 
 struct TagPlanePose {
-  sim::Pose2 pose;            // centre; heading of the tag's printed left-to-right axis
-  double size_ratio = 1.0;    // measured / declared size: far from 1 means a wrong height or a bad detection
+  sim::Pose2 pose;              // centre; heading of the tag's printed left-to-right axis
+  double size_ratio = 1.0;      // measured / declared size: far from 1 means a wrong height or a bad detection
   double fit_residual_m = 0.0;  // RMS distance of the corners from the rigid fit
 };
 

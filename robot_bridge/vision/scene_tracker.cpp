@@ -12,7 +12,8 @@ TrackerOptions Checked(const TrackerOptions& options) {
   CheckPoseFilterOptions(options.robot_filter, "tracker.robot_filter");
   CheckPoseFilterOptions(options.cube_filter, "tracker.cube_filter");
   if (options.cube_missing_frames < 1) {
-    throw VisionConfigError("tracker.cube_missing_frames must be >= 1, got " + std::to_string(options.cube_missing_frames));
+    throw VisionConfigError("tracker.cube_missing_frames must be >= 1, got " +
+                            std::to_string(options.cube_missing_frames));
   }
   if (options.receptacle_frames < 1) {
     throw VisionConfigError("tracker.receptacle_frames must be >= 1, got " + std::to_string(options.receptacle_frames));
@@ -26,7 +27,8 @@ TrackerOptions Checked(const TrackerOptions& options) {
                             std::to_string(options.corner_average_frames));
   }
   if (!(options.corner_restart_px > 0)) {
-    throw VisionConfigError("tracker.corner_restart_px must be > 0, got " + sim::FormatDoubleText(options.corner_restart_px));
+    throw VisionConfigError("tracker.corner_restart_px must be > 0, got " +
+                            sim::FormatDoubleText(options.corner_restart_px));
   }
   if (!(options.max_size_error > 0)) {
     throw VisionConfigError("tracker.max_size_error must be > 0, got " + sim::FormatDoubleText(options.max_size_error));
@@ -37,7 +39,10 @@ TrackerOptions Checked(const TrackerOptions& options) {
 }  // namespace
 
 SceneTracker::SceneTracker(const TagLayout& layout, const CameraIntrinsics& intrinsics, const TrackerOptions& options)
-    : layout_(layout), options_(Checked(options)), undistortion_(intrinsics), detector_([&] {
+    : layout_(layout),
+      options_(Checked(options)),
+      undistortion_(intrinsics),
+      detector_([&] {
         DetectorOptions detector = options.detector;
         detector.family = layout.family;
         return detector;
@@ -63,8 +68,8 @@ TrackedScene SceneTracker::Update(const cv::Mat& bgr, double stamp_s) {
 
 TrackedScene SceneTracker::UpdateFromDetections(const std::vector<TagDetection>& detections, double stamp_s) {
   if (stamp_s < last_stamp_s_) {
-    throw VisionConfigError("SceneTracker::Update: stamp " + sim::FormatDoubleText(stamp_s) + " s is before the last, " +
-                            sim::FormatDoubleText(last_stamp_s_) + " s");
+    throw VisionConfigError("SceneTracker::Update: stamp " + sim::FormatDoubleText(stamp_s) +
+                            " s is before the last, " + sim::FormatDoubleText(last_stamp_s_) + " s");
   }
   last_stamp_s_ = stamp_s;
   TrackedScene scene;
@@ -75,14 +80,15 @@ TrackedScene SceneTracker::UpdateFromDetections(const std::vector<TagDetection>&
   std::map<int, TagDetection> usable;
   for (const TagDetection& detection : detections) {
     if (detection.decision_margin < options_.min_decision_margin || detection.hamming > options_.max_hamming) continue;
-    const bool known = layout_.FindCorner(detection.id) != nullptr || detection.id == layout_.robot.id ||
-                       layout_.IsCube(detection.id);
+    const bool known =
+        layout_.FindCorner(detection.id) != nullptr || detection.id == layout_.robot.id || layout_.IsCube(detection.id);
     if (!known) continue;
     auto [it, inserted] = usable.emplace(detection.id, detection);
     if (!inserted && detection.decision_margin > it->second.decision_margin) it->second = detection;
   }
   std::vector<cv::Point2d> corners;
-  for (const auto& [id, detection] : usable) corners.insert(corners.end(), detection.corners_px.begin(), detection.corners_px.end());
+  for (const auto& [id, detection] : usable)
+    corners.insert(corners.end(), detection.corners_px.begin(), detection.corners_px.end());
   const std::vector<cv::Point2d> undistorted = undistortion_.UndistortPoints(corners);
   std::vector<TagDetection> ideal;
   std::size_t next = 0;
@@ -94,7 +100,8 @@ TrackedScene SceneTracker::UpdateFromDetections(const std::vector<TagDetection>&
   }
 
   std::string why_not;
-  if (auto fitted = RoomFrame::Fit(ideal, layout_, undistortion_.intrinsics().camera_matrix, options_.room_frame, &why_not)) {
+  if (auto fitted =
+          RoomFrame::Fit(ideal, layout_, undistortion_.intrinsics().camera_matrix, options_.room_frame, &why_not)) {
     room_frame_ = std::move(fitted);
   } else {
     scene.room_frame_problem = why_not;

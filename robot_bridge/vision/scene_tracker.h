@@ -36,16 +36,16 @@ struct ReceptacleRegion {
 struct TrackerOptions {
   DetectorOptions detector;
   RoomFrameFitOptions room_frame;
-  int corner_average_frames = 30;       // corner tags averaged over this many frames (1: none)
-  double corner_restart_px = 2.0;       // a corner tag further from its average was moved: start again
+  int corner_average_frames = 30;     // corner tags averaged over this many frames (1: none)
+  double corner_restart_px = 2.0;     // a corner tag further from its average was moved: start again
   double min_decision_margin = 25.0;  // weaker detections are ignored
   int max_hamming = 1;                // detections with more corrected bits are ignored
   double max_size_error = 0.2;        // |measured / declared tag size - 1| above this: not a tag of the layout
   PoseFilterOptions robot_filter;
   PoseFilterOptions cube_filter{.max_speed_m_per_s = 1.0};
-  int cube_missing_frames = 5;        // a cube unseen this many frames in a row is dropped
+  int cube_missing_frames = 5;  // a cube unseen this many frames in a row is dropped
   std::optional<ReceptacleRegion> receptacle;
-  int receptacle_frames = 2;          // seen inside this many frames in a row: delivered
+  int receptacle_frames = 2;  // seen inside this many frames in a row: delivered
 };
 
 struct TrackedScene {

@@ -30,8 +30,13 @@ cv::Point3d At(const sim::Pose2& pose, double forward_m, double left_m, double z
 SyntheticTabletopCamera::SyntheticTabletopCamera(const CameraIntrinsics& intrinsics, const CameraPose& pose,
                                                  const TabletopRoom& room, const TagLayout& layout,
                                                  const SyntheticCameraOptions& options)
-    : pose_(pose), room_(room), layout_(layout), options_(options), family_(layout.family),
-      renderer_(intrinsics, options.supersample), rng_(options.seed) {
+    : pose_(pose),
+      room_(room),
+      layout_(layout),
+      options_(options),
+      family_(layout.family),
+      renderer_(intrinsics, options.supersample),
+      rng_(options.seed) {
   auto keep = [&](int id) { tag_images_.emplace(id, family_.TagImage(id)); };
   for (const CornerTag& corner : layout_.corners) keep(corner.id);
   keep(layout_.robot.id);
@@ -44,8 +49,8 @@ void SyntheticTabletopCamera::DrawTag(int id, double size_m, const sim::Pose2& p
   const double texel_m = size_m / family_.width_at_border_bits();
   const double half_m = texel_m * image.cols / 2;
   const double c = std::cos(pose.heading_rad), s = std::sin(pose.heading_rad);
-  const cv::Vec3d along(c * texel_m, s * texel_m, 0);     // printed left to right
-  const cv::Vec3d down(s * texel_m, -c * texel_m, 0);     // printed top to bottom
+  const cv::Vec3d along(c * texel_m, s * texel_m, 0);  // printed left to right
+  const cv::Vec3d down(s * texel_m, -c * texel_m, 0);  // printed top to bottom
   const cv::Point3d top_left = At(pose, -half_m, half_m, height_m);
   renderer_.DrawTexture(image, top_left, along, down);
 }
@@ -74,13 +79,16 @@ void SyntheticTabletopCamera::DrawBox(const sim::Pose2& pose, double length_m, d
   renderer_.FillConvexPolygon(top, top_bgr);
 }
 
-cv::Mat SyntheticTabletopCamera::Render(const std::optional<sim::Pose2>& robot, const std::map<int, sim::Pose2>& cubes) {
+cv::Mat SyntheticTabletopCamera::Render(const std::optional<sim::Pose2>& robot,
+                                        const std::map<int, sim::Pose2>& cubes) {
   renderer_.Begin(pose_, kBackground);
   const double hx = room_.length_m / 2, hy = room_.width_m / 2;
   renderer_.FillConvexPolygon({{-hx, -hy, 0}, {hx, -hy, 0}, {hx, hy, 0}, {-hx, hy, 0}}, kFloor);
   const double hr = room_.receptacle_width_m / 2;
   const sim::Vec2 r = room_.receptacle_center_m;
-  renderer_.FillConvexPolygon({{r.x_m - hr, r.y_m - hr, 0}, {r.x_m + hr, r.y_m - hr, 0}, {r.x_m + hr, r.y_m + hr, 0},
+  renderer_.FillConvexPolygon({{r.x_m - hr, r.y_m - hr, 0},
+                               {r.x_m + hr, r.y_m - hr, 0},
+                               {r.x_m + hr, r.y_m + hr, 0},
                                {r.x_m - hr, r.y_m + hr, 0}},
                               kReceptacle);
   for (const CornerTag& corner : layout_.corners) {
@@ -90,8 +98,8 @@ cv::Mat SyntheticTabletopCamera::Render(const std::optional<sim::Pose2>& robot, 
   const sim::Pose2 walls[4] = {{0, hy + t / 2, 0}, {0, -hy - t / 2, 0}, {hx + t / 2, 0, 0}, {-hx - t / 2, 0, 0}};
   for (int k = 0; k < 4; ++k) {
     const bool along_x = k < 2;
-    DrawBox(walls[k], along_x ? room_.length_m + 2 * t : t, along_x ? t : room_.width_m, room_.wall_height_m,
-            kWallSide, kWallTop);
+    DrawBox(walls[k], along_x ? room_.length_m + 2 * t : t, along_x ? t : room_.width_m, room_.wall_height_m, kWallSide,
+            kWallTop);
   }
 
   struct Thing {

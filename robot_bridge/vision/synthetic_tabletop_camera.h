@@ -30,12 +30,12 @@ struct TabletopRoom {
 
 struct SyntheticCameraOptions {
   double blur_sigma_px = 0.6;
-  double noise_std = 2.0;     // grey levels
+  double noise_std = 2.0;  // grey levels
   std::uint64_t seed = 1;
   int supersample = 2;
   double robot_length_m = 0.10;  // body box, centred on the robot's origin
   double robot_width_m = 0.065;
-  double cube_side_m = 0.044;    // cube footprint; the height is the layout's cubes.height_m
+  double cube_side_m = 0.044;  // cube footprint; the height is the layout's cubes.height_m
 };
 
 class SyntheticTabletopCamera {

@@ -58,8 +58,8 @@ TagFamily::TagFamily(const std::string& name) : name_(name) {
       return;
     }
   }
-  throw VisionConfigError("unknown tag family '" + sim::ExcerptForMessage(name) + "'" +
-                          sim::DidYouMean(name, Names()) + "; allowed: " + sim::JoinNames(Names()));
+  throw VisionConfigError("unknown tag family '" + sim::ExcerptForMessage(name) + "'" + sim::DidYouMean(name, Names()) +
+                          "; allowed: " + sim::JoinNames(Names()));
 }
 
 TagFamily::~TagFamily() { destroy_(family_); }

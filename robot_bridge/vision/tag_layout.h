@@ -34,8 +34,8 @@ struct CornerTag {
 struct RobotTag {
   int id = 0;
   double size_m = 0.0;
-  double height_m = 0.0;     // tag surface above the floor
-  sim::Vec2 offset_m;        // tag centre in the robot frame
+  double height_m = 0.0;      // tag surface above the floor
+  sim::Vec2 offset_m;         // tag centre in the robot frame
   double rotation_rad = 0.0;  // tag heading minus robot heading
 };
 

@@ -11,9 +11,9 @@ TrackerOptions ParseTrackerOptions(const YAML::Node& tracking) {
   if (!tracking || tracking.IsNull()) return options;
   const YamlFields fields(tracking, "tracking");
   fields.RejectUnknownKeys({"decimate", "blur_sigma_px", "threads", "min_decision_margin", "max_hamming",
-                            "min_corner_tags", "cube_missing_frames", "receptacle_frames", "deadband_m",
-                            "deadband_deg", "smoothing", "max_robot_speed_m_per_s", "max_cube_speed_m_per_s",
-                            "confirm_jump_frames", "corner_average_frames"});
+                            "min_corner_tags", "cube_missing_frames", "receptacle_frames", "deadband_m", "deadband_deg",
+                            "smoothing", "max_robot_speed_m_per_s", "max_cube_speed_m_per_s", "confirm_jump_frames",
+                            "corner_average_frames"});
   auto integer = [&](const char* key, int fallback) { return fields.Has(key) ? fields.RequiredInt(key) : fallback; };
   options.detector.decimate = fields.OptionalDouble("decimate", options.detector.decimate);
   options.detector.blur_sigma_px = fields.OptionalDouble("blur_sigma_px", options.detector.blur_sigma_px);
@@ -34,7 +34,8 @@ TrackerOptions ParseTrackerOptions(const YAML::Node& tracking) {
   options.receptacle_frames = integer("receptacle_frames", options.receptacle_frames);
   for (PoseFilterOptions* filter : {&options.robot_filter, &options.cube_filter}) {
     filter->deadband_m = fields.OptionalDouble("deadband_m", filter->deadband_m);
-    filter->deadband_rad = sim::DegreesToRadians(fields.OptionalDouble("deadband_deg", filter->deadband_rad * 180 / 3.14159265358979));
+    filter->deadband_rad =
+        sim::DegreesToRadians(fields.OptionalDouble("deadband_deg", filter->deadband_rad * 180 / 3.14159265358979));
     filter->smoothing = fields.OptionalDouble("smoothing", filter->smoothing);
     filter->confirm_jump_frames = integer("confirm_jump_frames", filter->confirm_jump_frames);
   }

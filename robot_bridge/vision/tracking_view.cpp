@@ -16,7 +16,9 @@ const cv::Scalar kRobot(255, 0, 255);
 const cv::Scalar kCube(0, 0, 255);
 const cv::Scalar kText(255, 255, 255);
 
-cv::Point ToPixel(const cv::Point2d& p) { return {static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))}; }
+cv::Point ToPixel(const cv::Point2d& p) {
+  return {static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))};
+}
 
 // Room points at `height_m` drawn as a polyline on the (distorted) camera image.
 void DrawRoomPolyline(cv::Mat& image, const RoomFrame& frame, const LensUndistortion& lens,
@@ -64,12 +66,15 @@ cv::Mat DrawTrackingView(const cv::Mat& camera_bgr, const TrackedScene& scene, c
     for (double y = -hy; y <= hy + 1e-9; y += style.grid_step_m) {
       DrawRoomPolyline(view, *frame, lens, Segment({-hx, y}, {hx, y}), 0.0, kGrid, 1, false);
     }
-    DrawRoomPolyline(view, *frame, lens, Segment({0, 0}, {style.grid_step_m, 0}, 4), 0.0, cv::Scalar(0, 0, 255), 3, false);
-    DrawRoomPolyline(view, *frame, lens, Segment({0, 0}, {0, style.grid_step_m}, 4), 0.0, cv::Scalar(0, 255, 0), 3, false);
+    DrawRoomPolyline(view, *frame, lens, Segment({0, 0}, {style.grid_step_m, 0}, 4), 0.0, cv::Scalar(0, 0, 255), 3,
+                     false);
+    DrawRoomPolyline(view, *frame, lens, Segment({0, 0}, {0, style.grid_step_m}, 4), 0.0, cv::Scalar(0, 255, 0), 3,
+                     false);
     if (const auto& receptacle = tracker.options().receptacle) {
       const sim::Vec2 c = receptacle->center_m;
       const double a = receptacle->half_length_m, b = receptacle->half_width_m;
-      DrawRoomPolyline(view, *frame, lens, {{c.x_m - a, c.y_m - b}, {c.x_m + a, c.y_m - b}, {c.x_m + a, c.y_m + b}, {c.x_m - a, c.y_m + b}},
+      DrawRoomPolyline(view, *frame, lens,
+                       {{c.x_m - a, c.y_m - b}, {c.x_m + a, c.y_m - b}, {c.x_m + a, c.y_m + b}, {c.x_m - a, c.y_m + b}},
                        0.0, kReceptacle, 2, true);
     }
     if (scene.robot) {
@@ -80,8 +85,8 @@ cv::Mat DrawTrackingView(const cv::Mat& camera_bgr, const TrackedScene& scene, c
       DrawRoomPolyline(view, *frame, lens, {scene.robot->position(), nose}, layout.robot.height_m, kRobot, 2, false);
     }
     for (const auto& [id, pose] : scene.cubes) {
-      DrawRoomPolyline(view, *frame, lens, Box(pose, style.cube_side_m, style.cube_side_m), layout.cubes.height_m, kCube,
-                       2, true);
+      DrawRoomPolyline(view, *frame, lens, Box(pose, style.cube_side_m, style.cube_side_m), layout.cubes.height_m,
+                       kCube, 2, true);
     }
   }
   for (const TagDetection& detection : scene.detections) {
@@ -95,8 +100,8 @@ cv::Mat DrawTrackingView(const cv::Mat& camera_bgr, const TrackedScene& scene, c
   char status[256];
   std::snprintf(status, sizeof(status), "t %.3f s  tags %zu  robot %s  cubes %zu  delivered %zu%s%s", scene.stamp_s,
                 scene.detections.size(), scene.robot ? "seen" : "not seen", scene.cubes.size(),
-                scene.delivered_cubes.size(), scene.room_frame_problem.empty() ? "" : "  room frame: ",
-                scene.room_frame_problem.c_str());
+                scene.delivered_cubes.size(),
+                scene.room_frame_problem.empty() ? "" : "  room frame: ", scene.room_frame_problem.c_str());
   cv::rectangle(view, cv::Rect(0, 0, view.cols, 24), cv::Scalar(0, 0, 0), cv::FILLED);
   cv::putText(view, status, {6, 17}, cv::FONT_HERSHEY_SIMPLEX, 0.5, kText, 1, cv::LINE_AA);
   return view;

@@ -60,8 +60,8 @@ double YamlFields::RequiredDouble(const std::string& key, std::optional<double> 
                             "'");
   }
   if (minimum_exclusive && *value <= *minimum_exclusive) {
-    throw VisionConfigError(where_ + "." + key + " must be greater than " +
-                            sim::FormatDoubleText(*minimum_exclusive) + ", got " + sim::FormatDoubleText(*value));
+    throw VisionConfigError(where_ + "." + key + " must be greater than " + sim::FormatDoubleText(*minimum_exclusive) +
+                            ", got " + sim::FormatDoubleText(*value));
   }
   return *value;
 }

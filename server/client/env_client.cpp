@@ -13,10 +13,8 @@
 
 namespace sam::client {
 
-EnvClientError::EnvClientError(RpcCode code, std::string rpc, std::string address,
-                               std::string server_message)
-    : std::runtime_error(rpc + " to " + address + " failed: " + RpcCodeName(code) + ": " +
-                         server_message),
+EnvClientError::EnvClientError(RpcCode code, std::string rpc, std::string address, std::string server_message)
+    : std::runtime_error(rpc + " to " + address + " failed: " + RpcCodeName(code) + ": " + server_message),
       code_(code),
       rpc_(std::move(rpc)),
       address_(std::move(address)),
@@ -25,8 +23,7 @@ EnvClientError::EnvClientError(RpcCode code, std::string rpc, std::string addres
 namespace {
 
 [[noreturn]] void ThrowStatus(const grpc::Status& status, const char* rpc, const std::string& address) {
-  throw EnvClientError(static_cast<RpcCode>(status.error_code()), rpc, address,
-                       status.error_message());
+  throw EnvClientError(static_cast<RpcCode>(status.error_code()), rpc, address, status.error_message());
 }
 
 std::shared_ptr<grpc::Channel> MakeChannel(const EnvClientOptions& options) {
@@ -54,9 +51,7 @@ std::shared_ptr<grpc::Channel> MakeChannel(const EnvClientOptions& options) {
 class EnvClient::Impl {
  public:
   explicit Impl(EnvClientOptions options)
-      : options_(std::move(options)),
-        channel_(MakeChannel(options_)),
-        stub_(v1::Environment::NewStub(channel_)) {}
+      : options_(std::move(options)), channel_(MakeChannel(options_)), stub_(v1::Environment::NewStub(channel_)) {}
 
   void Prepare(grpc::ClientContext* context, bool with_deadline) const {
     if (with_deadline) context->set_deadline(std::chrono::system_clock::now() + options_.call_timeout);
@@ -87,14 +82,15 @@ void EnvClient::Connect() {
   const auto deadline = std::chrono::system_clock::now() + impl_->options_.connect_timeout;
   if (!impl_->channel_->WaitForConnected(deadline)) {
     throw EnvClientError(RpcCode::kUnavailable, "Connect", impl_->options_.address,
-                         "no connection within " +
-                             std::to_string(impl_->options_.connect_timeout.count()) + " ms");
+                         "no connection within " + std::to_string(impl_->options_.connect_timeout.count()) + " ms");
   }
 }
 
 ServerInfo EnvClient::GetServerInfo() {
-  auto response = impl_->Call<v1::GetServerInfoRequest, v1::GetServerInfoResponse>(
-      "GetServerInfo", &v1::Environment::Stub::GetServerInfo, v1::GetServerInfoRequest());
+  auto response =
+      impl_->Call<v1::GetServerInfoRequest, v1::GetServerInfoResponse>("GetServerInfo",
+                                                                       &v1::Environment::Stub::GetServerInfo,
+                                                                       v1::GetServerInfoRequest());
   ServerInfo info;
   info.server_version = response.server_version();
   info.protocol_version = static_cast<int>(response.protocol_version());
@@ -115,8 +111,8 @@ CreatedEnv EnvClient::CreateEnv(const EnvRequest& request) {
     throw EnvClientError(RpcCode::kInvalidArgument, "CreateEnv", impl_->options_.address, error.what());
   }
   if (request.seed) wire.set_seed(*request.seed);
-  auto response = impl_->Call<v1::CreateEnvRequest, v1::CreateEnvResponse>(
-      "CreateEnv", &v1::Environment::Stub::CreateEnv, wire);
+  auto response =
+      impl_->Call<v1::CreateEnvRequest, v1::CreateEnvResponse>("CreateEnv", &v1::Environment::Stub::CreateEnv, wire);
   CreatedEnv created;
   created.env_id = response.env_id();
   try {
@@ -143,8 +139,7 @@ void EnvClient::Reset(const std::string& env_id, std::optional<std::uint64_t> se
   v1::ResetRequest wire;
   wire.set_env_id(env_id);
   if (seed) wire.set_seed(*seed);
-  auto response = impl_->Call<v1::ResetRequest, v1::ResetResponse>(
-      "Reset", &v1::Environment::Stub::Reset, wire);
+  auto response = impl_->Call<v1::ResetRequest, v1::ResetResponse>("Reset", &v1::Environment::Stub::Reset, wire);
   try {
     wire::ObservationFromProto(response.observation(), into);
   } catch (const std::invalid_argument& error) {
@@ -156,8 +151,7 @@ void EnvClient::Step(const std::string& env_id, int action, sim::StepResult& int
   v1::StepRequest wire;
   wire.set_env_id(env_id);
   wire.set_action(action);
-  auto response = impl_->Call<v1::StepRequest, v1::StepResponse>(
-      "Step", &v1::Environment::Stub::Step, wire);
+  auto response = impl_->Call<v1::StepRequest, v1::StepResponse>("Step", &v1::Environment::Stub::Step, wire);
   try {
     wire::StepResultFromProto(response, into);
   } catch (const std::invalid_argument& error) {
@@ -168,15 +162,14 @@ void EnvClient::Step(const std::string& env_id, int action, sim::StepResult& int
 void EnvClient::CloseEnv(const std::string& env_id) {
   v1::CloseEnvRequest wire;
   wire.set_env_id(env_id);
-  impl_->Call<v1::CloseEnvRequest, v1::CloseEnvResponse>("CloseEnv",
-                                                         &v1::Environment::Stub::CloseEnv, wire);
+  impl_->Call<v1::CloseEnvRequest, v1::CloseEnvResponse>("CloseEnv", &v1::Environment::Stub::CloseEnv, wire);
 }
 
 sim::SceneSnapshot EnvClient::GetScene(const std::string& env_id, std::string* camera_view_png) {
   v1::GetSceneRequest wire;
   wire.set_env_id(env_id);
-  auto response = impl_->Call<v1::GetSceneRequest, v1::GetSceneResponse>(
-      "GetScene", &v1::Environment::Stub::GetScene, wire);
+  auto response =
+      impl_->Call<v1::GetSceneRequest, v1::GetSceneResponse>("GetScene", &v1::Environment::Stub::GetScene, wire);
   if (camera_view_png) *camera_view_png = response.camera_view_png();
   return wire::SceneFromProto(response);
 }

@@ -44,12 +44,12 @@ class EnvClientError : public std::runtime_error {
 };
 
 struct EnvClientOptions {
-  std::string address = "127.0.0.1:50051";  // host:port
-  std::chrono::milliseconds call_timeout{30000};    // deadline of each unary call
+  std::string address = "127.0.0.1:50051";           // host:port
+  std::chrono::milliseconds call_timeout{30000};     // deadline of each unary call
   std::chrono::milliseconds connect_timeout{10000};  // Connect() waits this long for the channel
-  std::string token;         // sent as "authorization: Bearer <token>" when not empty
+  std::string token;                                 // sent as "authorization: Bearer <token>" when not empty
   bool use_tls = false;
-  std::string tls_root_certs_pem;      // PEM of the CA / self-signed cert; empty = system roots
+  std::string tls_root_certs_pem;        // PEM of the CA / self-signed cert; empty = system roots
   std::string tls_server_name_override;  // e.g. "localhost" when the cert names another host
 };
 
@@ -71,7 +71,7 @@ struct ServerInfo {
 struct EnvRequest {
   std::string env_name;
   std::vector<std::pair<std::string, std::string>> overrides;
-  std::optional<std::uint64_t> seed;  // seeds the instance's generator (else the config's)
+  std::optional<std::uint64_t> seed;                    // seeds the instance's generator (else the config's)
   std::optional<sim::EnvConfig> config = std::nullopt;  // exactly this config, whatever the server's presets
 };
 

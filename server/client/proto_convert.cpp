@@ -14,18 +14,16 @@ void ObservationToProto(const sim::Observation& observation, v1::Observation* ou
   out->set_channels(static_cast<std::uint32_t>(observation.channels));
   out->set_height(static_cast<std::uint32_t>(observation.height));
   out->set_width(static_cast<std::uint32_t>(observation.width));
-  out->set_data(reinterpret_cast<const char*>(observation.data.data()),
-                observation.data.size() * sizeof(float));
+  out->set_data(reinterpret_cast<const char*>(observation.data.data()), observation.data.size() * sizeof(float));
 }
 
 void ObservationFromProto(const v1::Observation& proto, sim::Observation& out) {
-  const std::size_t expected_bytes = static_cast<std::size_t>(proto.channels()) * proto.height() *
-                                     proto.width() * sizeof(float);
+  const std::size_t expected_bytes =
+      static_cast<std::size_t>(proto.channels()) * proto.height() * proto.width() * sizeof(float);
   if (proto.data().size() != expected_bytes) {
-    throw std::invalid_argument("observation data has " + std::to_string(proto.data().size()) +
-                                " bytes; shape [" + std::to_string(proto.channels()) + ", " +
-                                std::to_string(proto.height()) + ", " + std::to_string(proto.width()) +
-                                "] needs " + std::to_string(expected_bytes));
+    throw std::invalid_argument("observation data has " + std::to_string(proto.data().size()) + " bytes; shape [" +
+                                std::to_string(proto.channels()) + ", " + std::to_string(proto.height()) + ", " +
+                                std::to_string(proto.width()) + "] needs " + std::to_string(expected_bytes));
   }
   out.channels = static_cast<int>(proto.channels());
   out.height = static_cast<int>(proto.height());
@@ -42,15 +40,13 @@ void SpecToProto(const sim::EnvSpec& spec, v1::EnvSpec* out) {
   out->clear_channel_names();
   for (const std::string& name : spec.channel_names) out->add_channel_names(name);
   out->set_num_actions(static_cast<std::uint32_t>(spec.num_actions));
-  out->set_action_kind(spec.action_kind == sim::ActionKind::kSteeringCommands
-                           ? v1::ACTION_KIND_STEERING_COMMANDS
-                           : v1::ACTION_KIND_SPATIAL_MAP);
+  out->set_action_kind(spec.action_kind == sim::ActionKind::kSteeringCommands ? v1::ACTION_KIND_STEERING_COMMANDS
+                                                                              : v1::ACTION_KIND_SPATIAL_MAP);
 }
 
 sim::EnvSpec SpecFromProto(const v1::EnvSpec& proto) {
   if (proto.observation_shape_size() != 3) {
-    throw std::invalid_argument("env spec observation_shape has " +
-                                std::to_string(proto.observation_shape_size()) +
+    throw std::invalid_argument("env spec observation_shape has " + std::to_string(proto.observation_shape_size()) +
                                 " dimensions; expected 3 ([C, H, W])");
   }
   sim::EnvSpec spec;
@@ -59,9 +55,8 @@ sim::EnvSpec SpecFromProto(const v1::EnvSpec& proto) {
   spec.width = static_cast<int>(proto.observation_shape(2));
   spec.channel_names.assign(proto.channel_names().begin(), proto.channel_names().end());
   spec.num_actions = static_cast<int>(proto.num_actions());
-  spec.action_kind = proto.action_kind() == v1::ACTION_KIND_STEERING_COMMANDS
-                         ? sim::ActionKind::kSteeringCommands
-                         : sim::ActionKind::kSpatialMap;
+  spec.action_kind = proto.action_kind() == v1::ACTION_KIND_STEERING_COMMANDS ? sim::ActionKind::kSteeringCommands
+                                                                              : sim::ActionKind::kSpatialMap;
   return spec;
 }
 

@@ -77,7 +77,8 @@ void WriteFileAtomically(const fs::path& path, std::string_view bytes) {
   if (error) {
     std::error_code ignored;
     fs::remove(temporary, ignored);
-    throw std::runtime_error("rename('" + temporary.string() + "', '" + path.string() + "') failed: " + error.message());
+    throw std::runtime_error("rename('" + temporary.string() + "', '" + path.string() +
+                             "') failed: " + error.message());
   }
   const fs::path parent = path.parent_path();
   SyncPath(parent.empty() ? fs::path(".") : parent);

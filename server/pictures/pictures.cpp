@@ -17,7 +17,8 @@ namespace {
 
 cv::Mat ChannelMat(const sim::Observation& observation, int channel) {
   cv::Mat mat(observation.height, observation.width, CV_32F);
-  const float* source = observation.data.data() + static_cast<std::size_t>(channel) * observation.height * observation.width;
+  const float* source =
+      observation.data.data() + static_cast<std::size_t>(channel) * observation.height * observation.width;
   std::copy(source, source + observation.height * observation.width, mat.ptr<float>());
   return mat;
 }
@@ -26,7 +27,8 @@ cv::Mat Jet(const cv::Mat& values) {
   double low = 0, high = 0;
   cv::minMaxLoc(values, &low, &high);
   cv::Mat scaled;
-  values.convertTo(scaled, CV_8U, high > low ? 255.0 / (high - low) : 0.0, high > low ? -low * 255.0 / (high - low) : 0.0);
+  values.convertTo(scaled, CV_8U, high > low ? 255.0 / (high - low) : 0.0,
+                   high > low ? -low * 255.0 / (high - low) : 0.0);
   cv::Mat colored;
   cv::applyColorMap(scaled, colored, cv::COLORMAP_JET);
   return colored;
@@ -47,8 +49,8 @@ cv::Mat ChannelPicture(const sim::Observation& observation, int channel, std::op
                             std::to_string(observation.channels) + " channels");
   }
   cv::Mat tile;
-  cv::resize(Jet(ChannelMat(observation, channel)), tile, cv::Size(observation.width * scale, observation.height * scale), 0,
-             0, cv::INTER_NEAREST);
+  cv::resize(Jet(ChannelMat(observation, channel)), tile,
+             cv::Size(observation.width * scale, observation.height * scale), 0, 0, cv::INTER_NEAREST);
   MarkAction(tile, action, scale);
   return tile;
 }
@@ -59,8 +61,10 @@ cv::Mat StatePicture(const sim::Observation& observation, const std::vector<std:
   const int tile_w = observation.width * scale, tile_h = observation.height * scale;
   cv::Mat canvas(tile_h + title_px, observation.channels * (tile_w + gap_px) - gap_px, CV_8UC3, cv::Scalar(40, 40, 40));
   for (int c = 0; c < observation.channels; ++c) {
-    ChannelPicture(observation, c, action, scale).copyTo(canvas(cv::Rect(c * (tile_w + gap_px), title_px, tile_w, tile_h)));
-    const std::string name = c < static_cast<int>(channel_names.size()) ? channel_names[c] : "channel " + std::to_string(c);
+    ChannelPicture(observation, c, action, scale)
+        .copyTo(canvas(cv::Rect(c * (tile_w + gap_px), title_px, tile_w, tile_h)));
+    const std::string name =
+        c < static_cast<int>(channel_names.size()) ? channel_names[c] : "channel " + std::to_string(c);
     cv::putText(canvas, name, cv::Point(c * (tile_w + gap_px) + 2, title_px - 5), cv::FONT_HERSHEY_SIMPLEX, 0.4,
                 cv::Scalar(230, 230, 230), 1, cv::LINE_AA);
   }
@@ -71,7 +75,8 @@ cv::Mat QValuePicture(const sim::Observation& observation, const std::vector<flo
                       std::optional<ActionPixel> action, int scale) {
   if (q_values.size() != static_cast<std::size_t>(observation.height) * observation.width) {
     throw std::invalid_argument("QValuePicture: " + std::to_string(q_values.size()) + " Q values for a " +
-                                std::to_string(observation.height) + "x" + std::to_string(observation.width) + " state");
+                                std::to_string(observation.height) + "x" + std::to_string(observation.width) +
+                                " state");
   }
   cv::Mat overhead = ChannelMat(observation, 0);
   cv::Mat grey8, grey;
@@ -81,7 +86,8 @@ cv::Mat QValuePicture(const sim::Observation& observation, const std::vector<flo
   cv::Mat blended;
   cv::addWeighted(Jet(q), 0.6, grey, 0.4, 0.0, blended);
   cv::Mat picture;
-  cv::resize(blended, picture, cv::Size(observation.width * scale, observation.height * scale), 0, 0, cv::INTER_NEAREST);
+  cv::resize(blended, picture, cv::Size(observation.width * scale, observation.height * scale), 0, 0,
+             cv::INTER_NEAREST);
   MarkAction(picture, action, scale);
   return picture;
 }

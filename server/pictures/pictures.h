@@ -19,8 +19,8 @@ struct ActionPixel {
 
 // One channel colour-mapped (jet, scaled to the channel's own range), `scale`x enlarged, the
 // chosen action marked: pixel (row, col) of the state is the block at (row*scale, col*scale).
-cv::Mat ChannelPicture(const sim::Observation& observation, int channel, std::optional<ActionPixel> action = std::nullopt,
-                       int scale = 3);
+cv::Mat ChannelPicture(const sim::Observation& observation, int channel,
+                       std::optional<ActionPixel> action = std::nullopt, int scale = 3);
 
 // Every channel colour-mapped (jet, scaled to the channel's own range), side by side, each
 // `scale`x enlarged, titled, with the chosen action marked on each.
@@ -38,7 +38,8 @@ cv::Mat StateBesideQValuePicture(const sim::Observation& observation, const std:
 
 // The room from above: floor, receptacle, obstacles, cubes, robot, and `path` (robot origins);
 // even width and height, as video encoders want.
-cv::Mat ScenePicture(const sim::SceneSnapshot& scene, const std::vector<sim::Vec2>& path, double pixels_per_meter = 400);
+cv::Mat ScenePicture(const sim::SceneSnapshot& scene, const std::vector<sim::Vec2>& path,
+                     double pixels_per_meter = 400);
 
 // PNG bytes of an image (for TensorBoard and files); throws std::runtime_error if encoding fails.
 std::vector<unsigned char> EncodePng(const cv::Mat& image);

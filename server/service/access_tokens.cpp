@@ -63,14 +63,17 @@ std::vector<NamedToken> ReadTokenFile(const std::string& path) {
     } else if (words.size() == 2) {
       tokens.push_back({words[0], words[1]});
     } else {
-      throw std::runtime_error("token file '" + path + "' line " + std::to_string(line_number) + ": expected 'NAME TOKEN' or a bare TOKEN, got " +
-                               std::to_string(words.size()) + " fields");
+      throw std::runtime_error("token file '" + path + "' line " + std::to_string(line_number) +
+                               ": expected 'NAME TOKEN' or a bare TOKEN, got " + std::to_string(words.size()) +
+                               " fields");
     }
   }
   if (file.bad()) throw std::runtime_error("cannot read token file '" + path + "'");
   if (tokens.empty()) throw std::runtime_error("token file '" + path + "' holds no token");
   if (has_bare_token && tokens.size() > 1) {
-    throw std::runtime_error("token file '" + path + "': a bare TOKEN line is allowed only as the file's one token; name every token ('NAME TOKEN') when there are several");
+    throw std::runtime_error("token file '" + path +
+                             "': a bare TOKEN line is allowed only as the file's one token; name every token ('NAME "
+                             "TOKEN') when there are several");
   }
   try {
     AccessTokens checked(tokens);

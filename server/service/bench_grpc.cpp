@@ -2,9 +2,9 @@
 // process on loopback. Reports median step latency (unary Step, StepStream, in-process, and the
 // per-step paired overhead) and aggregate steps/s with 1, 2 and 4 instances stepped in parallel.
 //   sam_bench_grpc --env SmallEmpty --steps 300 --seconds 5
-#include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -70,8 +70,8 @@ int main(int argc, char** argv) try {
 
   const sam::sim::EnvConfig config = sam::sim::PresetConfig(env_name);
   sam::service::ServerProcess server(server_binary,
-                                     {"--env", env_name, "--threads", std::to_string(server_threads), "--max-envs", "16",
-                                      "--stats-interval", "0", "--log-level", "warn"});
+                                     {"--env", env_name, "--threads", std::to_string(server_threads), "--max-envs",
+                                      "16", "--stats-interval", "0", "--log-level", "warn"});
   sam::client::EnvClientOptions client_options;
   client_options.address = server.address();
   auto client = std::make_shared<sam::client::EnvClient>(client_options);
@@ -87,8 +87,7 @@ int main(int argc, char** argv) try {
   std::unique_ptr<sam::client::EnvClient::StepStream> stream;
   // The unary path goes through the raw stub to read server_step_ms (the simulation's own
   // time on the server), which splits the overhead into transport and server-side parts.
-  auto stub = sam::v1::Environment::NewStub(
-      grpc::CreateChannel(server.address(), grpc::InsecureChannelCredentials()));
+  auto stub = sam::v1::Environment::NewStub(grpc::CreateChannel(server.address(), grpc::InsecureChannelCredentials()));
   auto raw_step = [&](int action, double* server_ms) {
     grpc::ClientContext context;
     sam::v1::StepRequest request;
@@ -140,8 +139,8 @@ int main(int argc, char** argv) try {
   stream.reset();
   std::printf("env %s, %d steps of seeded random actions (seed %llu)\n", env_name.c_str(), steps,
               static_cast<unsigned long long>(seed));
-  std::printf("median step latency: in-process %.3f ms, gRPC unary %.3f ms, gRPC stream %.3f ms\n",
-              Median(local_ms), Median(unary_ms), Median(stream_ms));
+  std::printf("median step latency: in-process %.3f ms, gRPC unary %.3f ms, gRPC stream %.3f ms\n", Median(local_ms),
+              Median(unary_ms), Median(stream_ms));
   std::printf("median paired overhead per step: unary %.3f ms, stream %.3f ms\n", Median(unary_overhead_ms),
               Median(stream_overhead_ms));
   std::vector<double> transport_ms;

@@ -6,8 +6,7 @@ namespace sam::service {
 
 sim::EnvConfig BuildEnvConfig(const v1::EnvConfig& wire, std::optional<std::uint64_t> seed,
                               const std::string& default_env_name) {
-  sim::EnvConfig config =
-      sim::PresetConfig(wire.env_name().empty() ? default_env_name : wire.env_name());
+  sim::EnvConfig config = sim::PresetConfig(wire.env_name().empty() ? default_env_name : wire.env_name());
   for (const auto& field : sim::EnvConfigFields()) {
     const sim::ConfigValue value = wire::ProtoFieldValue(wire, field.spec);
     if (!std::holds_alternative<std::monostate>(value)) sim::SetField(field, config, value);

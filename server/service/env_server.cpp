@@ -86,13 +86,12 @@ EnvServer::EnvServer(const EnvServerOptions& options, std::shared_ptr<InstanceFa
     throw std::runtime_error("cannot listen on " + listen_address + " (in use, or not an address of this machine)");
   }
   server_->GetHealthCheckService()->SetServingStatus(true);
-  spdlog::info("{} {} listening on {} ({}), default env {}, {} workers, at most {} instances{}{}",
-               options.server_name, ServerVersion(), address(), options.tls_cert_path.empty() ? "plaintext" : "TLS",
+  spdlog::info("{} {} listening on {} ({}), default env {}, {} workers, at most {} instances{}{}", options.server_name,
+               ServerVersion(), address(), options.tls_cert_path.empty() ? "plaintext" : "TLS",
                options.service.default_env_name, service_->num_workers(), options.service.max_envs,
-               service_->tokens().empty()
-                   ? std::string()
-                   : fmt::format(", token required ({} token{})", service_->tokens().size(),
-                                 service_->tokens().size() == 1 ? "" : "s"),
+               service_->tokens().empty() ? std::string()
+                                          : fmt::format(", token required ({} token{})", service_->tokens().size(),
+                                                        service_->tokens().size() == 1 ? "" : "s"),
                options.idle_timeout.count() > 0
                    ? fmt::format(", idle timeout {:.1f} s", options.idle_timeout.count() / 1000.0)
                    : std::string());
@@ -152,8 +151,7 @@ void EnvServer::Housekeeping() {
       const std::uint64_t steps = service_->steps_total();
       const double seconds = std::chrono::duration<double>(now - last_stats).count();
       spdlog::info("throughput: {:.1f} steps/s over {:.0f} s, {} instances, {} steps total",
-                   static_cast<double>(steps - last_steps) / seconds, seconds,
-                   service_->instances_in_use(), steps);
+                   static_cast<double>(steps - last_steps) / seconds, seconds, service_->instances_in_use(), steps);
       last_stats = now;
       last_steps = steps;
     }

@@ -22,10 +22,10 @@ struct EnvServerOptions {
   std::string host = "127.0.0.1";
   int port = 50051;  // 0 = any free port (see EnvServer::port())
   EnvServiceOptions service;
-  std::chrono::milliseconds idle_timeout{0};  // 0 = never close idle instances
+  std::chrono::milliseconds idle_timeout{0};        // 0 = never close idle instances
   std::chrono::milliseconds stats_interval{10000};  // throughput log period; 0 = never
-  std::string tls_cert_path;  // PEM certificate chain; with tls_key_path enables TLS
-  std::string tls_key_path;   // PEM private key
+  std::string tls_cert_path;                        // PEM certificate chain; with tls_key_path enables TLS
+  std::string tls_key_path;                         // PEM private key
   // gRPC's own limits: threads serving unary calls (past it new calls get RESOURCE_EXHAUSTED;
   // 0 = 2 x max_envs + 16, so every instance can have a call in flight and a few spare) and
   // concurrent calls on one client connection (HTTP/2 MAX_CONCURRENT_STREAMS).

@@ -2,8 +2,8 @@
 //   sam_env_server --port 50051 --env LargeColumns
 // Flags beat the environment: SAM_HOST and SAM_PORT are defaults for --host and --port.
 // SIGINT/SIGTERM: stop accepting, finish in-flight steps, close instances, exit 0.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <memory>
 
@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
   sam::service::ServerFlags flags;
   CLI::App app{"sam_env_server: simulated Spatial Action Maps environments over gRPC (sam.v1.Environment)."};
   sam::service::AddServerFlags(app, flags,
-                               "preset used when CreateEnv sends an empty config: " + JoinNames(sam::sim::PresetNames()));
+                               "preset used when CreateEnv sends an empty config: " +
+                                   JoinNames(sam::sim::PresetNames()));
   if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
 
   sam::service::EnvServerOptions options;

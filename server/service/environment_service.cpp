@@ -29,7 +29,8 @@ namespace {
 
 int ResolveThreads(int threads) {
   if (threads > 0) return threads;
-  if (threads < 0) throw std::invalid_argument("threads must be >= 0 (0 = one per core); got " + std::to_string(threads));
+  if (threads < 0)
+    throw std::invalid_argument("threads must be >= 0 (0 = one per core); got " + std::to_string(threads));
   return std::max(1u, std::thread::hardware_concurrency());
 }
 
@@ -71,7 +72,8 @@ UnknownEnvError ClosedError(const EnvInstance& instance) {
 HostedInstance& BeginCall(EnvInstance& instance, const std::atomic<bool>& all_stopped) {
   std::lock_guard lock(instance.stop_mutex);
   if (!instance.environment || instance.closing) throw ClosedError(instance);
-  if (all_stopped.load()) throw ShuttingDownError("the server is shutting down and takes no new work; use another server");
+  if (all_stopped.load())
+    throw ShuttingDownError("the server is shutting down and takes no new work; use another server");
   instance.environment->ClearStop();
   return *instance.environment;
 }
@@ -124,8 +126,7 @@ grpc::Status EnvironmentService::Failed(const char* rpc, const std::string& peer
         decision.suppressed_before == 0
             ? std::string()
             : fmt::format(" ({} similar {} {} failures not logged)", decision.suppressed_before, rpc, code);
-    const auto level =
-        status.error_code() == grpc::StatusCode::INTERNAL ? spdlog::level::err : spdlog::level::warn;
+    const auto level = status.error_code() == grpc::StatusCode::INTERNAL ? spdlog::level::err : spdlog::level::warn;
     spdlog::log(level, "{} from {}: {}: {}{}", rpc, sim::ExcerptForMessage(peer), code,
                 sim::ExcerptForMessage(message, 300), held_back);
   }
@@ -196,12 +197,15 @@ grpc::Status EnvironmentService::GetScene(grpc::ServerContext* context, const v1
     RequireEnvId(request->env_id(), "GetScene");
     const auto lease = registry_.Acquire(request->env_id(), caller);
     EnvInstance& instance = **lease;
-    pool_.Submit(instance.worker_index, [&instance, response] {
-           if (!instance.environment) throw ClosedError(instance);
-           InstanceScene scene = instance.environment->Scene();
-           wire::SceneToProto(scene.snapshot, response);
-           response->set_camera_view_png(std::move(scene.camera_view_png));
-         }).get();
+    pool_
+        .Submit(instance.worker_index,
+                [&instance, response] {
+                  if (!instance.environment) throw ClosedError(instance);
+                  InstanceScene scene = instance.environment->Scene();
+                  wire::SceneToProto(scene.snapshot, response);
+                  response->set_camera_view_png(std::move(scene.camera_view_png));
+                })
+        .get();
   });
 }
 
@@ -261,17 +265,21 @@ void EnvironmentService::DoCreate(const grpc::ServerContext& context, const std:
   v1::CreateEnvResponse built;
   std::string description;
   try {
-    pool_.Submit(worker_index, [&] {
-           // Queued behind other work: a client that gave up meanwhile gets nothing built.
-           if (ClientGaveUp(context)) throw ClientGoneError("CreateEnv: the client gave up before the instance was built");
-           BuiltInstance made = factory_->Create(InstanceRequest{request, options_.default_env_name, &abandon_});
-           assert(made.instance);
-           instance->environment = std::move(made.instance);
-           instance->spec = instance->environment->spec();
-           instance->env_name = made.env_name;
-           built.mutable_config()->Swap(&made.config);
-           description = made.description;
-         }).get();
+    pool_
+        .Submit(worker_index,
+                [&] {
+                  // Queued behind other work: a client that gave up meanwhile gets nothing built.
+                  if (ClientGaveUp(context))
+                    throw ClientGoneError("CreateEnv: the client gave up before the instance was built");
+                  BuiltInstance made = factory_->Create(InstanceRequest{request, options_.default_env_name, &abandon_});
+                  assert(made.instance);
+                  instance->environment = std::move(made.instance);
+                  instance->spec = instance->environment->spec();
+                  instance->env_name = made.env_name;
+                  built.mutable_config()->Swap(&made.config);
+                  description = made.description;
+                })
+        .get();
     wire::SpecToProto(instance->spec, built.mutable_spec());
     built.mutable_config()->set_env_name(instance->env_name);
     if (ClientGaveUp(context)) throw ClientGoneError("CreateEnv: the client gave up while the instance was built");
@@ -283,15 +291,14 @@ void EnvironmentService::DoCreate(const grpc::ServerContext& context, const std:
   registry_.Insert(instance);
   built.set_env_id(instance->env_id);
   response->Swap(&built);
-  spdlog::info("created {} ({}, {}, {} actions) for {} on worker {}; {} of {} instances in use",
-               instance->env_id, instance->env_name, description, instance->spec.num_actions,
+  spdlog::info("created {} ({}, {}, {} actions) for {} on worker {}; {} of {} instances in use", instance->env_id,
+               instance->env_name, description, instance->spec.num_actions,
                caller.empty() ? "anyone" : "token '" + caller + "'", worker_index, registry_.size(),
                registry_.max_envs());
 }
 
 void EnvironmentService::DoReset(const grpc::ServerContext& context, const std::string& caller,
-                                 const v1::ResetRequest& request,
-                                 v1::ResetResponse* response) {
+                                 const v1::ResetRequest& request, v1::ResetResponse* response) {
   RequireEnvId(request.env_id(), "Reset");
   const auto lease = registry_.Acquire(request.env_id(), caller);
   EnvInstance& instance = **lease;
@@ -309,8 +316,7 @@ namespace {
 void CheckAction(const EnvInstance& instance, std::int64_t action) {
   if (action < 0 || action >= instance.spec.num_actions) {
     throw sim::InvalidActionError("action " + std::to_string(action) + " is outside [0, " +
-                                  std::to_string(instance.spec.num_actions) + ") for env_id '" +
-                                  instance.env_id + "'");
+                                  std::to_string(instance.spec.num_actions) + ") for env_id '" + instance.env_id + "'");
   }
 }
 
@@ -328,8 +334,7 @@ void RunStep(EnvInstance& instance, const std::atomic<bool>& all_stopped, std::i
 }  // namespace
 
 void EnvironmentService::DoStep(const grpc::ServerContext& context, const std::string& caller,
-                                const v1::StepRequest& request,
-                                v1::StepResponse* response) {
+                                const v1::StepRequest& request, v1::StepResponse* response) {
   RequireEnvId(request.env_id(), "Step");
   const auto lease = registry_.Acquire(request.env_id(), caller);
   EnvInstance& instance = **lease;
@@ -371,19 +376,22 @@ void EnvironmentService::DoClose(const std::string& caller, const v1::CloseEnvRe
   const std::shared_ptr<EnvInstance> instance = registry_.Remove(request.env_id(), caller);
   StopInstance(*instance, "CloseEnv", true);
   DestroyOnWorker(instance);
-  spdlog::info("closed {} ({}); {} of {} instances in use", instance->env_id, instance->env_name,
-               registry_.size(), registry_.max_envs());
+  spdlog::info("closed {} ({}); {} of {} instances in use", instance->env_id, instance->env_name, registry_.size(),
+               registry_.max_envs());
 }
 
 void EnvironmentService::DestroyOnWorker(const std::shared_ptr<EnvInstance>& instance) {
   // Queued behind the instance's in-flight work, on the thread that built it.
-  pool_.Submit(instance->worker_index, [instance] {
-         std::unique_ptr<HostedInstance> destroyed;
-         {
-           std::lock_guard lock(instance->stop_mutex);
-           destroyed = std::move(instance->environment);
-         }
-       }).get();
+  pool_
+      .Submit(instance->worker_index,
+              [instance] {
+                std::unique_ptr<HostedInstance> destroyed;
+                {
+                  std::lock_guard lock(instance->stop_mutex);
+                  destroyed = std::move(instance->environment);
+                }
+              })
+      .get();
 }
 
 void EnvironmentService::RunWatchingClient(const grpc::ServerContext& context, const char* rpc, EnvInstance& instance,
@@ -394,8 +402,8 @@ void EnvironmentService::RunWatchingClient(const grpc::ServerContext& context, c
   bool stopped = false;
   while (done.wait_for(kPollPeriod) != std::future_status::ready) {
     if (!stopped && ClientGaveUp(context)) {
-      StopInstance(instance, std::string("client gone mid-") + rpc + " (" + sim::ExcerptForMessage(context.peer()) + ")",
-                   false);
+      StopInstance(instance,
+                   std::string("client gone mid-") + rpc + " (" + sim::ExcerptForMessage(context.peer()) + ")", false);
       stopped = true;
     }
   }
@@ -407,9 +415,8 @@ int EnvironmentService::CloseIdle(std::chrono::steady_clock::duration idle_timeo
   for (const auto& instance : removed) {
     StopInstance(*instance, "idle timeout", true);
     DestroyOnWorker(instance);
-    spdlog::info("closed {} ({}) after {:.1f} s idle; {} of {} instances in use", instance->env_id,
-                 instance->env_name, std::chrono::duration<double>(idle_timeout).count(),
-                 registry_.size(), registry_.max_envs());
+    spdlog::info("closed {} ({}) after {:.1f} s idle; {} of {} instances in use", instance->env_id, instance->env_name,
+                 std::chrono::duration<double>(idle_timeout).count(), registry_.size(), registry_.max_envs());
   }
   return static_cast<int>(removed.size());
 }

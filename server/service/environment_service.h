@@ -42,8 +42,7 @@ struct EnvServiceOptions {
   int max_streams = 256;  // StepStreams open at once; one more gets RESOURCE_EXHAUSTED
 };
 
-class EnvironmentService final
-    : public v1::Environment::WithRawCallbackMethod_StepStream<v1::Environment::Service> {
+class EnvironmentService final : public v1::Environment::WithRawCallbackMethod_StepStream<v1::Environment::Service> {
  public:
   // Throws sim::ConfigError for a default env name the factory does not serve,
   // std::invalid_argument for a bad capacity, thread count, stream limit or token set.
@@ -56,8 +55,7 @@ class EnvironmentService final
                          v1::CreateEnvResponse* response) override;
   grpc::Status Reset(grpc::ServerContext* context, const v1::ResetRequest* request,
                      v1::ResetResponse* response) override;
-  grpc::Status Step(grpc::ServerContext* context, const v1::StepRequest* request,
-                    v1::StepResponse* response) override;
+  grpc::Status Step(grpc::ServerContext* context, const v1::StepRequest* request, v1::StepResponse* response) override;
   grpc::Status CloseEnv(grpc::ServerContext* context, const v1::CloseEnvRequest* request,
                         v1::CloseEnvResponse* response) override;
   grpc::ServerBidiReactor<grpc::ByteBuffer, grpc::ByteBuffer>* StepStream(
@@ -142,13 +140,13 @@ class EnvironmentService final
   InstanceRegistry registry_;
   std::atomic<std::uint64_t> steps_total_{0};
   std::atomic<int> streams_open_{0};
-  std::atomic<bool> abandon_{false};  // read by every environment between physics steps
+  std::atomic<bool> abandon_{false};      // read by every environment between physics steps
   std::atomic<bool> all_stopped_{false};  // StopAll ran
   LogRateLimiter log_limiter_;
 
   mutable std::mutex work_mutex_;
   std::condition_variable work_done_;
-  int work_running_ = 0;  // guarded by work_mutex_
+  int work_running_ = 0;   // guarded by work_mutex_
   bool draining_ = false;  // guarded by work_mutex_
 };
 

@@ -64,33 +64,39 @@ void AddServerFlags(CLI::App& app, ServerFlags& flags, const std::string& env_he
   // --host and --port also read SAM_HOST and SAM_PORT, so an image can set its defaults in the
   // environment and a flag on the command line still replaces them.
   app.add_option("--port", options.port, "TCP port to listen on (0 = any free port, printed at start)")
-      ->capture_default_str()->envname("SAM_PORT")->check(CLI::Range(0, 65535));
+      ->capture_default_str()
+      ->envname("SAM_PORT")
+      ->check(CLI::Range(0, 65535));
   app.add_option("--host", options.host,
                  "address to bind; the default serves this machine only, 0.0.0.0 serves every network "
                  "(pair it with --token and TLS)")
-      ->capture_default_str()->envname("SAM_HOST");
+      ->capture_default_str()
+      ->envname("SAM_HOST");
   app.add_option("--env", options.service.default_env_name, env_help)->capture_default_str();
   app.add_option("--max-envs", options.service.max_envs,
                  "capacity: at most this many instances at once (more: RESOURCE_EXHAUSTED)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--threads", options.service.threads,
                  "worker threads stepping instances in parallel (0 = one per core)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  app.add_option("--idle-timeout", flags.idle_timeout_s,
-                 "seconds: instances unused this long are closed (0 = never)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  auto* token_option = app.add_option("--token", options.service.token,
-                 "require 'authorization: Bearer <token>' metadata on every Environment call "
-                 "(health and reflection stay open for probes). Visible to every local user in the "
-                 "process list: prefer --token-file or SAM_TOKEN");
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--idle-timeout", flags.idle_timeout_s, "seconds: instances unused this long are closed (0 = never)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  auto* token_option =
+      app.add_option("--token", options.service.token,
+                     "require 'authorization: Bearer <token>' metadata on every Environment call "
+                     "(health and reflection stay open for probes). Visible to every local user in the "
+                     "process list: prefer --token-file or SAM_TOKEN");
   app.add_option("--token-file", flags.token_file,
                  "file of tokens, one 'NAME TOKEN' per line (or one bare TOKEN): each caller's "
                  "instances can be used only with the token that created them")
       ->check(CLI::ExistingFile)
       ->excludes(token_option);
-  app.add_option("--max-streams", options.service.max_streams,
-                 "StepStreams open at once (more: RESOURCE_EXHAUSTED)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--max-streams", options.service.max_streams, "StepStreams open at once (more: RESOURCE_EXHAUSTED)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--max-threads", options.max_threads,
                  "threads gRPC may use for unary calls, more calls at once get RESOURCE_EXHAUSTED "
                  "(0 = 2 x --max-envs + 16)")
@@ -99,18 +105,20 @@ void AddServerFlags(CLI::App& app, ServerFlags& flags, const std::string& env_he
           [](const std::string& text) {
             const int value = std::atoi(text.c_str());
             return value == 0 || (value >= 4 && value <= 100000) ? std::string()
-                                                                : "must be 0 (automatic) or in [4, 100000] (gRPC "
-                                                                  "needs a few threads to poll)";
+                                                                 : "must be 0 (automatic) or in [4, 100000] (gRPC "
+                                                                   "needs a few threads to poll)";
           },
           "0 or [4, 100000]"));
   app.add_option("--max-calls-per-connection", options.max_calls_per_connection,
                  "calls one client connection may have open at once (HTTP/2 MAX_CONCURRENT_STREAMS)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--tls-cert", options.tls_cert_path, "PEM certificate chain; with --tls-key serves TLS")
       ->check(CLI::ExistingFile);
   app.add_option("--tls-key", options.tls_key_path, "PEM private key of --tls-cert")->check(CLI::ExistingFile);
   app.add_option("--stats-interval", flags.stats_interval_s, "seconds between throughput log lines (0 = never)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--log-level", flags.log_level, "trace, debug, info, warn, error, critical or off")
       ->capture_default_str()
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));

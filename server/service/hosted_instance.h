@@ -48,9 +48,9 @@ struct InstanceRequest {
 
 struct BuiltInstance {
   std::unique_ptr<HostedInstance> instance;
-  std::string env_name;       // reported back in CreateEnvResponse.config.env_name
-  v1::EnvConfig config;       // the resolved config, reported back (env_name set by the service)
-  std::string description;    // for the log line, e.g. "seed 3" or "station table-1"
+  std::string env_name;     // reported back in CreateEnvResponse.config.env_name
+  v1::EnvConfig config;     // the resolved config, reported back (env_name set by the service)
+  std::string description;  // for the log line, e.g. "seed 3" or "station table-1"
 };
 
 class InstanceFactory {

@@ -28,8 +28,7 @@ std::string RandomEnvId() {
 
 }  // namespace
 
-InstanceRegistry::InstanceRegistry(int max_envs, int num_workers)
-    : max_envs_(max_envs) {
+InstanceRegistry::InstanceRegistry(int max_envs, int num_workers) : max_envs_(max_envs) {
   if (max_envs < 1) throw std::invalid_argument("max_envs must be >= 1; got " + std::to_string(max_envs));
   if (num_workers < 1) {
     throw std::invalid_argument("num_workers must be >= 1; got " + std::to_string(num_workers));
@@ -47,8 +46,7 @@ int InstanceRegistry::Reserve() {
   const int in_use = static_cast<int>(entries_.size()) + reserved_;
   if (in_use >= max_envs_) {
     throw CapacityError("server is at capacity: " + std::to_string(in_use) + " of --max-envs " +
-                        std::to_string(max_envs_) +
-                        " instances in use; close one (CloseEnv) or use another server");
+                        std::to_string(max_envs_) + " instances in use; close one (CloseEnv) or use another server");
   }
   ++reserved_;
   auto least_loaded = std::min_element(instances_per_worker_.begin(), instances_per_worker_.end());
@@ -87,16 +85,19 @@ InstanceRegistry::Lease::~Lease() {
   }
 }
 
-std::map<std::string, InstanceRegistry::Entry>::iterator InstanceRegistry::FindOwned(
-    const std::string& env_id, const std::string& caller, const char* doing) {
+std::map<std::string, InstanceRegistry::Entry>::iterator InstanceRegistry::FindOwned(const std::string& env_id,
+                                                                                     const std::string& caller,
+                                                                                     const char* doing) {
   auto found = entries_.find(env_id);
   if (found == entries_.end()) {
     throw UnknownEnvError("unknown env_id '" + sim::ExcerptForMessage(env_id) + "': " + doing +
                           " an instance never created on this server, closed, or closed after being idle");
   }
   if (found->second.instance->owner != caller) {
-    throw PermissionError("env_id '" + env_id + "' was created with another token; only the token that created an "
-                          "instance may use or close it (this call's token: '" + caller + "')");
+    throw PermissionError("env_id '" + env_id +
+                          "' was created with another token; only the token that created an "
+                          "instance may use or close it (this call's token: '" +
+                          caller + "')");
   }
   return found;
 }

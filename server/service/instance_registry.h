@@ -16,7 +16,7 @@
 namespace sam::service {
 
 struct EnvInstance {
-  std::string env_id;    // "env-" and 128 random bits in hex: unguessable
+  std::string env_id;  // "env-" and 128 random bits in hex: unguessable
   int worker_index = 0;
   std::string env_name;  // what it was built from (a preset, a station's room)
   std::string owner;     // name of the token that created it ("" on a server without tokens)

@@ -14,7 +14,7 @@ namespace sam::service {
 class PinnedWorkerPool {
  public:
   explicit PinnedWorkerPool(int num_workers);  // throws std::invalid_argument for < 1
-  ~PinnedWorkerPool();                          // finishes every queued task, then joins
+  ~PinnedWorkerPool();                         // finishes every queued task, then joins
   PinnedWorkerPool(const PinnedWorkerPool&) = delete;
   PinnedWorkerPool& operator=(const PinnedWorkerPool&) = delete;
 

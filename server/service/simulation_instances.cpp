@@ -12,7 +12,8 @@ namespace {
 // named none, the preset its resolved config equals (any seed), else the default it started
 // from. (A client that sends every knob as a typed field and no name gets the preset its
 // knobs describe, not the server's --env.)
-std::string BuiltFromName(const v1::EnvConfig& request, const sim::EnvConfig& resolved, const std::string& default_name) {
+std::string BuiltFromName(const v1::EnvConfig& request, const sim::EnvConfig& resolved,
+                          const std::string& default_name) {
   if (!request.env_name().empty()) return request.env_name();
   for (const std::string& name : sim::PresetNames()) {
     sim::EnvConfig preset = sim::PresetConfig(name);

@@ -40,9 +40,9 @@ void StepStreamReactor::OnReadDone(bool ok) {
     bound_env_id_ = request_.env_id();
   } else if (request_.env_id() != bound_env_id_) {
     bound_lock.unlock();
-    End({grpc::StatusCode::INVALID_ARGUMENT,
-         "StepStream drives one instance: this stream is bound to env_id '" + bound_env_id_ +
-             "' but a request names '" + sim::ExcerptForMessage(request_.env_id()) + "'"});
+    End({grpc::StatusCode::INVALID_ARGUMENT, "StepStream drives one instance: this stream is bound to env_id '" +
+                                                 bound_env_id_ + "' but a request names '" +
+                                                 sim::ExcerptForMessage(request_.env_id()) + "'"});
     return;
   }
   bound_lock.unlock();
@@ -58,8 +58,8 @@ void StepStreamReactor::StepParsed() {
     }
     bool own_buffer = false;
     response_bytes_.Clear();  // the previous response went out (OnWriteDone) before this step ran
-    const grpc::Status serialized = grpc::GenericSerialize<grpc::ProtoBufferWriter, v1::StepResponse>(
-        response_, &response_bytes_, &own_buffer);
+    const grpc::Status serialized =
+        grpc::GenericSerialize<grpc::ProtoBufferWriter, v1::StepResponse>(response_, &response_bytes_, &own_buffer);
     if (!serialized.ok()) {
       End({grpc::StatusCode::INTERNAL, "StepStream: cannot serialise a response: " + serialized.error_message()});
       return;

@@ -33,10 +33,10 @@ class StepStreamReactor final : public grpc::ServerBidiReactor<grpc::ByteBuffer,
   EnvironmentService& service_;
   grpc::CallbackServerContext* context_;
   std::string peer_;
-  std::string caller_;         // token name
-  bool counted_ = false;       // holds one of --max-streams
-  std::mutex bound_mutex_;     // OnCancel may run beside the other reactions
-  std::string bound_env_id_;   // the instance this stream drives (its first request's)
+  std::string caller_;        // token name
+  bool counted_ = false;      // holds one of --max-streams
+  std::mutex bound_mutex_;    // OnCancel may run beside the other reactions
+  std::string bound_env_id_;  // the instance this stream drives (its first request's)
   std::uint64_t messages_ = 0;
   grpc::ByteBuffer request_bytes_;
   grpc::ByteBuffer response_bytes_;

@@ -85,8 +85,8 @@ std::vector<Vec2> ShortestPathPositions(Vec2 source, Vec2 target, const Configur
   return path;
 }
 
-Waypoints PlanWaypoints(const EnvConfig& config, const Pose2& robot, Vec2 blade_target, const ConfigurationSpace& cspace,
-                        const ShortestPathField* robot_field) {
+Waypoints PlanWaypoints(const EnvConfig& config, const Pose2& robot, Vec2 blade_target,
+                        const ConfigurationSpace& cspace, const ShortestPathField* robot_field) {
   Waypoints plan;
   const Vec2 start = robot.position();
   if (config.use_shortest_path_movement) {
@@ -112,7 +112,8 @@ Waypoints PlanWaypoints(const EnvConfig& config, const Pose2& robot, Vec2 blade_
   const double signed_distance = Distance(w[last - 1], w[last]) - kRobotRadius_m;
   plan.last_move_sign = signed_distance < 0 ? -1 : 1;
   const double heading = plan.headings_rad[last];
-  w[last] = Vec2{w[last - 1].x_m + signed_distance * std::cos(heading), w[last - 1].y_m + signed_distance * std::sin(heading)};
+  w[last] = Vec2{w[last - 1].x_m + signed_distance * std::cos(heading),
+                 w[last - 1].y_m + signed_distance * std::sin(heading)};
   // Rather than drive to the second-to-last waypoint and back up, stop at the pulled-back point.
   if (w.size() > 2 && signed_distance < 0) {
     w[last - 1] = w[last];

@@ -28,16 +28,16 @@ Vec2 DecodeBladeTarget(const EnvConfig& config, int action, const Pose2& robot);
 // Robot-origin waypoints with the heading of each segment; the last waypoint is pulled back by
 // the robot radius so that the blade reaches the target.
 struct Waypoints {
-  std::vector<Vec2> positions;      // [0] is the start
-  std::vector<double> headings_rad; // headings_rad[k] is the heading of segment k-1 -> k ([0] unused)
-  int last_move_sign = 1;           // -1: back up to the last waypoint
+  std::vector<Vec2> positions;       // [0] is the start
+  std::vector<double> headings_rad;  // headings_rad[k] is the heading of segment k-1 -> k ([0] unused)
+  int last_move_sign = 1;            // -1: back up to the last waypoint
   bool straight_line = true;
 };
 
 // Plans from `robot` to `blade_target`. With shortest-path movement, `robot_field` must be the
 // field from the robot's (snapped) pixel over `cspace`.
-Waypoints PlanWaypoints(const EnvConfig& config, const Pose2& robot, Vec2 blade_target, const ConfigurationSpace& cspace,
-                        const ShortestPathField* robot_field);
+Waypoints PlanWaypoints(const EnvConfig& config, const Pose2& robot, Vec2 blade_target,
+                        const ConfigurationSpace& cspace, const ShortestPathField* robot_field);
 
 // The grid shortest path from `source` to `target` as positions (source and target exact), or
 // {source, target} when the straight line is clear (if `check_straight`) or target is unreachable.

@@ -95,8 +95,8 @@ Mesh RobotMesh() {
   std::vector<Vec2> circle;
   for (int k = 0; k < kCylinderSegments; ++k) {
     const double angle = 2 * std::numbers::pi * k / kCylinderSegments;
-    circle.push_back({kRobotCylinderOffset_m + kRobotCylinderRadius_m * std::cos(angle),
-                      kRobotCylinderRadius_m * std::sin(angle)});
+    circle.push_back(
+        {kRobotCylinderOffset_m + kRobotCylinderRadius_m * std::cos(angle), kRobotCylinderRadius_m * std::sin(angle)});
   }
   AddPrism(mesh, circle, 0, kRobotHeight_m, false, ObjectClass::kRobot);
   return mesh;
@@ -303,19 +303,21 @@ const CameraImage& Camera::Render(const Pose2& robot, const std::vector<CubeRend
   glUniformMatrix4fv(g.view_projection_location, 1, GL_FALSE, view_projection.data());
 
   g.Draw(g.static_scene, {0, 0, 0, 0});
-  g.Draw(g.robot, {static_cast<float>(robot.x_m), static_cast<float>(robot.y_m), 0.0f,
-                   static_cast<float>(robot.heading_rad)});
+  g.Draw(g.robot,
+         {static_cast<float>(robot.x_m), static_cast<float>(robot.y_m), 0.0f, static_cast<float>(robot.heading_rad)});
   g.instance_poses.clear();
   for (const CubeRenderPose& cube : cubes) {
-    g.instance_poses.insert(g.instance_poses.end(), {static_cast<float>(cube.pose.x_m), static_cast<float>(cube.pose.y_m),
-                                                     static_cast<float>(cube.z_m), static_cast<float>(cube.pose.heading_rad)});
+    g.instance_poses.insert(g.instance_poses.end(),
+                            {static_cast<float>(cube.pose.x_m), static_cast<float>(cube.pose.y_m),
+                             static_cast<float>(cube.z_m), static_cast<float>(cube.pose.heading_rad)});
   }
   g.Draw(g.cubes, g.instance_poses);
 
   glReadPixels(0, 0, kCameraWidth_px, kCameraHeight_px, GL_RGBA, GL_FLOAT, g.readback.data());
   // OpenGL's first row is the bottom of the image.
   for (int row = 0; row < kCameraHeight_px; ++row) {
-    const float* source = g.readback.data() + static_cast<std::size_t>(kCameraHeight_px - 1 - row) * kCameraWidth_px * 4;
+    const float* source =
+        g.readback.data() + static_cast<std::size_t>(kCameraHeight_px - 1 - row) * kCameraWidth_px * 4;
     for (int col = 0; col < kCameraWidth_px; ++col) {
       const std::size_t index = static_cast<std::size_t>(row) * kCameraWidth_px + col;
       image_.points[index] = Vec3f{source[col * 4 + 0], source[col * 4 + 1], source[col * 4 + 2]};

@@ -21,10 +21,10 @@ struct Vec3f {
 struct CameraImage {
   int width = kCameraWidth_px;
   int height = kCameraHeight_px;
-  std::vector<Vec3f> points;            // world point per pixel, row 0 at the top of the image
-  std::vector<ObjectClass> classes;     // kNone where nothing was hit
+  std::vector<Vec3f> points;         // world point per pixel, row 0 at the top of the image
+  std::vector<ObjectClass> classes;  // kNone where nothing was hit
   Vec3f camera_position;
-  Vec3f forward;                        // unit optical axis
+  Vec3f forward;  // unit optical axis
 
   ObjectClass ClassAt(int row, int col) const { return classes[static_cast<std::size_t>(row) * width + col]; }
   const Vec3f& PointAt(int row, int col) const { return points[static_cast<std::size_t>(row) * width + col]; }

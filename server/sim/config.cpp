@@ -81,8 +81,7 @@ const std::vector<ConfigField<EnvConfig>>& EnvConfigFields() {
                   "scale of the distance-to-receptacle channels"),
       MemberField("use_shortest_path_to_receptacle_channel", &C::use_shortest_path_to_receptacle_channel,
                   "the distance-to-receptacle channel follows shortest paths"),
-      MemberField("use_shortest_path_channel", &C::use_shortest_path_channel,
-                  "a shortest-path-from-robot channel"),
+      MemberField("use_shortest_path_channel", &C::use_shortest_path_channel, "a shortest-path-from-robot channel"),
       MemberField("shortest_path_channel_scale", &C::shortest_path_channel_scale,
                   "scale of the shortest-path-from-robot channel"),
       MemberField("use_position_channel", &C::use_position_channel, "two position channels (steering baseline)"),
@@ -120,8 +119,7 @@ EnvConfig PresetConfig(std::string_view env_name) {
   if (env_name == "LargeColumns" || env_name == "LargeDivider") {
     config.room_width = 1.0;
     config.num_cubes = 20;
-    config.obstacle_config =
-        env_name == "LargeColumns" ? ObstacleConfig::kLargeColumns : ObstacleConfig::kLargeDivider;
+    config.obstacle_config = env_name == "LargeColumns" ? ObstacleConfig::kLargeColumns : ObstacleConfig::kLargeDivider;
     return config;
   }
   throw ConfigError("unknown environment '" + ExcerptForMessage(env_name) + "'" + DidYouMean(env_name, PresetNames()) +
@@ -160,16 +158,16 @@ void ValidateConfig(const EnvConfig& config) {
   RequirePositive("room_length", config.room_length);
   RequirePositive("room_width", config.room_width);
   // The robot must fit in the room with room to turn, and the receptacle must fit in a corner.
-  const double min_side_m = std::max(2.0 * kRobotRadius_m + 2.0 * kCubeWidth_m, kReceptacleWidth_m + 2.0 * kRobotRadius_m);
+  const double min_side_m =
+      std::max(2.0 * kRobotRadius_m + 2.0 * kCubeWidth_m, kReceptacleWidth_m + 2.0 * kRobotRadius_m);
   if (config.room_length < min_side_m || config.room_width < min_side_m) {
-    throw ConfigError("room " + FormatDouble(config.room_length) + " x " + FormatDouble(config.room_width) +
-                      " m is too small for the robot: room_length and room_width must be >= " +
-                      FormatDouble(min_side_m) + " m");
+    throw ConfigError(
+        "room " + FormatDouble(config.room_length) + " x " + FormatDouble(config.room_width) +
+        " m is too small for the robot: room_length and room_width must be >= " + FormatDouble(min_side_m) + " m");
   }
   if (config.room_length > kMaxRoomSide_m || config.room_width > kMaxRoomSide_m) {
     throw ConfigError("room " + FormatDouble(config.room_length) + " x " + FormatDouble(config.room_width) +
-                      " m is too large: room_length and room_width must be <= " + FormatDouble(kMaxRoomSide_m) +
-                      " m");
+                      " m is too large: room_length and room_width must be <= " + FormatDouble(kMaxRoomSide_m) + " m");
   }
   if (config.room_length < config.room_width) {
     throw ConfigError("room_length (" + FormatDouble(config.room_length) + ") must be >= room_width (" +

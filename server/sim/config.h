@@ -17,8 +17,8 @@ namespace sam::sim {
 
 enum class ObstacleConfig { kSmallEmpty, kSmallColumns, kLargeColumns, kLargeDivider };
 
-std::string_view ObstacleConfigName(ObstacleConfig config);            // "small_empty", ...
-ObstacleConfig ParseObstacleConfig(std::string_view name);             // throws ConfigError
+std::string_view ObstacleConfigName(ObstacleConfig config);  // "small_empty", ...
+ObstacleConfig ParseObstacleConfig(std::string_view name);   // throws ConfigError
 
 struct EnvConfig {
   // Room
@@ -49,8 +49,8 @@ struct EnvConfig {
   int steering_commands_num_turns = 4;
 
   // Episode
-  double ministep_size = 0.25;  // metres
-  int inactivity_cutoff = 100;  // steps without a delivered cube
+  double ministep_size = 0.25;               // metres
+  int inactivity_cutoff = 100;               // steps without a delivered cube
   std::optional<std::uint64_t> random_seed;  // null = seed 0
 
   bool operator==(const EnvConfig&) const = default;
@@ -75,11 +75,11 @@ std::vector<std::pair<std::string, std::string>> ConfigToKeyValues(const EnvConf
 
 // The bounds ValidateConfig enforces, so that every config it accepts builds and steps in
 // bounded time and memory and gives finite observations and rewards.
-inline constexpr double kMaxRoomSide_m = 20.0;         // room_length, room_width
-inline constexpr double kMaxCubeFloorFraction = 0.2;   // cubes cover at most this much floor
-inline constexpr int kMaxCubes = 200;                  // whatever the room
-inline constexpr double kMaxScale = 100.0;             // channel scales, reward scale, penalties
-inline constexpr double kMinLength_m = 0.001;          // ministep_size, fixed_step_size
+inline constexpr double kMaxRoomSide_m = 20.0;        // room_length, room_width
+inline constexpr double kMaxCubeFloorFraction = 0.2;  // cubes cover at most this much floor
+inline constexpr int kMaxCubes = 200;                 // whatever the room
+inline constexpr double kMaxScale = 100.0;            // channel scales, reward scale, penalties
+inline constexpr double kMinLength_m = 0.001;         // ministep_size, fixed_step_size
 inline constexpr int kMaxInactivityCutoff = 1000000;
 // The most cubes a room of this size may hold (at least 1).
 int MaxCubesForRoom(double room_length_m, double room_width_m);

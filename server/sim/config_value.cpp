@@ -58,7 +58,8 @@ std::optional<Int> IntegerFromJson(const nlohmann::json& json) {
   if (json.is_number_integer()) {
     const auto value = json.get<std::int64_t>();
     if (value >= static_cast<std::int64_t>(std::numeric_limits<Int>::min()) &&
-        (value < 0 || static_cast<std::uint64_t>(value) <= static_cast<std::uint64_t>(std::numeric_limits<Int>::max()))) {
+        (value < 0 ||
+         static_cast<std::uint64_t>(value) <= static_cast<std::uint64_t>(std::numeric_limits<Int>::max()))) {
       return static_cast<Int>(value);
     }
     return std::nullopt;

@@ -66,6 +66,7 @@ inline constexpr double kPixelsPerMeter = 96.0;
 inline constexpr int kLocalMapSize_px = 96;
 inline constexpr double kLocalMapWidth_m = 1.0;
 inline const int kConfigurationSpaceRadius_px = static_cast<int>(std::floor(kRobotRadius_m * kPixelsPerMeter));  // 6
-inline const int kThinConfigurationSpaceRadius_px = static_cast<int>(std::floor(kRobotHalfWidth_m * kPixelsPerMeter));  // 2
+inline const int kThinConfigurationSpaceRadius_px =
+    static_cast<int>(std::floor(kRobotHalfWidth_m * kPixelsPerMeter));  // 2
 
 }  // namespace sam::sim

@@ -85,8 +85,9 @@ const ProcessDisplay& GetProcessDisplay() {
 EglContext::EglContext() {
   const ProcessDisplay& process = GetProcessDisplay();
   if (eglBindAPI(EGL_OPENGL_API) != EGL_TRUE) throw RenderError(EglErrorText("eglBindAPI(EGL_OPENGL_API)"));
-  const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
-                               EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+  const EGLint attributes[] = {
+      EGL_CONTEXT_MAJOR_VERSION,           3,       EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+      EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
   context_ = eglCreateContext(process.display, process.config, EGL_NO_CONTEXT, attributes);
   if (context_ == EGL_NO_CONTEXT) throw RenderError(EglErrorText("eglCreateContext(OpenGL 3.3 core)"));
 }

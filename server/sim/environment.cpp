@@ -225,7 +225,8 @@ class Environment::Impl {
         duration_s <= 0 || duration_s > 10) {
       throw std::invalid_argument("Environment::DriveRobotWithVelocity: forward " + FormatDoubleText(forward_m_per_s) +
                                   " m/s, turn " + FormatDoubleText(turn_rad_per_s) + " rad/s, duration " +
-                                  FormatDoubleText(duration_s) + " s: velocities must be finite and the duration in (0, 10] s");
+                                  FormatDoubleText(duration_s) +
+                                  " s: velocities must be finite and the duration in (0, 10] s");
     }
     const int steps = std::max(1, static_cast<int>(std::lround(duration_s / kPhysicsTimeStep_s)));
     // The drive closes a fixed fraction of its error per step, so the target leads by 1/fraction steps.
@@ -253,7 +254,8 @@ class Environment::Impl {
       scene.cubes.push_back(CubeState{pose.pose, pose.z_m, world_->CubeRemoved(c)});
     }
     for (const Obstacle& obstacle : layout_.obstacles) {
-      for (auto& polygon : ObstacleFootprints(obstacle)) scene.obstacles.push_back(ObstacleFootprint{std::move(polygon)});
+      for (auto& polygon : ObstacleFootprints(obstacle))
+        scene.obstacles.push_back(ObstacleFootprint{std::move(polygon)});
     }
     return scene;
   }

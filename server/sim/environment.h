@@ -44,10 +44,10 @@ class EpisodeStateError : public std::logic_error {
 
 // What an action would do, computed without moving anything (for the robot bridge and tools).
 struct ActionPlan {
-  Vec2 blade_target_m;             // where the blade should end up, clamped to the room
-  std::vector<Vec2> waypoints_m;   // robot-origin waypoints, the first is the current position
+  Vec2 blade_target_m;            // where the blade should end up, clamped to the room
+  std::vector<Vec2> waypoints_m;  // robot-origin waypoints, the first is the current position
   bool backs_up_to_last_waypoint = false;
-  bool straight_line = false;      // true when no shortest path was needed
+  bool straight_line = false;  // true when no shortest path was needed
 };
 
 // Milliseconds spent in each part of the last Step (or Reset).

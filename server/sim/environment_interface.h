@@ -38,19 +38,19 @@ struct EnvSpec {
 struct StepInfo {
   double reward = 0.0;
   bool done = false;
-  bool truncated = false;       // ended by the inactivity cutoff, not by clearing every cube
-  double ministeps = 0.0;       // distance_m / ministep_size; the learner discounts by 0.99^ministeps
-  double distance_m = 0.0;      // whole path driven this step, including before a collision
-  int cubes = 0;                // delivered this step
-  int cubes_out_of_play = 0;    // knocked out of play this step (no reward)
+  bool truncated = false;     // ended by the inactivity cutoff, not by clearing every cube
+  double ministeps = 0.0;     // distance_m / ministep_size; the learner discounts by 0.99^ministeps
+  double distance_m = 0.0;    // whole path driven this step, including before a collision
+  int cubes = 0;              // delivered this step
+  int cubes_out_of_play = 0;  // knocked out of play this step (no reward)
   int cumulative_cubes = 0;
   double cumulative_distance_m = 0.0;
   double cumulative_reward = 0.0;
   bool collision = false;
   bool nonmovement = false;
-  int inactivity = 0;           // steps in a row without a delivered cube
-  int physics_steps = 0;        // physics steps this action took, settling included
-  int steps = 0;                // steps taken this episode, this one included
+  int inactivity = 0;     // steps in a row without a delivered cube
+  int physics_steps = 0;  // physics steps this action took, settling included
+  int steps = 0;          // steps taken this episode, this one included
 };
 
 struct StepResult {

@@ -83,7 +83,8 @@ ExplicitScene ParseExplicitScene(std::string_view json_text) {
       obstacle.width_m = Number(item, where, "width_m");
       for (double side : {obstacle.length_m, obstacle.width_m}) {
         if (side <= 0 || side > kMaxObstacleSide_m) {
-          Fail(where, "a box side of " + FormatDoubleText(side) + " m is outside (0, " + FormatDoubleText(kMaxObstacleSide_m) + "]");
+          Fail(where, "a box side of " + FormatDoubleText(side) + " m is outside (0, " +
+                          FormatDoubleText(kMaxObstacleSide_m) + "]");
         }
       }
     } else if (kind == "corner") {
@@ -100,7 +101,8 @@ ExplicitScene ParseExplicitScene(std::string_view json_text) {
   if (static_cast<int>(cubes.size()) > max_cubes) {
     Fail("cubes", std::to_string(cubes.size()) + " cubes; this room holds at most " + std::to_string(max_cubes));
   }
-  for (std::size_t i = 0; i < cubes.size(); ++i) scene.cubes.push_back(PoseOf(cubes[i], "cubes[" + std::to_string(i) + "]"));
+  for (std::size_t i = 0; i < cubes.size(); ++i)
+    scene.cubes.push_back(PoseOf(cubes[i], "cubes[" + std::to_string(i) + "]"));
   return scene;
 }
 
@@ -132,8 +134,11 @@ std::string ExplicitSceneToJson(const ExplicitScene& scene) {
   }
   Json cubes = Json::array();
   for (const Pose2& cube : scene.cubes) cubes.push_back(pose(cube));
-  return Json{{"room_length_m", scene.room_length_m}, {"room_width_m", scene.room_width_m}, {"obstacles", obstacles},
-              {"robot", pose(scene.robot)}, {"cubes", cubes}}
+  return Json{{"room_length_m", scene.room_length_m},
+              {"room_width_m", scene.room_width_m},
+              {"obstacles", obstacles},
+              {"robot", pose(scene.robot)},
+              {"cubes", cubes}}
       .dump();
 }
 

@@ -22,7 +22,8 @@ template <typename T>
 class Grid {
  public:
   Grid() = default;
-  Grid(int rows, int cols, T value = T{}) : rows_(rows), cols_(cols), cells_(static_cast<std::size_t>(rows) * cols, value) {}
+  Grid(int rows, int cols, T value = T{})
+      : rows_(rows), cols_(cols), cells_(static_cast<std::size_t>(rows) * cols, value) {}
 
   int rows() const { return rows_; }
   int cols() const { return cols_; }

@@ -42,7 +42,8 @@ double PointPolygonDistance(Vec2 p, const std::vector<Vec2>& polygon) {
 double DistanceToObstacles(Vec2 p, const std::vector<Obstacle>& obstacles) {
   double nearest = std::numeric_limits<double>::infinity();
   for (const auto& obstacle : obstacles) {
-    for (const auto& polygon : ObstacleFootprints(obstacle)) nearest = std::min(nearest, PointPolygonDistance(p, polygon));
+    for (const auto& polygon : ObstacleFootprints(obstacle))
+      nearest = std::min(nearest, PointPolygonDistance(p, polygon));
   }
   return nearest;
 }
@@ -57,7 +58,8 @@ Obstacle CornerFillet(Vec2 corner, double heading_rad) {
   const double offset_m = kRoundedCornerWidth_m / std::sqrt(2.0);
   const double direction = heading_rad - std::numbers::pi / 4;
   return Obstacle{ObstacleKind::kCornerFillet,
-                  Pose2{corner.x_m + offset_m * std::cos(direction), corner.y_m + offset_m * std::sin(direction), heading_rad},
+                  Pose2{corner.x_m + offset_m * std::cos(direction), corner.y_m + offset_m * std::sin(direction),
+                        heading_rad},
                   kRoundedCornerWidth_m, kRoundedCornerWidth_m};
 }
 
@@ -85,8 +87,8 @@ std::vector<Obstacle> RandomColumns(const EnvConfig& config, const std::vector<O
                                2 * kColumnBuffer_m;
         }
         for (const auto& other : columns) {
-          clear = clear && AxisAlignedBoxDistance(center, column_half, other.pose.position(), column_half) >
-                               2 * kColumnBuffer_m;
+          clear = clear &&
+                  AxisAlignedBoxDistance(center, column_half, other.pose.position(), column_half) > 2 * kColumnBuffer_m;
         }
         if (clear) {
           columns.push_back(Box(ObstacleKind::kColumn, x, y, kColumnSide_m, kColumnSide_m));
@@ -125,8 +127,7 @@ const std::vector<std::array<Vec2, 3>>& CornerFilletTriangles() {
     const Vec2 corner{-h, h}, top_right{h, h}, bottom_left{-h, -h};
     const Vec2 p1{0.004148, 0.031208}, p2{-0.031208, -0.004148};
     // Counter-clockwise order.
-    return std::vector<std::array<Vec2, 3>>{
-        {corner, p1, top_right}, {corner, p2, p1}, {corner, bottom_left, p2}};
+    return std::vector<std::array<Vec2, 3>>{{corner, p1, top_right}, {corner, p2, p1}, {corner, bottom_left, p2}};
   }();
   return triangles;
 }
@@ -192,7 +193,10 @@ std::vector<Obstacle> GenerateObstacles(const EnvConfig& config, Random& random)
   obstacles.insert(obstacles.end(), interior.begin(), interior.end());
 
   // Fillets in the three corners without the receptacle (top-left, bottom-right, bottom-left).
-  const Vec2 corners[4] = {{-length / 2, width / 2}, {length / 2, width / 2}, {length / 2, -width / 2}, {-length / 2, -width / 2}};
+  const Vec2 corners[4] = {{-length / 2, width / 2},
+                           {length / 2, width / 2},
+                           {length / 2, -width / 2},
+                           {-length / 2, -width / 2}};
   for (int k = 0; k < 4; ++k) {
     if (k == 1) continue;
     obstacles.push_back(CornerFillet(corners[k], -k * std::numbers::pi / 2));
@@ -221,7 +225,8 @@ RoomLayout GenerateRoomLayout(const EnvConfig& config, Random& random) {
 
   // Robot: clear of the walls by its radius, and (beyond the authors' code) of every obstacle.
   Vec2 robot = random_position(kRobotRadius_m);
-  for (int attempt = 0; attempt < kMaxStartTries && DistanceToObstacles(robot, layout.obstacles) <= kRobotRadius_m; ++attempt) {
+  for (int attempt = 0; attempt < kMaxStartTries && DistanceToObstacles(robot, layout.obstacles) <= kRobotRadius_m;
+       ++attempt) {
     robot = random_position(kRobotRadius_m);
   }
   layout.robot_start = Pose2{robot.x_m, robot.y_m, random.Uniform(-std::numbers::pi, std::numbers::pi)};

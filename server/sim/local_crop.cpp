@@ -19,7 +19,8 @@ void LocalCrop::SetPose(const MapGeometry& geometry, const Pose2& robot) {
       const int row = static_cast<int>(std::floor(geometry.rows() / 2.0 - y * kPixelsPerMeter));
       const int col = static_cast<int>(std::floor(geometry.cols() / 2.0 + x * kPixelsPerMeter));
       const bool inside = row >= 0 && col >= 0 && row < geometry.rows() && col < geometry.cols();
-      global_indices_[static_cast<std::size_t>(i) * kLocalMapSize_px + j] = inside ? row * geometry.cols() + col : kOutside;
+      global_indices_[static_cast<std::size_t>(i) * kLocalMapSize_px + j] =
+          inside ? row * geometry.cols() + col : kOutside;
     }
   }
 }

@@ -19,14 +19,14 @@ class OverheadMap {
   void Integrate(const CameraImage& image, std::vector<Pixel>& newly_occupied);
 
   const MapGeometry& geometry() const { return geometry_; }
-  const Grid<float>& overhead() const { return overhead_; }          // class / 8, 0 = unobserved
+  const Grid<float>& overhead() const { return overhead_; }           // class / 8, 0 = unobserved
   const Grid<std::uint8_t>& occupancy() const { return occupancy_; }  // 1 where an obstacle was seen
 
  private:
   MapGeometry geometry_;
   Grid<float> overhead_;
   Grid<std::uint8_t> occupancy_;
-  Grid<float> view_top_z_;          // scratch: highest point of the current view per pixel
+  Grid<float> view_top_z_;  // scratch: highest point of the current view per pixel
   std::vector<std::uint32_t> touched_;
 };
 

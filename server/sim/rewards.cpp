@@ -12,8 +12,8 @@ bool CubeOutOfPlay(double cube_z_m) {
 }
 
 std::optional<double> CubeDistanceToReceptacle_m(const EnvConfig& config, Vec2 cube, Vec2 receptacle,
-                                                  const ConfigurationSpace* cspace,
-                                                  const ShortestPathField* receptacle_field) {
+                                                 const ConfigurationSpace* cspace,
+                                                 const ShortestPathField* receptacle_field) {
   if (!config.use_shortest_path_partial_rewards) return Distance(cube, receptacle);
   assert(cspace != nullptr && receptacle_field != nullptr);
   const Pixel pixel = cspace->NearestFree(cspace->geometry().PositionToPixel(cube));
@@ -72,7 +72,8 @@ CubeStepOutcome StepCubeRewards::Finish(const std::vector<CubeInPlay>& cubes, co
       if (cube->index >= static_cast<int>(start_distances_m_.size()) || !start_distances_m_[cube->index]) continue;
       const auto final_distance =
           CubeDistanceToReceptacle_m(config_, cube->position_m, receptacle_m_, &start_cspace, &receptacle_field);
-      if (final_distance) outcome.reward += config_.partial_rewards_scale * (*start_distances_m_[cube->index] - *final_distance);
+      if (final_distance)
+        outcome.reward += config_.partial_rewards_scale * (*start_distances_m_[cube->index] - *final_distance);
     }
   }
   for (const CubeInPlay* cube : staying) {

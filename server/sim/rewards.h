@@ -19,8 +19,8 @@ bool CubeOutOfPlay(double cube_z_m);
 // rewards, `cspace` and `receptacle_field` are those of the step's start; nullopt if the cube's
 // (snapped) pixel cannot reach the receptacle.
 std::optional<double> CubeDistanceToReceptacle_m(const EnvConfig& config, Vec2 cube, Vec2 receptacle,
-                                                  const ConfigurationSpace* cspace,
-                                                  const ShortestPathField* receptacle_field);
+                                                 const ConfigurationSpace* cspace,
+                                                 const ShortestPathField* receptacle_field);
 
 // A cube still in play: its index in the world, where it is on the floor, and its height.
 struct CubeInPlay {
@@ -62,8 +62,8 @@ class StepCubeRewards {
   Vec2 receptacle_m_;
   std::vector<std::optional<double>> start_distances_m_;  // by cube index; nullopt = none measured
   std::optional<ConfigurationSpace> start_cspace_;        // kept from step to step for its storage
-  bool measuring_ = false;          // between Start and Finish
-  bool start_cspace_kept_ = false;  // start_cspace_ holds this step's start
+  bool measuring_ = false;                                // between Start and Finish
+  bool start_cspace_kept_ = false;                        // start_cspace_ holds this step's start
 };
 
 }  // namespace sam::sim

@@ -66,7 +66,8 @@ void StateBuilder::DistanceChannel(const Grid<float>& distance_px, double scale,
   for (std::size_t k = 0; k < kChannelSize; ++k) {
     const std::int32_t index = indices[k];
     // Unreachable and occupied pixels read 0, as in the authors' release.
-    const float d = index == LocalCrop::kOutside ? ShortestPathField::kUnreachable : distance_px[static_cast<std::size_t>(index)];
+    const float d =
+        index == LocalCrop::kOutside ? ShortestPathField::kUnreachable : distance_px[static_cast<std::size_t>(index)];
     out[k] = d == ShortestPathField::kUnreachable ? 0.0f : static_cast<float>(d * factor);
   }
   ShiftMinimumToZero(out);

@@ -1,5 +1,5 @@
-// The state tensor (docs/SIMULATION.md, "State channels, in order"): local overhead map, robot disk, shortest-path distance from the
-// robot, distance to the receptacle (shortest-path or Euclidean), and the steering baseline's
+// The state tensor (docs/SIMULATION.md, "State channels, in order"): local overhead map, robot disk, shortest-path
+// distance from the robot, distance to the receptacle (shortest-path or Euclidean), and the steering baseline's
 // position channels, in that order, each 96x96.
 #pragma once
 

@@ -13,8 +13,8 @@ struct StepEnd {
   // What the non-movement test counts: the authors credit a segment only once the robot stopped
   // at its end, so a segment that a collision or the step limit cut short counts nothing.
   double completed_segments_m = 0.0;
-  double turn_rad = 0.0;     // heading change over the step
-  int remaining_cubes = 0;   // still in play after it
+  double turn_rad = 0.0;    // heading change over the step
+  int remaining_cubes = 0;  // still in play after it
 };
 
 // Fills `info` (whose cubes, collision and steps are set) from `end` and the previous step's

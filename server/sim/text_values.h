@@ -13,7 +13,9 @@
 
 namespace sam::sim {
 
-inline bool IsNullText(std::string_view text) { return text == "null" || text == "~" || text == "None" || text.empty(); }
+inline bool IsNullText(std::string_view text) {
+  return text == "null" || text == "~" || text == "None" || text.empty();
+}
 
 // The spellings ParseBoolText accepts, true's then false's: YAML 1.2's core schema and 1/0.
 // yes/no/on/off are not among them: YAML 1.1 reads them as booleans and YAML 1.2 as strings,

@@ -1,11 +1,11 @@
 #include "server/sim/world.h"
 
-#include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyFixedConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <btBulletDynamicsCommon.h>
 
 #include <cassert>
 #include <cmath>
@@ -32,7 +32,7 @@ constexpr int kCylinderFacets = 32;
 // A cube sleeps after this long with |v|^2 + |omega|^2 below the threshold (m^2/s^2 + rad^2/s^2):
 // 1 cm/s, from which a sliding cube stops within 2 ms on this floor (friction 0.5 x 1).
 constexpr double kCubeSleepMotion = 1e-4;
-constexpr double kCubeSleepAfter_s = 0.1;        // pybullet's URDF cylinder: a convex hull of 32 facets
+constexpr double kCubeSleepAfter_s = 0.1;  // pybullet's URDF cylinder: a convex hull of 32 facets
 constexpr int kCubeTag = 1;
 constexpr int kObstacleTag = 2;
 constexpr int kRobotTag = 3;
@@ -184,7 +184,8 @@ struct World::Bodies {
     const bool is_static = link < 0 && body->hasFixedBase();
     if (is_static) collider->setCollisionFlags(collider->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
     int group = is_static ? btBroadphaseProxy::StaticFilter : btBroadphaseProxy::DefaultFilter;
-    int mask = is_static ? btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter : btBroadphaseProxy::AllFilter;
+    int mask =
+        is_static ? btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter : btBroadphaseProxy::AllFilter;
     if (tag == kRobotTag) group = kRobotFilter;
     if (tag == kFloorTag) mask ^= kRobotFilter;
     world.addCollisionObject(collider.get(), group, mask);
@@ -198,7 +199,8 @@ struct World::Bodies {
                              const btTransform& transform, double friction, int tag) {
     // A fixed base that may "sleep" is marked FIXED_BASE_MULTI_BODY, so that pairs of it and a
     // sleeping cube are skipped; it never moves either way.
-    auto body = std::make_unique<btMultiBody>(0, mass_kg, inertia, /*fixedBase=*/mass_kg == 0, /*canSleep=*/mass_kg == 0);
+    auto body =
+        std::make_unique<btMultiBody>(0, mass_kg, inertia, /*fixedBase=*/mass_kg == 0, /*canSleep=*/mass_kg == 0);
     btMultiBody* raw = body.get();
     raw->setBaseWorldTransform(transform);
     raw->setBaseCollider(AddCollider(raw, -1, shape, transform, friction, tag));
@@ -324,7 +326,8 @@ World::World(const RoomLayout& layout) : bodies_(std::make_unique<Bodies>()) {
   }
   cylinder->recalcLocalAabb();
   cylinder->optimizeConvexHull();
-  btCompoundShape* backpack_shape = b.Compound(cylinder, PlanarTransform(kRobotCylinderOffset_m, 0, kRobotHeight_m / 2, 0));
+  btCompoundShape* backpack_shape =
+      b.Compound(cylinder, PlanarTransform(kRobotCylinderOffset_m, 0, kRobotHeight_m / 2, 0));
   btVector3 robot_inertia;
   base_shape->calculateLocalInertia(kRobotMass_kg, robot_inertia);
   auto robot = std::make_unique<btMultiBody>(1, kRobotMass_kg, robot_inertia, /*fixedBase=*/false, /*canSleep=*/false);
@@ -343,9 +346,9 @@ World::World(const RoomLayout& layout) : bodies_(std::make_unique<Bodies>()) {
   // The drive: a fixed constraint from the robot's base to the world.
   btMatrix3x3 identity_basis;
   identity_basis.setIdentity();
-  b.drive = std::make_unique<btMultiBodyFixedConstraint>(b.robot, -1, static_cast<btRigidBody*>(nullptr),
-                                                         btVector3(0, 0, 0), btVector3(0, 0, 0), identity_basis,
-                                                         identity_basis);
+  b.drive =
+      std::make_unique<btMultiBodyFixedConstraint>(b.robot, -1, static_cast<btRigidBody*>(nullptr), btVector3(0, 0, 0),
+                                                   btVector3(0, 0, 0), identity_basis, identity_basis);
   b.world.addMultiBodyConstraint(b.drive.get());
   b.AimDrive(start, 0, kRobotDriveForce_N);
 }
@@ -359,8 +362,9 @@ void World::Step(const Pose2& robot_target, double max_force_N) {
 
 void World::StepWithDriveAsAimed() {
   if (abandon_ != nullptr && abandon_->load(std::memory_order_relaxed)) {
-    throw StepAbandonedError("the simulation was asked to stop (server shutting down); the call was abandoned "
-                             "between two physics steps");
+    throw StepAbandonedError(
+        "the simulation was asked to stop (server shutting down); the call was abandoned "
+        "between two physics steps");
   }
   bodies_->world.stepSimulation(kPhysicsTimeStep_s, 0);
 }

@@ -39,7 +39,8 @@ int main(int argc, char** argv) try {
     sam::sim::Environment env(sam::sim::PresetConfig(name));
     std::mt19937_64 action_random(seed);
     std::uniform_int_distribution<int> random_action(0, env.spec().num_actions - 1);
-    std::vector<double> step_ms, reset_ms, physics_ms, render_ms, mapping_ms, paths_ms, physics_steps, renders, physics_step_us;
+    std::vector<double> step_ms, reset_ms, physics_ms, render_ms, mapping_ms, paths_ms, physics_steps, renders,
+        physics_step_us;
     env.Reset(seed);
     reset_ms.push_back(env.last_timings().total_ms);
     for (int s = 0; s < steps; ++s) {

@@ -57,8 +57,8 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(out_dir);
     std::mt19937_64 random(seed);
     std::uniform_int_distribution<int> random_action(0, spec.num_actions - 1);
-    const int forward_action = spec.action_kind == sam::sim::ActionKind::kSpatialMap ? 24 * spec.width + spec.width / 2
-                                                                                       : spec.num_actions / 4;
+    const int forward_action =
+        spec.action_kind == sam::sim::ActionKind::kSpatialMap ? 24 * spec.width + spec.width / 2 : spec.num_actions / 4;
 
     sam::sim::Observation observation = env.Reset(seed);
     std::vector<sam::sim::Vec2> path = {env.Scene().robot.position()};
@@ -83,9 +83,10 @@ int main(int argc, char** argv) {
       path.push_back(env.Scene().robot.position());
       std::snprintf(name, sizeof(name), "/step%04d_scene.png", step);
       sam::pictures::WriteImage(out_dir + name, sam::pictures::ScenePicture(env.Scene(), path));
-      std::printf("step %3d action %5d reward %+7.3f cubes %d (episode %d) distance %.3f m collision %d physics_steps %d%s\n", step,
-                  action, info.reward, info.cubes, info.cumulative_cubes, info.distance_m, info.collision ? 1 : 0,
-                  info.physics_steps, info.done ? (info.truncated ? " done (inactivity)" : " done (all cubes)") : "");
+      std::printf(
+          "step %3d action %5d reward %+7.3f cubes %d (episode %d) distance %.3f m collision %d physics_steps %d%s\n",
+          step, action, info.reward, info.cubes, info.cumulative_cubes, info.distance_m, info.collision ? 1 : 0,
+          info.physics_steps, info.done ? (info.truncated ? " done (inactivity)" : " done (all cubes)") : "");
       observation = result.observation;
       if (info.done) break;
     }

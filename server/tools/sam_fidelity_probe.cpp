@@ -40,7 +40,8 @@ Json StepRecord(Environment& env, int action) {
   const double cpu_start_ms = ThreadCpuMs();
   const auto wall_start = std::chrono::steady_clock::now();
   const sam::sim::StepResult& result = env.Step(action);
-  const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count();
+  const double wall_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count();
   const double cpu_ms = ThreadCpuMs() - cpu_start_ms;
   const sam::sim::SceneSnapshot after = env.Scene();
   double displacement_m = 0.0;
@@ -49,7 +50,8 @@ Json StepRecord(Environment& env, int action) {
     if (after.cubes[c].removed) continue;
     const sam::sim::Pose2& pose = after.cubes[c].pose;
     cubes_after.push_back({static_cast<int>(c), pose.x_m, pose.y_m, after.cubes[c].z_m, pose.heading_rad});
-    if (!before.cubes[c].removed) displacement_m += sam::sim::Distance(before.cubes[c].pose.position(), pose.position());
+    if (!before.cubes[c].removed)
+      displacement_m += sam::sim::Distance(before.cubes[c].pose.position(), pose.position());
   }
   const sam::sim::StepInfo& info = result.info;
   return Json{{"action", action},
@@ -103,8 +105,8 @@ int RunCases(const std::string& cases_path, bool straight, bool free_run) {
       std::cerr << "sam_fidelity_probe: " << where << " is not JSON: " << error.what() << "\n";
       return 2;
     }
-    if (!input.contains("env") || !input["env"].is_string() || !input.contains("scene") ||
-        !input.contains("action") || !input["action"].is_number_integer()) {
+    if (!input.contains("env") || !input["env"].is_string() || !input.contains("scene") || !input.contains("action") ||
+        !input["action"].is_number_integer()) {
       std::cerr << "sam_fidelity_probe: " << where << " needs \"env\" (a preset), \"scene\" and \"action\"\n";
       return 2;
     }

@@ -44,7 +44,8 @@ grpc::Status RawUnaryCall(const std::shared_ptr<grpc::Channel>& channel, const s
   queue.Shutdown();
   void* ignored_tag;
   bool ignored_ok;
-  while (queue.Next(&ignored_tag, &ignored_ok)) {}
+  while (queue.Next(&ignored_tag, &ignored_ok)) {
+  }
   return status;
 }
 
@@ -94,7 +95,8 @@ grpc::Status RawStreamMessages(const std::shared_ptr<grpc::Channel>& channel, co
   queue.Shutdown();
   void* ignored_tag;
   bool ignored_ok;
-  while (queue.Next(&ignored_tag, &ignored_ok)) {}
+  while (queue.Next(&ignored_tag, &ignored_ok)) {
+  }
   return status;
 }
 

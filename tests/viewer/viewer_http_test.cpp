@@ -20,7 +20,8 @@ class ViewerHttpTest : public ::testing::Test {
     serving_ = std::thread([this] { http_->Serve(); });
     web_ = std::make_unique<httplib::Client>("127.0.0.1", http_->port());
     // Serve() may not have started listening yet: wait for the first answer.
-    for (int k = 0; k < 200 && !web_->Get("/api/state"); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    for (int k = 0; k < 200 && !web_->Get("/api/state"); ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   void TearDown() override {
     http_->Stop();

@@ -3,13 +3,13 @@
 // passed on, and errors of the server come back with their code while the session goes on.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <chrono>
 #include <filesystem>
 #include <thread>
-#include <unistd.h>
 
-#include "learner/q_networks/dqn_agent.h"
 #include "learner/config/network_shape.h"
+#include "learner/q_networks/dqn_agent.h"
 #include "learner/q_networks/torchscript_policy.h"
 #include "tests/server/test_server.h"
 #include "viewer/viewer_session.h"
@@ -87,7 +87,7 @@ TEST_F(ViewerSessionTest, AClickedPixelStepsTheServerWithRowTimesWidthPlusCol) {
     EXPECT_EQ(png[1], 'P');
   }
   EXPECT_GT(session.ScenePng().size(), 8u);
-  EXPECT_TRUE(session.CameraPng().empty());  // the simulator has no camera view
+  EXPECT_TRUE(session.CameraPng().empty());      // the simulator has no camera view
   EXPECT_THROW(session.QMapPng(), ViewerError);  // no model
 }
 

@@ -1,6 +1,6 @@
 // Experiment files in the authors' format, --set overrides, and the error messages.
-#include "learner/config/config_loading.h"
 #include "learner/config/learner_config.h"
+#include "learner/config/config_loading.h"
 
 #include <gtest/gtest.h>
 
@@ -20,7 +20,8 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
 
 TEST(LearnerConfig, ReadsAnAuthorsFile) {
   LearnerConfig config;
-  ApplyYamlFile(config, std::string(SAM_SOURCE_DIR) + "/config/experiments/steering-commands/small_empty-steering_commands.yml");
+  ApplyYamlFile(config, std::string(SAM_SOURCE_DIR) +
+                            "/config/experiments/steering-commands/small_empty-steering_commands.yml");
   EXPECT_EQ(config.policy_type, PolicyType::kSteeringCommands);
   EXPECT_EQ(config.num_input_channels, 6);
   EXPECT_EQ(config.env.steering_commands_num_turns, 18);
@@ -49,7 +50,10 @@ TEST(LearnerConfig, UnknownKeyNamesKeyFileLineAndAcceptedKeys) {
 }
 
 TEST(LearnerConfig, WrongTypesNameKeyAndLine) {
-  struct Case { std::string text; std::string key; };
+  struct Case {
+    std::string text;
+    std::string key;
+  };
   for (const Case& c : {Case{"learning_rate: fast\n", "learning_rate"}, Case{"\n\nbatch_size: 3.5\n", "batch_size"},
                         Case{"use_double_dqn: maybe\n", "use_double_dqn"}, Case{"num_cubes: ten\n", "num_cubes"},
                         Case{"policy_type: greedy\n", "policy_type"}, Case{"batch_size: [1, 2]\n", "batch_size"}}) {

@@ -26,8 +26,8 @@ TEST(TensorBoardWriter, WritesReadableRecords) {
   EXPECT_NE(records[0].find("brain.Event:2"), std::string::npos);
   // Scalar event: ... step (field 2, varint 10), summary value tag "loss", simple_value 0.5f.
   const std::string scalar = EncodeScalarEvent(0.0, 10, "loss", 0.5f);
-  EXPECT_EQ(records[1].substr(9), scalar.substr(9));  // equal after the wall time
-  EXPECT_EQ(static_cast<unsigned char>(scalar[0]), 0x09u);  // field 1, fixed64
+  EXPECT_EQ(records[1].substr(9), scalar.substr(9));           // equal after the wall time
+  EXPECT_EQ(static_cast<unsigned char>(scalar[0]), 0x09u);     // field 1, fixed64
   EXPECT_EQ(scalar.substr(9, 2), std::string("\x10\x0a", 2));  // field 2 varint 10
   EXPECT_NE(records[2].find("PNG"), std::string::npos);
   // A flipped byte is caught by the CRC.

@@ -23,15 +23,15 @@ TEST(DqnTargets, DoubleDqnUsesOnlineArgmaxAndTargetValue) {
 TEST(DqnTargets, PlainDqnUsesTargetMaximum) {
   const auto q_online_next = torch::tensor({{0.0f, 1.0f, 3.0f}});
   const auto q_target_next = torch::tensor({{9.0f, 1.0f, 5.0f}});
-  const auto targets = DqnTargets(torch::tensor({0.5f}), torch::tensor({1.0f}), torch::tensor({1.0f}),
-                                  q_online_next, q_target_next, 0.9, false);
+  const auto targets = DqnTargets(torch::tensor({0.5f}), torch::tensor({1.0f}), torch::tensor({1.0f}), q_online_next,
+                                  q_target_next, 0.9, false);
   EXPECT_NEAR(targets[0].item<double>(), 0.5 + 0.9 * 9.0, 1e-5);
 }
 
 TEST(DqnTargets, TerminalTransitionsUseNoBootstrap) {
   const auto q_next = torch::tensor({{100.0f, 200.0f}, {100.0f, 200.0f}});
-  const auto targets = DqnTargets(torch::tensor({2.0f, 3.0f}), torch::tensor({1.0f, 1.0f}),
-                                  torch::tensor({0.0f, 1.0f}), q_next, q_next, 0.99, true);
+  const auto targets = DqnTargets(torch::tensor({2.0f, 3.0f}), torch::tensor({1.0f, 1.0f}), torch::tensor({0.0f, 1.0f}),
+                                  q_next, q_next, 0.99, true);
   EXPECT_FLOAT_EQ(targets[0].item<float>(), 2.0f);
   EXPECT_NEAR(targets[1].item<double>(), 3.0 + 0.99 * 200.0, 1e-3);
 }

@@ -17,8 +17,9 @@ TEST(TorchScriptExport, ReloadsAndGivesTheSameQMap) {
     torch::manual_seed(7);
     const int channels = head == NetworkHead::kSteering ? 6 : 4;
     QNetwork net(MakeNetworkShape("small", head, channels, head == NetworkHead::kSteering ? 18 : 1));
-    const auto path = (std::filesystem::temp_directory_path() /
-                       ("sam_policy_test_" + std::to_string(static_cast<int>(head)) + ".pt")).string();
+    const auto path =
+        (std::filesystem::temp_directory_path() / ("sam_policy_test_" + std::to_string(static_cast<int>(head)) + ".pt"))
+            .string();
     ExportTorchScript(net, path);
     auto loaded = torch::jit::load(path);
     torch::NoGradGuard no_grad;

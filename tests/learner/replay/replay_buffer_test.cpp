@@ -23,8 +23,8 @@ sim::Observation MakeObservation(int tag) {
   o.data.resize(kShape.floats());
   const int plane = kShape.height * kShape.width;
   for (int i = 0; i < plane; ++i) {
-    o.data[i] = static_cast<float>((i + tag) % 6) / 8.0f;          // six classes
-    o.data[plane + i] = (i % 3 == 0) ? 1.0f : 0.0f;                // the same every time
+    o.data[i] = static_cast<float>((i + tag) % 6) / 8.0f;                  // six classes
+    o.data[plane + i] = (i % 3 == 0) ? 1.0f : 0.0f;                        // the same every time
     o.data[2 * plane + i] = 0.013f * i + 0.37f * static_cast<float>(tag);  // arbitrary floats
   }
   return o;
@@ -76,8 +76,8 @@ TEST(ReplayBuffer, SmoothDistanceChannelsDeflateLosslessly) {
 TEST(ReplayBuffer, NonEighthValuesFallBackToFloat) {
   ReplayBuffer replay(4, kShape, 1);
   sim::Observation o = MakeObservation(0);
-  replay.ReleaseFrame(replay.AddFrame(o));  // template: the first frame
-  o.data[3] = 0.3f;            // not k/8
+  replay.ReleaseFrame(replay.AddFrame(o));          // template: the first frame
+  o.data[3] = 0.3f;                                 // not k/8
   o.data[kShape.height * kShape.width + 2] = 0.5f;  // robot channel differs from the template
   const FrameId f = replay.AddFrame(o);
   EXPECT_EQ(replay.FrameObservation(f).data, o.data);
@@ -197,12 +197,12 @@ TEST(ReplayBuffer, LoadChecksEveryIndexAndKeepsTheBufferOnFailure) {
     return bytes;
   };
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {with(last_transition, std::int32_t{100000}), "100000"},                          // state frame id
-      {with(last_transition + 16, std::int32_t{7777}), "7777"},                         // next-state frame id
-      {with(last_transition + 4, std::int32_t{-3}), "action -3"},                       // action
-      {with(end - 12, std::int32_t{9}), "next ring index is 9"},                        // ring index
-      {with(end - 8, std::int64_t{2}), "says 2 transitions were pushed"},               // count pushed
-      {with(first_frame_references, std::int32_t{99}), "frame 0 has 99 references"},   // reference count
+      {with(last_transition, std::int32_t{100000}), "100000"},                        // state frame id
+      {with(last_transition + 16, std::int32_t{7777}), "7777"},                       // next-state frame id
+      {with(last_transition + 4, std::int32_t{-3}), "action -3"},                     // action
+      {with(end - 12, std::int32_t{9}), "next ring index is 9"},                      // ring index
+      {with(end - 8, std::int64_t{2}), "says 2 transitions were pushed"},             // count pushed
+      {with(first_frame_references, std::int32_t{99}), "frame 0 has 99 references"},  // reference count
       {good + "x", "bytes after its end"},
       {good.substr(0, end - 3), "truncated"},
   };
@@ -240,7 +240,8 @@ TEST(ReplayBuffer, LoadChecksEveryIndexAndKeepsTheBufferOnFailure) {
   std::stringstream corrupt(cases[0].first);
   EXPECT_THROW(copy.Load(corrupt), std::runtime_error);
   EXPECT_EQ(copy.size(), 4);
-  EXPECT_EQ(copy.FrameObservation(copy.transition(0).state).data, replay.FrameObservation(replay.transition(0).state).data);
+  EXPECT_EQ(copy.FrameObservation(copy.transition(0).state).data,
+            replay.FrameObservation(replay.transition(0).state).data);
 }
 
 }  // namespace

@@ -32,15 +32,16 @@ class SecuredServer : public ::testing::Test {
     fs::remove_all(*dir_);
     fs::create_directories(*dir_);
     // The certificate names "localhost" only: connecting to 127.0.0.1 needs --tls-server-name.
-    const std::string command = "openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost "
-                                "-addext subjectAltName=DNS:localhost -keyout " +
-                                (*dir_ / "key.pem").string() + " -out " + (*dir_ / "cert.pem").string() +
-                                " 2>/dev/null";
+    const std::string command =
+        "openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost "
+        "-addext subjectAltName=DNS:localhost -keyout " +
+        (*dir_ / "key.pem").string() + " -out " + (*dir_ / "cert.pem").string() + " 2>/dev/null";
     ASSERT_EQ(std::system(command.c_str()), 0) << "openssl is needed to make the test certificate";
     std::ofstream(*dir_ / "token") << "s3cret-token\n";
-    server_ = new service::ServerProcess(
-        SAM_ENV_SERVER_BINARY, {"--token", "s3cret-token", "--tls-cert", (*dir_ / "cert.pem").string(), "--tls-key",
-                                (*dir_ / "key.pem").string(), "--max-envs", "8", "--log-level", "warn"});
+    server_ =
+        new service::ServerProcess(SAM_ENV_SERVER_BINARY,
+                                   {"--token", "s3cret-token", "--tls-cert", (*dir_ / "cert.pem").string(), "--tls-key",
+                                    (*dir_ / "key.pem").string(), "--max-envs", "8", "--log-level", "warn"});
   }
   static void TearDownTestSuite() {
     delete server_;
@@ -60,8 +61,8 @@ class SecuredServer : public ::testing::Test {
     return std::string(SAM_LEARNER_BINARY) +
            " --env SmallEmpty --set network=small --set learning_starts=4 --set total_timesteps=6"
            " --set batch_size=2 --set replay_buffer_size=32 --set checkpoint_freq=5 --set inactivity_cutoff=4"
-           " --device cpu --no-progress --out " + (*dir_ / out).string() + " --servers " + server_->address() + " " +
-           security;
+           " --device cpu --no-progress --out " +
+           (*dir_ / out).string() + " --servers " + server_->address() + " " + security;
   }
 
   static std::string Tls() {
@@ -100,7 +101,8 @@ TEST_F(SecuredServer, EvaluationTakesTheTokenFromTheEnvironment) {
 TEST_F(SecuredServer, AWrongMissingOrEmptyTokenIsAClearError) {
   std::string output;
   std::ofstream(*dir_ / "wrong_token") << "s3cret-tokem";
-  EXPECT_NE(Run("env -u SAM_TOKEN " + LearnerCommand("wrong", "--token-file " + (*dir_ / "wrong_token").string() + " " + Tls()),
+  EXPECT_NE(Run("env -u SAM_TOKEN " +
+                    LearnerCommand("wrong", "--token-file " + (*dir_ / "wrong_token").string() + " " + Tls()),
                 "wrong", &output),
             0);
   EXPECT_NE(output.find("UNAUTHENTICATED"), std::string::npos) << output;

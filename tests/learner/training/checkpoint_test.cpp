@@ -3,8 +3,8 @@
 // previous one with a warning. Real tiny runs, real files, real flipped bytes.
 #include <gtest/gtest.h>
 #include <spdlog/sinks/ostream_sink.h>
-#include <unistd.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -15,9 +15,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "learner/training/checkpoint.h"
 #include "learner/config/config_loading.h"
 #include "learner/outputs/durable_files.h"
+#include "learner/training/checkpoint.h"
 #include "learner/training/trainer.h"
 
 namespace sam::learner {
@@ -45,10 +45,17 @@ class LogCapture {
 TrainerOptions RunOptions(const std::string& name) {
   ConfigSources sources;
   sources.env_name = "SmallEmpty";
-  sources.overrides = {"network=small",        "learning_starts=10",    "total_timesteps=40",
-                       "batch_size=4",         "replay_buffer_size=64", "checkpoint_freq=10",
-                       "target_update_freq=7", "exploration_timesteps=20", "log_freq_steps=5",
-                       "inactivity_cutoff=15", "seed=11"};
+  sources.overrides = {"network=small",
+                       "learning_starts=10",
+                       "total_timesteps=40",
+                       "batch_size=4",
+                       "replay_buffer_size=64",
+                       "checkpoint_freq=10",
+                       "target_update_freq=7",
+                       "exploration_timesteps=20",
+                       "log_freq_steps=5",
+                       "inactivity_cutoff=15",
+                       "seed=11"};
   TrainerOptions options;
   options.config = LoadConfig(sources);
   options.out_dir = (fs::temp_directory_path() / name).string();
@@ -121,8 +128,8 @@ TEST(Checkpoints, TheTwoNewestAreKeptEachWithAManifestOfChecksums) {
   for (const fs::path& checkpoint : {run / kPrevious, run / kNewest}) {
     const nlohmann::json manifest = nlohmann::json::parse(ReadText(checkpoint / "manifest.json"));
     EXPECT_EQ(manifest.at("format_version"), kCheckpointFormatVersion);
-    for (const char* file : {"online_network.pt", "target_network.pt", "optimizer.pt", "replay_buffer.bin",
-                             "state.json", "config.yml"}) {
+    for (const char* file :
+         {"online_network.pt", "target_network.pt", "optimizer.pt", "replay_buffer.bin", "state.json", "config.yml"}) {
       const FileDigest digest = DigestFile((checkpoint / file).string());
       EXPECT_EQ(manifest["files"][file]["bytes"].get<std::uint64_t>(), digest.bytes) << checkpoint << " " << file;
       EXPECT_EQ(std::stoul(manifest["files"][file]["crc32c"].get<std::string>(), nullptr, 16), digest.crc32c)
@@ -157,43 +164,44 @@ TEST_P(CorruptNewestCheckpoint, ResumeFallsBackToThePreviousOneWithAWarning) {
 
 INSTANTIATE_TEST_SUITE_P(
     Files, CorruptNewestCheckpoint,
-    ::testing::Values(
-        Corruption{"replay_table", "replay_buffer.bin",
-                   [](const fs::path& run) {  // a frame id of the last transition
-                     FlipByte(run / kNewest / "replay_buffer.bin", [](auto size) { return size - 12 - 20 + 1; });
-                   }},
-        Corruption{"replay_table_with_matching_checksum", "replay_buffer.bin",
-                   [](const fs::path& run) {  // the index itself is checked, not just the checksum
-                     FlipByte(run / kNewest / "replay_buffer.bin", [](auto size) { return size - 12 - 20 + 1; });
-                     RewriteManifestEntry(run / kNewest, "replay_buffer.bin");
-                   }},
-        Corruption{"replay_end", "replay_buffer.bin",
-                   [](const fs::path& run) {
-                     FlipByte(run / kNewest / "replay_buffer.bin", [](auto size) { return size - 1; });
-                   }},
-        Corruption{"weights", "online_network.pt",
-                   [](const fs::path& run) {
-                     FlipByte(run / kNewest / "online_network.pt", [](auto size) { return size / 2; });
-                   }},
-        Corruption{"optimizer", "optimizer.pt",
-                   [](const fs::path& run) {
-                     FlipByte(run / kNewest / "optimizer.pt", [](auto size) { return size - 100; });
-                   }},
-        Corruption{"state_of_another_checkpoint", "state.json",
-                   [](const fs::path& run) {  // consistent JSON, checksum to match, wrong checkpoint
-                     fs::copy_file(run / kPrevious / "state.json", run / kNewest / "state.json",
-                                   fs::copy_options::overwrite_existing);
-                     RewriteManifestEntry(run / kNewest, "state.json");
-                   }},
-        Corruption{"state_with_a_wrong_count", "state.json",
-                   [](const fs::path& run) {
-                     nlohmann::json state = nlohmann::json::parse(ReadText(run / kNewest / "state.json"));
-                     state["episodes"] = state["episodes"].get<int>() + 1;
-                     std::ofstream(run / kNewest / "state.json") << state.dump(1);
-                     RewriteManifestEntry(run / kNewest, "state.json");
-                   }},
-        Corruption{"missing_manifest_entry_file", "config.yml",
-                   [](const fs::path& run) { fs::remove(run / kNewest / "config.yml"); }}),
+    ::testing::Values(Corruption{"replay_table", "replay_buffer.bin",
+                                 [](const fs::path& run) {  // a frame id of the last transition
+                                   FlipByte(run / kNewest / "replay_buffer.bin",
+                                            [](auto size) { return size - 12 - 20 + 1; });
+                                 }},
+                      Corruption{"replay_table_with_matching_checksum", "replay_buffer.bin",
+                                 [](const fs::path& run) {  // the index itself is checked, not just the checksum
+                                   FlipByte(run / kNewest / "replay_buffer.bin",
+                                            [](auto size) { return size - 12 - 20 + 1; });
+                                   RewriteManifestEntry(run / kNewest, "replay_buffer.bin");
+                                 }},
+                      Corruption{"replay_end", "replay_buffer.bin",
+                                 [](const fs::path& run) {
+                                   FlipByte(run / kNewest / "replay_buffer.bin", [](auto size) { return size - 1; });
+                                 }},
+                      Corruption{"weights", "online_network.pt",
+                                 [](const fs::path& run) {
+                                   FlipByte(run / kNewest / "online_network.pt", [](auto size) { return size / 2; });
+                                 }},
+                      Corruption{"optimizer", "optimizer.pt",
+                                 [](const fs::path& run) {
+                                   FlipByte(run / kNewest / "optimizer.pt", [](auto size) { return size - 100; });
+                                 }},
+                      Corruption{"state_of_another_checkpoint", "state.json",
+                                 [](const fs::path& run) {  // consistent JSON, checksum to match, wrong checkpoint
+                                   fs::copy_file(run / kPrevious / "state.json", run / kNewest / "state.json",
+                                                 fs::copy_options::overwrite_existing);
+                                   RewriteManifestEntry(run / kNewest, "state.json");
+                                 }},
+                      Corruption{"state_with_a_wrong_count", "state.json",
+                                 [](const fs::path& run) {
+                                   nlohmann::json state = nlohmann::json::parse(ReadText(run / kNewest / "state.json"));
+                                   state["episodes"] = state["episodes"].get<int>() + 1;
+                                   std::ofstream(run / kNewest / "state.json") << state.dump(1);
+                                   RewriteManifestEntry(run / kNewest, "state.json");
+                                 }},
+                      Corruption{"missing_manifest_entry_file", "config.yml",
+                                 [](const fs::path& run) { fs::remove(run / kNewest / "config.yml"); }}),
     [](const ::testing::TestParamInfo<Corruption>& info) { return info.param.name; });
 
 TEST(Checkpoints, NoUsableCheckpointIsRefusedNamingEachFile) {
@@ -214,7 +222,8 @@ TEST(Checkpoints, NoUsableCheckpointIsRefusedNamingEachFile) {
 
 TEST(Checkpoints, AnotherFormatIsRefusedNamingBothVersions) {
   TrainerOptions options = CopyOfBaseRun("sam_checkpoint_old_format");
-  for (const fs::path& checkpoint : {kNewest, kPrevious}) fs::remove(fs::path(options.out_dir) / checkpoint / "manifest.json");
+  for (const fs::path& checkpoint : {kNewest, kPrevious})
+    fs::remove(fs::path(options.out_dir) / checkpoint / "manifest.json");
   try {
     Train(options);
     FAIL() << "resumed from a format-1 checkpoint";

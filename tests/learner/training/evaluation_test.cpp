@@ -50,7 +50,8 @@ TEST(Evaluation, SameSeedsSameEpisodesAndTheJsonSummary) {
     EXPECT_DOUBLE_EQ(c1.episodes[e].distance_m, c2.episodes[e].distance_m);
   }
   const std::string json = EvaluationJson(a);
-  for (const char* key : {"\"cubes_per_episode\"", "\"mean\"", "\"std\"", "\"mean_distance_m\"", "\"steps_per_episode\""}) {
+  for (const char* key :
+       {"\"cubes_per_episode\"", "\"mean\"", "\"std\"", "\"mean_distance_m\"", "\"steps_per_episode\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   }
   const std::string csv = (fs::path(options.out_dir) / "curve.csv").string();

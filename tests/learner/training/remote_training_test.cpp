@@ -30,9 +30,10 @@ namespace fs = std::filesystem;
 LearnerConfig RemoteConfig(int total_timesteps) {
   ConfigSources sources;
   sources.env_name = "SmallEmpty";
-  sources.overrides = {"network=small", "learning_starts=100", "total_timesteps=" + std::to_string(total_timesteps),
-                       "batch_size=4", "replay_buffer_size=500", "checkpoint_freq=100", "log_freq_steps=10",
-                       "exploration_timesteps=100", "inactivity_cutoff=25"};
+  sources.overrides = {
+      "network=small",     "learning_starts=100",       "total_timesteps=" + std::to_string(total_timesteps),
+      "batch_size=4",      "replay_buffer_size=500",    "checkpoint_freq=100",
+      "log_freq_steps=10", "exploration_timesteps=100", "inactivity_cutoff=25"};
   return LoadConfig(sources);
 }
 

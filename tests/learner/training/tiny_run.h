@@ -13,10 +13,18 @@ namespace sam::learner {
 inline LearnerConfig TinyConfig() {
   ConfigSources sources;
   sources.env_name = "SmallEmpty";
-  sources.overrides = {"network=small",        "learning_starts=10",   "total_timesteps=30",
-                       "batch_size=4",         "replay_buffer_size=64", "checkpoint_freq=10",
-                       "target_update_freq=7", "exploration_timesteps=20", "log_freq_steps=5",
-                       "inactivity_cutoff=6",  "visualization_freq_episodes=1", "seed=5"};
+  sources.overrides = {"network=small",
+                       "learning_starts=10",
+                       "total_timesteps=30",
+                       "batch_size=4",
+                       "replay_buffer_size=64",
+                       "checkpoint_freq=10",
+                       "target_update_freq=7",
+                       "exploration_timesteps=20",
+                       "log_freq_steps=5",
+                       "inactivity_cutoff=6",
+                       "visualization_freq_episodes=1",
+                       "seed=5"};
   return LoadConfig(sources);
 }
 

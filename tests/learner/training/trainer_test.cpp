@@ -23,8 +23,8 @@ TEST(Training, ShortRunWritesItsOutputs) {
   EXPECT_EQ(result.losses.size(), 30u);
   EXPECT_GE(result.episodes, 1);  // the inactivity cutoff of 6 ends episodes quickly
   const fs::path out(options.out_dir);
-  for (const char* file : {"config.yml", "episodes.csv", "steps.csv", "policy.pt", "success", "q_map_latest.png",
-                           "checkpoints/latest"}) {
+  for (const char* file :
+       {"config.yml", "episodes.csv", "steps.csv", "policy.pt", "success", "q_map_latest.png", "checkpoints/latest"}) {
     EXPECT_TRUE(fs::exists(out / file)) << file;
   }
   EXPECT_EQ(CountLines(out / "steps.csv"), 1 + 40 / 5);

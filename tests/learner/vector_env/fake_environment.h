@@ -23,11 +23,11 @@ namespace sam::learner::testing {
 // What every fake of a test shares: the calls, in order, and the switches.
 struct FakeWorld {
   std::mutex mutex;
-  std::vector<std::string> calls;  // "make 0", "reset 1 seed 7", "step 0 action 3", "destroy 0"
+  std::vector<std::string> calls;                        // "make 0", "reset 1 seed 7", "step 0 action 3", "destroy 0"
   std::vector<std::pair<int, std::thread::id>> threads;  // (slot, thread) of every call
-  std::atomic<bool> server_down{false};  // Reset and Step throw UNAVAILABLE, as a dead server does
-  std::atomic<int> fail_step_of_slot{-1};       // that slot's Step throws std::logic_error (a bug)
-  std::atomic<int> lose_step_of_slot{-1};       // that slot's Step throws InstanceLostError
+  std::atomic<bool> server_down{false};                  // Reset and Step throw UNAVAILABLE, as a dead server does
+  std::atomic<int> fail_step_of_slot{-1};                // that slot's Step throws std::logic_error (a bug)
+  std::atomic<int> lose_step_of_slot{-1};                // that slot's Step throws InstanceLostError
 
   void Record(int slot, std::string call) {
     std::lock_guard<std::mutex> lock(mutex);

@@ -102,12 +102,13 @@ TEST(ReconnectingEnvironment, ARefusedTokenIsNotRetried) {
     }
   };
   int attempts = 0;
-  ReconnectingEnvironment env(std::make_unique<Refusing>(world, 0),
-                              [&]() -> std::unique_ptr<sim::EnvironmentInterface> {
-                                ++attempts;
-                                return std::make_unique<Refusing>(world, 0);
-                              },
-                              "fake:1", 0, 1);
+  ReconnectingEnvironment env(
+      std::make_unique<Refusing>(world, 0),
+      [&]() -> std::unique_ptr<sim::EnvironmentInterface> {
+        ++attempts;
+        return std::make_unique<Refusing>(world, 0);
+      },
+      "fake:1", 0, 1);
   EXPECT_THROW(env.Reset(1), client::EnvClientError);
   EXPECT_THROW(env.Reset(1), client::EnvClientError) << "still there, still refused: not lost";
   EXPECT_EQ(attempts, 0);

@@ -65,7 +65,8 @@ TEST(BridgeConfig, StationsParseWithPathsAgainstTheConfigFolder) {
 }
 
 TEST(BridgeConfig, TheOptionalTrackingSectionIsKeptForTheVisionPart) {
-  const BridgeConfig config = ParseBridgeConfig(Station("    tracking: {decimate: 3}\n"), "stations.yaml", "/srv/bridge");
+  const BridgeConfig config =
+      ParseBridgeConfig(Station("    tracking: {decimate: 3}\n"), "stations.yaml", "/srv/bridge");
   EXPECT_EQ(config.stations[0].tracking["decimate"].as<double>(), 3.0);
   EXPECT_TRUE(ParseBridgeConfig(Station(""), "stations.yaml", "/srv/bridge").stations[0].tracking.IsNull());
   const std::string error = ErrorOf(Station("    tracking: fast\n"));
@@ -94,14 +95,14 @@ TEST(BridgeConfig, AMeasuredSceneGivesTheMirrorItsObstaclesAndMustFitTheRoom) {
   sim::RoomLayout measured = sim::testing::EmptyRoom({0, 0, 0}, {}, {sim::testing::Column(0.2, 0.1)});
   sim::ExplicitScene scene{measured.room_length_m, measured.room_width_m, measured.obstacles, measured.robot_start, {}};
   std::ofstream(folder + "/measured_table.json") << sim::ExplicitSceneToJson(scene);
-  const BridgeConfig config =
-      ParseBridgeConfig(Station("    scene: measured_table.json\n"), "stations.yaml", folder);
+  const BridgeConfig config = ParseBridgeConfig(Station("    scene: measured_table.json\n"), "stations.yaml", folder);
   EXPECT_EQ(config.stations[0].scene_path, std::filesystem::path(folder) / "measured_table.json");
   EXPECT_TRUE(ParseBridgeConfig(Station(""), "stations.yaml", folder).stations[0].scene_path.empty());
 
   const std::string other_room = ErrorOf(Station("    scene: " + folder + "/measured_table.json\n", "LargeColumns"));
   EXPECT_NE(other_room.find("key 'scene'"), std::string::npos) << other_room;
-  EXPECT_NE(other_room.find("the measured room is 1 x 0.5 m, but room LargeColumns is"), std::string::npos) << other_room;
+  EXPECT_NE(other_room.find("the measured room is 1 x 0.5 m, but room LargeColumns is"), std::string::npos)
+      << other_room;
   const std::string missing = ErrorOf(Station("    scene: " + folder + "/no_such_scene.json\n"));
   EXPECT_NE(missing.find("cannot read"), std::string::npos) << missing;
 }
@@ -124,16 +125,19 @@ TEST(BridgeConfig, MistakesNameTheFileTheStationAndTheKey) {
   const std::string timing_key = ErrorOf(Station("    timing: {pose_timeout: 1}\n"));
   EXPECT_NE(timing_key.find("'timing.pose_timeout'"), std::string::npos) << timing_key;
 
-  const std::string missing = ErrorOf("stations:\n  - name: table-1\n    room: SmallEmpty\n    tags: t.yaml\n"
-                                      "    robot: {driver: simulated}\n");
+  const std::string missing = ErrorOf(
+      "stations:\n  - name: table-1\n    room: SmallEmpty\n    tags: t.yaml\n"
+      "    robot: {driver: simulated}\n");
   EXPECT_NE(missing.find("key 'camera': missing"), std::string::npos) << missing;
 
-  const std::string camera = ErrorOf("stations:\n  - name: table-1\n    room: SmallEmpty\n    camera: \"0\"\n"
-                                     "    tags: t.yaml\n    robot: {driver: simulated}\n");
+  const std::string camera = ErrorOf(
+      "stations:\n  - name: table-1\n    room: SmallEmpty\n    camera: \"0\"\n"
+      "    tags: t.yaml\n    robot: {driver: simulated}\n");
   EXPECT_NE(camera.find("key 'camera': must be a map"), std::string::npos) << camera;
 
-  const std::string twice = ErrorOf(Station("") + "  - name: table-1\n    room: SmallEmpty\n    camera: {source: "
-                                                   "\"1\"}\n    tags: t.yaml\n    robot: {driver: simulated}\n");
+  const std::string twice = ErrorOf(Station("") +
+                                    "  - name: table-1\n    room: SmallEmpty\n    camera: {source: "
+                                    "\"1\"}\n    tags: t.yaml\n    robot: {driver: simulated}\n");
   EXPECT_NE(twice.find("'table-1' is used twice"), std::string::npos) << twice;
 
   const std::string unnamed = ErrorOf("stations:\n  - room: SmallEmpty\n");

@@ -50,7 +50,9 @@ TEST(BridgeContract, StatusCodesOfTheContract) {
   EXPECT_EQ(CodeOf([&] { client->CloseEnv("env-ghost"); }), RpcCode::kNotFound);
   EXPECT_EQ(CodeOf([&] { client->GetScene("env-ghost"); }), RpcCode::kNotFound);
   // A bad config claims nothing.
-  EXPECT_EQ(CodeOf([&] { client->CreateEnv({"SmallEmpty", {{"num_cubes", "many"}}, std::nullopt}); }),
+  EXPECT_EQ(CodeOf([&] {
+              client->CreateEnv({"SmallEmpty", {{"num_cubes", "many"}}, std::nullopt});
+            }),
             RpcCode::kInvalidArgument);
   EXPECT_EQ(bridge.pool->free_count(), 2);
   // No station has the room: INVALID_ARGUMENT naming the stations.
@@ -62,7 +64,10 @@ TEST(BridgeContract, StatusCodesOfTheContract) {
     EXPECT_NE(error.server_message().find("table-1 (room SmallEmpty), table-2 (room LargeColumns)"), std::string::npos)
         << error.what();
   }
-  EXPECT_EQ(CodeOf([&] { client->CreateEnv({"SmallColumns", {}, std::nullopt}); }), RpcCode::kInvalidArgument)
+  EXPECT_EQ(CodeOf([&] {
+              client->CreateEnv({"SmallColumns", {}, std::nullopt});
+            }),
+            RpcCode::kInvalidArgument)
       << "a preset no station has";
   // Every station of the room claimed: RESOURCE_EXHAUSTED, until one is closed.
   const auto held = client->CreateEnv({"LargeColumns", {}, std::nullopt});
@@ -87,8 +92,9 @@ TEST(BridgeContract, HealthAndReflectionAnswerWithoutAToken) {
   const grpc::Status health = RawUnaryCall(channel, "/grpc.health.v1.Health/Check", "", &response);
   ASSERT_TRUE(health.ok()) << health.error_message();
   EXPECT_EQ(response, std::string("\x08\x01", 2));  // SERVING
-  const grpc::Status reflection = RawStreamOneMessage(
-      channel, "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", std::string("\x3a\x00", 2), &response);
+  const grpc::Status reflection =
+      RawStreamOneMessage(channel, "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo",
+                          std::string("\x3a\x00", 2), &response);
   ASSERT_TRUE(reflection.ok()) << reflection.error_message();
   EXPECT_NE(response.find("sam.v1.Environment"), std::string::npos);
 }

@@ -90,7 +90,8 @@ TEST(BridgeSafetyStop, AClientGoneMidStepStreamStopsTheRobot) {
   auto client = ClientFor(*bridge.server);
   const auto created = client->CreateEnv({});
   client->Reset(created.env_id);
-  auto stub = v1::Environment::NewStub(grpc::CreateChannel(bridge.server->address(), grpc::InsecureChannelCredentials()));
+  auto stub =
+      v1::Environment::NewStub(grpc::CreateChannel(bridge.server->address(), grpc::InsecureChannelCredentials()));
   grpc::ClientContext context;
   auto stream = stub->StepStream(&context);
   v1::StepRequest request;

@@ -34,8 +34,7 @@ const sim::StepResult& RecordingStation::Step(sim::Environment& mirror, int acti
   return mirror.Step(action);
 }
 
-std::optional<RobotLog::TimePoint> RobotLog::WaitForStop(const std::string& cause_prefix,
-                                                                         double timeout_s) {
+std::optional<RobotLog::TimePoint> RobotLog::WaitForStop(const std::string& cause_prefix, double timeout_s) {
   std::unique_lock lock(mutex_);
   std::optional<TimePoint> found;
   changed_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] {

@@ -137,8 +137,8 @@ TEST(RobotBridgeHost, TheFakeWorldServesTheAssemblysStationsOnASimulatedClock) {
   const int port = service::FreeLoopbackPort();
   std::atomic<int> exit_code{-1};
   std::thread bridge([&] {
-    exit_code = RunWithFlags({"--fake-world", "--port", std::to_string(port), "--stats-interval", "0"},
-                             recording.Assembly());
+    exit_code =
+        RunWithFlags({"--fake-world", "--port", std::to_string(port), "--stats-interval", "0"}, recording.Assembly());
   });
   auto client = WaitForBridge(port);
   EXPECT_EQ(client->GetServerInfo().default_env_name, "SmallColumns");

@@ -17,8 +17,9 @@ struct TwoRooms {
 TwoRooms MakePool() {
   TwoRooms made;
   std::vector<Station> stations;
-  for (const auto& [name, room] : std::vector<std::pair<std::string, std::string>>{
-           {"table-1", "SmallEmpty"}, {"table-2", "SmallEmpty"}, {"table-3", "LargeColumns"}}) {
+  for (const auto& [name, room] : std::vector<std::pair<std::string, std::string>>{{"table-1", "SmallEmpty"},
+                                                                                   {"table-2", "SmallEmpty"},
+                                                                                   {"table-3", "LargeColumns"}}) {
     StationConfig config;
     config.name = name;
     config.room = room;

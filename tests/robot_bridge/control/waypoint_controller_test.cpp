@@ -12,8 +12,10 @@
 namespace sam::bridge {
 namespace {
 
-const RobotLimits kLimits{.max_wheel_speed_m_per_s = 0.15, .max_turn_rate_rad_per_s = 2.0,
-                          .max_wheel_acceleration_m_per_s2 = 1.0, .track_width_m = 0.06};
+const RobotLimits kLimits{.max_wheel_speed_m_per_s = 0.15,
+                          .max_turn_rate_rad_per_s = 2.0,
+                          .max_wheel_acceleration_m_per_s2 = 1.0,
+                          .track_width_m = 0.06};
 constexpr double kCameraPeriod_s = 1.0 / 30;
 
 // The closed loop of a station on a simulated robot: a tracked pose every camera frame (with
@@ -83,7 +85,8 @@ TEST(WaypointControllerTest, ReachesTargetsWithin1CmFromManyStartPoses) {
     const sim::Pose2 start{random.Uniform(-0.4, 0.4), random.Uniform(-0.2, 0.2), random.Uniform(-3.1, 3.1)};
     std::vector<sim::Vec2> waypoints = {start.position()};
     const int legs = 1 + trial % 3;
-    for (int leg = 0; leg < legs; ++leg) waypoints.push_back({random.Uniform(-0.45, 0.45), random.Uniform(-0.22, 0.22)});
+    for (int leg = 0; leg < legs; ++leg)
+      waypoints.push_back({random.Uniform(-0.45, 0.45), random.Uniform(-0.22, 0.22)});
     Loop loop(start, trial);
     const ControlOutcome outcome = loop.Run(waypoints, false);
     ASSERT_EQ(outcome, ControlOutcome::kReached) << "trial " << trial << " ended " << ControlOutcomeName(outcome);

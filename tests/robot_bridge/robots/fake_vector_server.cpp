@@ -39,7 +39,8 @@ void FakeVectorServer::LoseControl() {
 bool FakeVectorServer::Authorized(const grpc::ServerContext* context) {
   const auto& metadata = context->client_metadata();
   const auto found = metadata.find("authorization");
-  const bool ok = found != metadata.end() && std::string(found->second.data(), found->second.size()) == "Bearer " + guid_;
+  const bool ok =
+      found != metadata.end() && std::string(found->second.data(), found->second.size()) == "Bearer " + guid_;
   if (!ok) {
     std::lock_guard lock(mutex_);
     ++record_.unauthenticated_calls;

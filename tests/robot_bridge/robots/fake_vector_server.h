@@ -41,9 +41,9 @@ class FakeVectorServer final : public vector_api::ExternalInterface::Service {
 
   grpc::Status ProtocolVersion(grpc::ServerContext* context, const vector_api::ProtocolVersionRequest* request,
                                vector_api::ProtocolVersionResponse* response) override;
-  grpc::Status BehaviorControl(
-      grpc::ServerContext* context,
-      grpc::ServerReaderWriter<vector_api::BehaviorControlResponse, vector_api::BehaviorControlRequest>* stream) override;
+  grpc::Status BehaviorControl(grpc::ServerContext* context,
+                               grpc::ServerReaderWriter<vector_api::BehaviorControlResponse,
+                                                        vector_api::BehaviorControlRequest>* stream) override;
   grpc::Status DriveWheels(grpc::ServerContext* context, const vector_api::DriveWheelsRequest* request,
                            vector_api::DriveWheelsResponse* response) override;
   grpc::Status StopAllMotors(grpc::ServerContext* context, const vector_api::StopAllMotorsRequest* request,

@@ -39,7 +39,8 @@ TEST(RobotConfigTest, VectorSdkConfigDefaultsToTheSdksOwnFileUnderHome) {
   setenv("HOME", "/home/someone", 1);
   const RobotConfig config = Parse("{driver: vector, name: Vector-A1B2}");
   EXPECT_EQ(config.sdk_config_path, std::filesystem::path("/home/someone/.anki_vector/sdk_config.ini"));
-  EXPECT_EQ(Parse("{driver: vector, name: V, sdk_config: /abs/x.ini}").sdk_config_path, std::filesystem::path("/abs/x.ini"));
+  EXPECT_EQ(Parse("{driver: vector, name: V, sdk_config: /abs/x.ini}").sdk_config_path,
+            std::filesystem::path("/abs/x.ini"));
 }
 
 TEST(RobotConfigTest, SimulatedDefaultsAndOptions) {

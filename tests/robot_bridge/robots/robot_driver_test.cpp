@@ -1,7 +1,7 @@
 #include "robot_bridge/robots/robot_driver.h"
 
-#include <cmath>
 #include <atomic>
+#include <cmath>
 #include <limits>
 #include <thread>
 #include <vector>
@@ -48,7 +48,8 @@ TEST(RobotDriverTest, StopLogsItsCauseAndLatchesUntilResume) {
   RecordingDriver driver;
   driver.Stop("poses older than 0.5 s");
   spdlog::set_default_logger(previous);
-  EXPECT_NE(log.str().find("robot 'recorder': stopping the wheels: poses older than 0.5 s"), std::string::npos) << log.str();
+  EXPECT_NE(log.str().find("robot 'recorder': stopping the wheels: poses older than 0.5 s"), std::string::npos)
+      << log.str();
   EXPECT_EQ(driver.stops, 1);
   EXPECT_TRUE(driver.stopped());
   EXPECT_FALSE(driver.SetWheelSpeeds(0.05, 0.05));
@@ -63,7 +64,8 @@ TEST(RobotDriverTest, AStopFromAnotherThreadIsNotUndoneByTheControlLoop) {
   RecordingDriver driver;
   std::atomic<bool> stopped = false;
   std::thread control_loop([&] {
-    for (int i = 0; i < 100000 && !(stopped && i % 100 == 0 && driver.stopped()); ++i) driver.SetWheelSpeeds(0.05, 0.05);
+    for (int i = 0; i < 100000 && !(stopped && i % 100 == 0 && driver.stopped()); ++i)
+      driver.SetWheelSpeeds(0.05, 0.05);
     for (int i = 0; i < 1000; ++i) driver.SetWheelSpeeds(0.05, 0.05);  // a loop that has not seen the stop
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(2));

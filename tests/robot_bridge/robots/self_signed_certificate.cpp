@@ -39,8 +39,8 @@ CertificateAndKey MakeSelfSignedCertificate(const std::string& name, bool name_i
   X509_gmtime_adj(X509_getm_notAfter(cert.get()), 24 * 3600);
   Check(X509_set_pubkey(cert.get(), key.get()) == 1, "X509_set_pubkey");
   X509_NAME* subject = X509_get_subject_name(cert.get());
-  Check(X509_NAME_add_entry_by_txt(subject, "CN", MBSTRING_ASC, reinterpret_cast<const unsigned char*>(name.c_str()), -1,
-                                   -1, 0) == 1,
+  Check(X509_NAME_add_entry_by_txt(subject, "CN", MBSTRING_ASC, reinterpret_cast<const unsigned char*>(name.c_str()),
+                                   -1, -1, 0) == 1,
         "X509_NAME_add_entry_by_txt");
   Check(X509_set_issuer_name(cert.get(), subject) == 1, "X509_set_issuer_name");
 

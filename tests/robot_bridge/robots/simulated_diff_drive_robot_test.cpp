@@ -9,8 +9,10 @@
 namespace sam::bridge {
 namespace {
 
-const RobotLimits kLimits{.max_wheel_speed_m_per_s = 0.15, .max_turn_rate_rad_per_s = 2.0,
-                          .max_wheel_acceleration_m_per_s2 = 1.0, .track_width_m = 0.06};
+const RobotLimits kLimits{.max_wheel_speed_m_per_s = 0.15,
+                          .max_turn_rate_rad_per_s = 2.0,
+                          .max_wheel_acceleration_m_per_s2 = 1.0,
+                          .track_width_m = 0.06};
 constexpr SimulatedRobotOptions kExact{.command_latency_s = 0.0, .wheel_speed_noise_m_per_s = 0.0, .seed = 0};
 
 TEST(SimulatedDiffDriveRobotTest, DrivesStraightAtTheCommandedSpeedAfterAccelerating) {
@@ -66,8 +68,8 @@ TEST(SimulatedDiffDriveRobotTest, WheelSpeedsAreClampedToTheLimit) {
 TEST(SimulatedDiffDriveRobotTest, NoiseComesFromTheSeed) {
   const auto drive = [](std::uint64_t seed) {
     KinematicPlant plant({0.0, 0.0, 0.0});
-    SimulatedDiffDriveRobot robot("sim", kLimits, {.command_latency_s = 0.0, .wheel_speed_noise_m_per_s = 0.01, .seed = seed},
-                                  plant);
+    SimulatedDiffDriveRobot robot("sim", kLimits,
+                                  {.command_latency_s = 0.0, .wheel_speed_noise_m_per_s = 0.01, .seed = seed}, plant);
     robot.SetWheelSpeeds(0.1, 0.1);
     robot.Advance(2.0);
     return robot.pose();

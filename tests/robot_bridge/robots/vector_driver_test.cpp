@@ -18,15 +18,19 @@ namespace vector_api = Anki::Vector::external_interface;
 constexpr char kName[] = "Vector-T3ST";
 constexpr char kGuid[] = "Zm9vYmFyMTIzNDU2Nzg5MA==";
 
-const RobotLimits kLimits{.max_wheel_speed_m_per_s = 0.15, .max_turn_rate_rad_per_s = 2.0,
-                          .max_wheel_acceleration_m_per_s2 = 0.5, .track_width_m = 0.048};
+const RobotLimits kLimits{.max_wheel_speed_m_per_s = 0.15,
+                          .max_turn_rate_rad_per_s = 2.0,
+                          .max_wheel_acceleration_m_per_s2 = 0.5,
+                          .track_width_m = 0.048};
 
 VectorEndpoint EndpointFor(const FakeVectorServer& server, const std::string& cert_pem, std::string guid = kGuid,
                            std::string name = kName) {
   return {std::move(name), server.address(), cert_pem, "the test certificate", std::move(guid)};
 }
 
-VectorDriverOptions FastOptions() { return {.connect_timeout_s = 2.0, .control_grant_timeout_s = 2.0, .call_timeout_s = 1.0}; }
+VectorDriverOptions FastOptions() {
+  return {.connect_timeout_s = 2.0, .control_grant_timeout_s = 2.0, .call_timeout_s = 1.0};
+}
 
 std::string ConnectError(const VectorEndpoint& endpoint, const VectorDriverOptions& options) {
   try {

@@ -15,8 +15,8 @@ namespace {
 
 std::filesystem::path TestDir() {
   const char* tmp = std::getenv("TMPDIR");
-  std::filesystem::path dir = std::filesystem::path(tmp ? tmp : "/tmp") /
-                              ("sam_vector_sdk_config_test_" + std::to_string(::getpid()));
+  std::filesystem::path dir =
+      std::filesystem::path(tmp ? tmp : "/tmp") / ("sam_vector_sdk_config_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir;
 }
@@ -101,10 +101,12 @@ TEST(VectorSdkConfigTest, AnSdkEntryConnectsToTheRobotItNames) {
   const testing::CertificateAndKey tls = testing::MakeSelfSignedCertificate("Vector-A1B2");
   testing::FakeVectorServer server(tls, "Z3VpZC1vbmU=");
   WriteFile(dir / "Vector-A1B2-00e20100.cert", tls.cert_pem);
-  WriteFile(dir / "sdk_config.ini", std::string(kTwoRobots).replace(std::string(kTwoRobots).find("192.168.1.20"), 12, "127.0.0.1"));
+  WriteFile(dir / "sdk_config.ini",
+            std::string(kTwoRobots).replace(std::string(kTwoRobots).find("192.168.1.20"), 12, "127.0.0.1"));
   const VectorSdkEntry entry = LoadVectorSdkEntry(dir / "sdk_config.ini", "Vector-A1B2");
   const int port = std::stoi(server.address().substr(server.address().find(':') + 1));
-  VectorDriver driver(EndpointFromSdkEntry(entry, port), RobotLimits{}, {.connect_timeout_s = 2, .control_grant_timeout_s = 2});
+  VectorDriver driver(EndpointFromSdkEntry(entry, port), RobotLimits{},
+                      {.connect_timeout_s = 2, .control_grant_timeout_s = 2});
   EXPECT_TRUE(driver.SetWheelSpeeds(0.05, 0.05));
   EXPECT_EQ(server.record().drives.size(), 1u);
   EXPECT_EQ(server.record().unauthenticated_calls, 0);

@@ -34,8 +34,8 @@ TEST(MirrorTable, PosesAreKeptInsideTheRoom) {
 
 TEST(MirrorTable, CubesAreIndexedInTagOrderAndTheSceneLoadsIntoTheRoom) {
   const sim::EnvConfig config = sim::PresetConfig("SmallEmpty");
-  const MirrorTable table =
-      MirrorTableFromTracking(config, RoomWallsAndFillets(config), {0.501, 0.0, 0.0}, {{21, {0.1, 0.1, 0.0}}, {7, {-0.2, 0.1, 0.3}}});
+  const MirrorTable table = MirrorTableFromTracking(config, RoomWallsAndFillets(config), {0.501, 0.0, 0.0},
+                                                    {{21, {0.1, 0.1, 0.0}}, {7, {-0.2, 0.1, 0.3}}});
   ASSERT_EQ(table.scene.cubes.size(), 2u);
   EXPECT_EQ(table.cube_index_by_tag.at(7), 0);
   EXPECT_EQ(table.cube_index_by_tag.at(21), 1);

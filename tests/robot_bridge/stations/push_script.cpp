@@ -59,7 +59,8 @@ int NextPushAction(const sim::EnvConfig& config, const sim::SceneSnapshot& scene
   // The planner stops the robot's origin a robot radius short of the blade target.
   if (!in_place) {
     return ActionTowards(config, robot,
-                         Along(robot.position(), behind, sim::Distance(robot.position(), behind) + sim::kRobotRadius_m));
+                         Along(robot.position(), behind,
+                               sim::Distance(robot.position(), behind) + sim::kRobotRadius_m));
   }
   return ActionTowards(config, robot, receptacle);
 }

@@ -12,8 +12,8 @@
 #include <memory>
 
 #include "server/client/env_client.h"
-#include "server/pictures/pictures.h"
 #include "server/harness/server_process.h"
+#include "server/pictures/pictures.h"
 #include "server/sim/config.h"
 #include "tests/robot_bridge/stations/push_script.h"
 
@@ -30,7 +30,8 @@ void KeepPicture(const std::string& name, const cv::Mat& image, double scale = 1
 }
 
 cv::Mat DecodedPng(const std::string& png) {
-  return cv::imdecode(cv::Mat(1, static_cast<int>(png.size()), CV_8UC1, const_cast<char*>(png.data())), cv::IMREAD_COLOR);
+  return cv::imdecode(cv::Mat(1, static_cast<int>(png.size()), CV_8UC1, const_cast<char*>(png.data())),
+                      cv::IMREAD_COLOR);
 }
 
 TEST(RobotBridgeProcess, AScriptedClientDeliversACubeInTheFakeWorld) {

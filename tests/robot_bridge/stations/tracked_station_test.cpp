@@ -79,7 +79,8 @@ TEST_F(FakeStationTest, StepDrivesTheRobotAlongTheMirrorsPlanAndScoresLikeTheSim
   const int action = ActionTowards(mirror_->config(), mirror_->Scene().robot, target);
   const sim::ActionPlan plan = mirror_->PlanAction(action);
   double planned_m = 0.0;
-  for (std::size_t k = 1; k < plan.waypoints_m.size(); ++k) planned_m += sim::Distance(plan.waypoints_m[k - 1], plan.waypoints_m[k]);
+  for (std::size_t k = 1; k < plan.waypoints_m.size(); ++k)
+    planned_m += sim::Distance(plan.waypoints_m[k - 1], plan.waypoints_m[k]);
 
   const sim::StepResult result = station_->Step(*mirror_, action, stop_);
   // The world's robot went where the mirror planned, and the mirror follows the world.
@@ -139,7 +140,8 @@ TEST_F(FakeStationTest, StalePosesStopTheWheelsUntilTheRobotIsSeenAgain) {
     }
     // Latency and deceleration let it roll on a little; after that it stands.
     if (stopped_at_s >= 0 && now_s - stopped_at_s > 0.3 && now_s - hidden_at_s < 2.0) {
-      moved_while_stopped_m = std::max(moved_while_stopped_m, sim::Distance(world.world().Scene().robot.position(), stopped_pose.position()));
+      moved_while_stopped_m = std::max(moved_while_stopped_m,
+                                       sim::Distance(world.world().Scene().robot.position(), stopped_pose.position()));
     }
     if (hidden_at_s >= 0 && now_s - hidden_at_s > 2.0) world.SetRobotHidden(false);
   });
@@ -257,7 +259,8 @@ TEST_F(FakeStationResetTest, ResetSaysWhatIsMissingWhenTheTableIsNotSetInTime) {
   } catch (const sim::EpisodeStateError& error) {
     EXPECT_NE(std::string(error.what()).find("no cubes"), std::string::npos) << error.what();
   }
-  for (int tag = kSyntheticFirstCubeTagId; tag < kSyntheticFirstCubeTagId + 10; ++tag) world_->SetCubeHidden(tag, false);
+  for (int tag = kSyntheticFirstCubeTagId; tag < kSyntheticFirstCubeTagId + 10; ++tag)
+    world_->SetCubeHidden(tag, false);
   station_->Reset(*mirror_, stop_);
 }
 

@@ -3,10 +3,10 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <sys/wait.h>
+#include <zlib.h>
 #include <cstdio>
 #include <cstring>
-#include <zlib.h>
-#include <sys/wait.h>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -47,7 +47,8 @@ fs::path Folder(const std::string& name) {
 ToolRun Tool(const std::string& arguments) {
   const fs::path folder = fs::path(testing::TempDir());
   const fs::path out = folder / "bridge_tool_stdout.txt", err = folder / "bridge_tool_stderr.txt";
-  const std::string command = std::string(SAM_BRIDGE_TOOL) + " " + arguments + " > " + out.string() + " 2> " + err.string();
+  const std::string command =
+      std::string(SAM_BRIDGE_TOOL) + " " + arguments + " > " + out.string() + " 2> " + err.string();
   const int status = std::system(command.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadAll(out), ReadAll(err)};
 }
@@ -57,8 +58,8 @@ constexpr const char* kLayout = testing_scene::kLayoutYaml;
 TEST(SamBridgeToolTest, TagsPrintsEveryTagAtItsExactSizeAsPngAndPdf) {
   const fs::path folder = Folder("tags");
   std::ofstream(folder / "tags.yaml") << kLayout;
-  const ToolRun run = Tool("tags --layout " + (folder / "tags.yaml").string() + " --out " + (folder / "out").string() +
-                       " --dpi 300");
+  const ToolRun run =
+      Tool("tags --layout " + (folder / "tags.yaml").string() + " --out " + (folder / "out").string() + " --dpi 300");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("tag36h11 tags at 300 dpi"), std::string::npos) << run.out;
   const std::string pdf = ReadAll(folder / "out" / "tags.pdf");
@@ -142,8 +143,10 @@ TEST(SamBridgeToolTest, CalibrateWritesTheFileTheBridgeReads) {
     cv::imwrite((folder / ("board_" + std::to_string(index++) + ".png")).string(), view.image);
   }
   const fs::path out = folder / "camera.yaml";
-  const ToolRun run = Tool("calibrate --images " + folder.string() + " --board chessboard --squares-x 8 --squares-y 6 "
-                       "--square-m 0.03 --out " + out.string());
+  const ToolRun run = Tool("calibrate --images " + folder.string() +
+                           " --board chessboard --squares-x 8 --squares-y 6 "
+                           "--square-m 0.03 --out " +
+                           out.string());
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("board found in 8 of 8 images"), std::string::npos) << run.out;
   const CameraIntrinsics found = LoadCameraIntrinsics(out);
@@ -173,14 +176,14 @@ stations:
     tracking: {decimate: 1.5, cube_missing_frames: 4}
 )";
   const ToolRun run = Tool("track --config " + (folder / "bridge.yaml").string() + " --station table-1 --out " +
-                       (folder / "views").string() + " --frames 5");
+                           (folder / "views").string() + " --frames 5");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const std::size_t line = run.out.find("frame 0 ");
   ASSERT_NE(line, std::string::npos) << run.out;
   double x_m = 0, y_m = 0, heading_deg = 0;
   int tags = 0, cubes = 0;
-  ASSERT_EQ(std::sscanf(run.out.c_str() + line, "frame 0 t 0.000 s: %d tags, robot (%lf, %lf) m %lf deg, %d cubes", &tags,
-                        &x_m, &y_m, &heading_deg, &cubes),
+  ASSERT_EQ(std::sscanf(run.out.c_str() + line, "frame 0 t 0.000 s: %d tags, robot (%lf, %lf) m %lf deg, %d cubes",
+                        &tags, &x_m, &y_m, &heading_deg, &cubes),
             5)
       << run.out;
   EXPECT_EQ(tags, 6);
@@ -193,7 +196,7 @@ stations:
   EXPECT_EQ(view.size(), cv::Size(1280, 720));
 
   const ToolRun unknown = Tool("track --config " + (folder / "bridge.yaml").string() + " --station table-2 --out " +
-                           (folder / "views").string());
+                               (folder / "views").string());
   EXPECT_EQ(unknown.exit_code, 2);
   EXPECT_NE(unknown.err.find("no station named 'table-2' (did you mean 'table-1'?); stations: table-1"),
             std::string::npos)
@@ -202,7 +205,8 @@ stations:
   std::string config = ReadAll(folder / "bridge.yaml");
   config.replace(config.find("decimate: 1.5"), 13, "decimate: 0.5");
   std::ofstream(folder / "bridge.yaml") << config;
-  const ToolRun bad = Tool("track --config " + (folder / "bridge.yaml").string() + " --out " + (folder / "views").string());
+  const ToolRun bad =
+      Tool("track --config " + (folder / "bridge.yaml").string() + " --out " + (folder / "views").string());
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("station 'table-1': detector decimate must be a number >= 1, got 0.5"), std::string::npos)
       << bad.err;

@@ -23,7 +23,8 @@ struct ExpectedTag {
 std::vector<ExpectedTag> ReadExpected(const std::string& path) {
   std::ifstream in(path);
   EXPECT_TRUE(in) << path;
-  const std::regex line_pattern(R"(^(\d+), \(([-\d.]+) ([-\d.]+)\), \(([-\d.]+) ([-\d.]+)\), \(([-\d.]+) ([-\d.]+)\), \(([-\d.]+) ([-\d.]+)\)\s*$)");
+  const std::regex line_pattern(
+      R"(^(\d+), \(([-\d.]+) ([-\d.]+)\), \(([-\d.]+) ([-\d.]+)\), \(([-\d.]+) ([-\d.]+)\), \(([-\d.]+) ([-\d.]+)\)\s*$)");
   std::vector<ExpectedTag> tags;
   std::string line;
   while (std::getline(in, line)) {
@@ -74,8 +75,8 @@ TEST_P(RealPhotographTest, FindsEveryExpectedTagWithItsCorners) {
   for (const TagDetection& detection : found) {
     EXPECT_LE(detection.hamming, 2);  // small, worn tags in these photographs need a bit or two corrected
     EXPECT_GT(detection.decision_margin, 0.0);
-    const cv::Point2d mean = (detection.corners_px[0] + detection.corners_px[1] + detection.corners_px[2] +
-                              detection.corners_px[3]) * 0.25;
+    const cv::Point2d mean =
+        (detection.corners_px[0] + detection.corners_px[1] + detection.corners_px[2] + detection.corners_px[3]) * 0.25;
     EXPECT_LT(cv::norm(mean - detection.center_px), 3.0);
   }
 }
@@ -98,7 +99,8 @@ TEST(AprilTagDetectorTest, CornersComeInTheDocumentedOrder) {
   // The black square spans pixels 120..279: its outer corners lie half a pixel outside those centres.
   const cv::Point2d expected[4] = {{119.5, 279.5}, {279.5, 279.5}, {279.5, 119.5}, {119.5, 119.5}};
   for (int k = 0; k < 4; ++k) {
-    EXPECT_LT(cv::norm(found[0].corners_px[k] - expected[k]), 0.3) << "corner " << k << " at " << found[0].corners_px[k];
+    EXPECT_LT(cv::norm(found[0].corners_px[k] - expected[k]), 0.3)
+        << "corner " << k << " at " << found[0].corners_px[k];
   }
   EXPECT_LT(cv::norm(found[0].center_px - cv::Point2d(199.5, 199.5)), 0.3);
 }
@@ -108,7 +110,8 @@ TEST(AprilTagDetectorTest, FindsTheSyntheticTableTagsWithTheRightIdsAndAnotherFa
   const CameraIntrinsics intrinsics = testing_scene::Intrinsics();
   SyntheticTabletopCamera camera(intrinsics, testing_scene::Pose(), testing_scene::Room(), layout);
   AprilTagDetector detector({});
-  const auto found = detector.Detect(camera.Render(sim::Pose2{0.1, 0.0, 0.5}, {{21, {-0.2, 0.1, 0}}, {25, {0.2, -0.1, 1}}}));
+  const auto found =
+      detector.Detect(camera.Render(sim::Pose2{0.1, 0.0, 0.5}, {{21, {-0.2, 0.1, 0}}, {25, {0.2, -0.1, 1}}}));
   std::vector<int> ids;
   for (const TagDetection& d : found) ids.push_back(d.id);
   EXPECT_EQ(ids, (std::vector<int>{0, 1, 2, 3, 10, 21, 25}));

@@ -33,7 +33,8 @@ inline std::vector<CalibrationImage> CalibrationViews(const CalibrationBoard& bo
   for (int view = 0; view < views; ++view) {
     const double angle = 2 * 3.14159265358979 * view / views;
     const double reach = 0.06 + 0.05 * (view % 3);
-    const cv::Point3d eye = centre + cv::Point3d(reach * std::cos(angle), reach * std::sin(angle), 0.45 + 0.04 * (view % 4));
+    const cv::Point3d eye =
+        centre + cv::Point3d(reach * std::cos(angle), reach * std::sin(angle), 0.45 + 0.04 * (view % 4));
     // Aimed off the board's centre so that it reaches into the image's corners in some views.
     const cv::Point3d target = centre + cv::Point3d(0.08 * std::cos(3 * angle), 0.06 * std::sin(2 * angle), 0);
     renderer.Begin(LookAt(eye, target, {std::sin(0.4 * view), std::cos(0.4 * view), 0}), cv::Scalar(90, 95, 100));

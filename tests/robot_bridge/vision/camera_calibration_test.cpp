@@ -15,8 +15,8 @@ void ExpectNearTruth(const CalibrationResult& result, const CameraIntrinsics& tr
   EXPECT_NEAR(k(1, 1), truth.camera_matrix(1, 1), 6.0);
   EXPECT_NEAR(k(0, 2), truth.camera_matrix(0, 2), 4.0);
   EXPECT_NEAR(k(1, 2), truth.camera_matrix(1, 2), 4.0);
-  EXPECT_NEAR(result.intrinsics.distortion_coefficients.at<double>(0, 0), truth.distortion_coefficients.at<double>(0, 0),
-              0.03);
+  EXPECT_NEAR(result.intrinsics.distortion_coefficients.at<double>(0, 0),
+              truth.distortion_coefficients.at<double>(0, 0), 0.03);
   EXPECT_LT(result.rms_reprojection_error_px, 0.5);
   EXPECT_EQ(result.intrinsics.image_size, truth.image_size);
   // What matters downstream: points undistort to where the true camera would put them.

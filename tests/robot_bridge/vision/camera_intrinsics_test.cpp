@@ -74,22 +74,27 @@ avg_reprojection_error: 0.21
 
 TEST(CameraIntrinsicsTest, BadFilesAreNamedWithTheEntryAndWhatIsAllowed) {
   const std::string matrix =
-      "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 600., 0., 320., 0., 600., 240., 0., 0., 1. ]\n";
+      "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 600., 0., 320., 0., 600., 240., "
+      "0., 0., 1. ]\n";
   const std::string distortion =
       "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ 0., 0., 0., 0., 0. ]\n";
   const std::string size = "image_width: 640\nimage_height: 480\n";
   const std::string path = TempFile("intrinsics_error.yaml").string();
   EXPECT_EQ(LoadError("%YAML:1.0\n" + distortion + size),
-            path + ": missing 'camera_matrix' (an OpenCV calibration file has camera_matrix, distortion_coefficients, "
-                   "image_width and image_height)");
-  EXPECT_EQ(LoadError("%YAML:1.0\n" + matrix + size +
-                      "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 3\n   dt: d\n   data: [ 0., 0., 0. ]\n"),
-            path + ": distortion_coefficients must be a vector of 4, 5, 8, 12 or 14 values, got 1x3");
+            path +
+                ": missing 'camera_matrix' (an OpenCV calibration file has camera_matrix, distortion_coefficients, "
+                "image_width and image_height)");
+  EXPECT_EQ(
+      LoadError(
+          "%YAML:1.0\n" + matrix + size +
+          "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 3\n   dt: d\n   data: [ 0., 0., 0. ]\n"),
+      path + ": distortion_coefficients must be a vector of 4, 5, 8, 12 or 14 values, got 1x3");
   EXPECT_EQ(LoadError("%YAML:1.0\n" + matrix + distortion + "image_width: 0\nimage_height: 480\n"),
             path + ": image_width and image_height must be positive, got 0 x 480");
   std::string negative = matrix;
   negative.replace(negative.find("600."), 4, "-60.");
-  EXPECT_NE(LoadError("%YAML:1.0\n" + negative + distortion + size).find("focal lengths must be positive"), std::string::npos);
+  EXPECT_NE(LoadError("%YAML:1.0\n" + negative + distortion + size).find("focal lengths must be positive"),
+            std::string::npos);
   EXPECT_NE(LoadError("camera_matrix: [").find(path), std::string::npos);
   try {
     LoadCameraIntrinsics(TempFile("no_such_calibration.yaml"));

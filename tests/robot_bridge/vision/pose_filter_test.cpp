@@ -26,12 +26,12 @@ TEST(PoseFilterTest, SmoothsHeadingsAcrossTheWrap) {
 }
 
 TEST(PoseFilterTest, AJumpTooFastForTheTimeIsRejectedUnlessItLasts) {
-  PoseFilter filter(PoseFilterOptions{.smoothing = 1.0, .max_speed_m_per_s = 0.5, .jump_slack_m = 0.01,
-                                      .confirm_jump_frames = 2});
+  PoseFilter filter(
+      PoseFilterOptions{.smoothing = 1.0, .max_speed_m_per_s = 0.5, .jump_slack_m = 0.01, .confirm_jump_frames = 2});
   filter.Update({0, 0, 0}, 0.0);
-  EXPECT_FALSE(filter.Update({0.2, 0, 0}, 0.1));   // 2 m/s
-  EXPECT_TRUE(filter.Update({0.01, 0, 0}, 0.2));   // back where it could be
-  EXPECT_TRUE(filter.Update({0.2, 0, 0}, 1.0));    // slow enough after a second
+  EXPECT_FALSE(filter.Update({0.2, 0, 0}, 0.1));  // 2 m/s
+  EXPECT_TRUE(filter.Update({0.01, 0, 0}, 0.2));  // back where it could be
+  EXPECT_TRUE(filter.Update({0.2, 0, 0}, 1.0));   // slow enough after a second
   EXPECT_FALSE(filter.Update({0.5, 0, 0}, 1.1));
   EXPECT_FALSE(filter.Update({0.8, 0.3, 0}, 1.2));  // a different jump: not the same move
   EXPECT_TRUE(filter.Update({0.8, 0.3, 0}, 1.3));   // the same jump again: taken

@@ -31,7 +31,9 @@ const TagDetection* Find(const std::vector<TagDetection>& detections, int id) {
   return nullptr;
 }
 
-double HeadingError_deg(double a_rad, double b_rad) { return std::abs(sim::HeadingDifference(a_rad, b_rad)) * 180 / kPi; }
+double HeadingError_deg(double a_rad, double b_rad) {
+  return std::abs(sim::HeadingDifference(a_rad, b_rad)) * 180 / kPi;
+}
 
 TEST(RoomFrameTest, CornerTagCornersFollowTheDetectorOrderAndRotation) {
   const CornerTag tag{7, 0.1, {1.0, 2.0}, kPi / 2};
@@ -97,7 +99,8 @@ TEST(RoomFrameTest, PosesAcrossTheTableAreWithinTwoMillimetresAndOneDegree) {
       sim::Pose2 cube{x(random), y(random), heading(random)};
       if (sim::Distance(cube.position(), robot.position()) < 0.12) continue;
       bool clear = true;
-      for (const auto& [other_id, other] : cubes) clear = clear && sim::Distance(cube.position(), other.position()) > 0.07;
+      for (const auto& [other_id, other] : cubes)
+        clear = clear && sim::Distance(cube.position(), other.position()) > 0.07;
       if (clear) cubes.emplace(id, cube);
     }
     const std::vector<TagDetection> ideal = Undistorted(detector.Detect(camera.Render(robot, cubes)), lens);
@@ -132,8 +135,8 @@ TEST(RoomFrameTest, PosesAcrossTheTableAreWithinTwoMillimetresAndOneDegree) {
   EXPECT_LT(worst_camera_mm, 10.0);
   RecordProperty("worst_position_mm", std::to_string(worst_position_mm));
   RecordProperty("worst_heading_deg", std::to_string(worst_heading_deg));
-  std::printf("measured %d poses: worst %.3f mm, %.3f deg; camera centre within %.2f mm\n", measured,
-              worst_position_mm, worst_heading_deg, worst_camera_mm);
+  std::printf("measured %d poses: worst %.3f mm, %.3f deg; camera centre within %.2f mm\n", measured, worst_position_mm,
+              worst_heading_deg, worst_camera_mm);
 }
 
 // A tag 7 cm up, taken as lying on the floor, lands centimetres away (away from the camera's

@@ -13,14 +13,16 @@ constexpr double kFrame_s = 1.0 / 30;
 class SceneTrackerTest : public testing::Test {
  protected:
   SceneTrackerTest()
-      : layout_(testing_scene::Layout()), intrinsics_(testing_scene::Intrinsics()),
+      : layout_(testing_scene::Layout()),
+        intrinsics_(testing_scene::Intrinsics()),
         camera_(intrinsics_, testing_scene::Pose(), testing_scene::Room(), layout_,
                 SyntheticCameraOptions{.noise_std = 3.0, .seed = 3}) {}
 
   TrackerOptions Options() const {
     TrackerOptions options;
     const TabletopRoom room = testing_scene::Room();
-    options.receptacle = ReceptacleRegion{room.receptacle_center_m, room.receptacle_width_m / 2, room.receptacle_width_m / 2};
+    options.receptacle =
+        ReceptacleRegion{room.receptacle_center_m, room.receptacle_width_m / 2, room.receptacle_width_m / 2};
     return options;
   }
 

@@ -34,8 +34,10 @@ TEST_P(SyntheticStationTest, EveryCubeAndTheRobotAreTrackedWithinTwoMillimetres)
   for (int id : station.layout.cubes.ids) {
     for (int attempt = 0; attempt < 200; ++attempt) {
       const sim::Pose2 cube{x(random), y(random), heading(random)};
-      bool clear = sim::Distance(cube.position(), robot.position()) > 0.1 && !station.receptacle.Contains(cube.position());
-      for (const CornerTag& corner : station.layout.corners) clear = clear && sim::Distance(cube.position(), corner.center_m) > 0.08;
+      bool clear =
+          sim::Distance(cube.position(), robot.position()) > 0.1 && !station.receptacle.Contains(cube.position());
+      for (const CornerTag& corner : station.layout.corners)
+        clear = clear && sim::Distance(cube.position(), corner.center_m) > 0.08;
       for (const auto& [other, pose] : cubes) clear = clear && sim::Distance(cube.position(), pose.position()) > 0.07;
       if (clear) {
         cubes.emplace(id, cube);
@@ -56,12 +58,12 @@ TEST_P(SyntheticStationTest, EveryCubeAndTheRobotAreTrackedWithinTwoMillimetres)
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Rooms, SyntheticStationTest,
-                         testing::Values(RoomCase{"SmallEmpty", TabletopRoom{}, 10},
-                                         RoomCase{"Large", TabletopRoom{.length_m = 1.0, .width_m = 1.0,
-                                                                        .receptacle_center_m = {0.425, 0.425}},
-                                                  20}),
-                         [](const testing::TestParamInfo<RoomCase>& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(
+    Rooms, SyntheticStationTest,
+    testing::Values(RoomCase{"SmallEmpty", TabletopRoom{}, 10},
+                    RoomCase{"Large",
+                             TabletopRoom{.length_m = 1.0, .width_m = 1.0, .receptacle_center_m = {0.425, 0.425}}, 20}),
+    [](const testing::TestParamInfo<RoomCase>& info) { return std::string(info.param.name); });
 
 TEST(SyntheticStationLayoutTest, CornerTagsKeepOutOfTheReceptacleAndIdsAreDistinct) {
   const SyntheticStation station = MakeSyntheticStation(TabletopRoom{}, 10);

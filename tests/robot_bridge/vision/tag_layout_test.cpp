@@ -73,8 +73,7 @@ TEST(TagLayoutTest, ErrorsNameTheFileTheEntryAndWhatIsAllowed) {
             "tags.yaml: cubes.height_m must be >= 0 (above the floor), got -1");
   EXPECT_EQ(ErrorOf(Replace(kLayout, "id: 10,", "id: 2,")),
             "tags.yaml: tag id 2 is used twice (corners[2] and robot); every tag needs its own id");
-  EXPECT_EQ(ErrorOf(Replace(kLayout, "id: 10,", "id: 600,")),
-            "tags.yaml: robot has id 600; tag36h11 has ids 0 to 586");
+  EXPECT_EQ(ErrorOf(Replace(kLayout, "id: 10,", "id: 600,")), "tags.yaml: robot has id 600; tag36h11 has ids 0 to 586");
   EXPECT_EQ(ErrorOf(Replace(kLayout, "offset_x_m", "ofset_x_m")),
             "tags.yaml: robot: unknown key 'ofset_x_m' (did you mean 'offset_x_m'?); allowed keys: id, size_m, "
             "height_m, offset_x_m, offset_y_m, rotation_deg");
@@ -83,7 +82,9 @@ TEST(TagLayoutTest, ErrorsNameTheFileTheEntryAndWhatIsAllowed) {
   EXPECT_EQ(ErrorOf(Replace(kLayout, "id_range: [20, 24]", "id_range: [24, 20]")),
             "tags.yaml: cubes.id_range must be [first, last] with first <= last and at most 1000 ids");
   EXPECT_NE(ErrorOf("family: tag36h12\n" + std::string(kLayout)).find("did you mean 'tag36h11'"), std::string::npos);
-  EXPECT_EQ(ErrorOf(Replace(kLayout, "robot: {id: 10, size_m: 0.04, height_m: 0.07, offset_x_m: 0.01, rotation_deg: -90}\n", "")),
+  EXPECT_EQ(ErrorOf(Replace(kLayout,
+                            "robot: {id: 10, size_m: 0.04, height_m: 0.07, offset_x_m: 0.01, rotation_deg: -90}\n",
+                            "")),
             "tags.yaml: missing required key 'robot'");
 }
 

@@ -30,8 +30,7 @@ TEST(EnvClient, UnreachableServerFailsWithinTheDeadlineNamingTheAddress) {
     client.CreateEnv({});
     FAIL() << "a call to a closed port succeeded";
   } catch (const client::EnvClientError& error) {
-    EXPECT_TRUE(error.code() == client::RpcCode::kUnavailable ||
-                error.code() == client::RpcCode::kDeadlineExceeded)
+    EXPECT_TRUE(error.code() == client::RpcCode::kUnavailable || error.code() == client::RpcCode::kDeadlineExceeded)
         << error.what();
     EXPECT_EQ(error.rpc(), "CreateEnv");
     EXPECT_EQ(error.address(), address);

@@ -199,7 +199,8 @@ TEST(ProtoConvert, StepResultsRoundTripEveryFieldWithRewardDoneAndTruncatedBesid
   StepResultFromProto(proto, back);
   ExpectSameInfo(back.info, step.info);
   ASSERT_EQ(back.observation.data.size(), step.observation.data.size());
-  EXPECT_EQ(std::memcmp(back.observation.data.data(), step.observation.data.data(), step.observation.data.size() * 4), 0);
+  EXPECT_EQ(std::memcmp(back.observation.data.data(), step.observation.data.data(), step.observation.data.size() * 4),
+            0);
 
   // And the opposite values, so that no field is stuck at one of them.
   sim::StepResult opposite;
@@ -264,7 +265,8 @@ TEST(ProtoConvert, ScenesRoundTripEveryCubeAndObstacle) {
     EXPECT_EQ(back.cubes[c].removed, scene.cubes[c].removed) << "cube " << c;
   }
   ASSERT_EQ(back.obstacles.size(), 3u);
-  for (std::size_t o = 0; o < 3; ++o) EXPECT_EQ(back.obstacles[o].polygon_m, scene.obstacles[o].polygon_m) << "obstacle " << o;
+  for (std::size_t o = 0; o < 3; ++o)
+    EXPECT_EQ(back.obstacles[o].polygon_m, scene.obstacles[o].polygon_m) << "obstacle " << o;
 }
 
 TEST(ProtoConvert, AnEmptySceneRoundTrips) {

@@ -41,8 +41,7 @@ TEST(ServerProcess, HelpExplainsEveryFlag) {
 
 TEST(ServerProcess, UnknownDefaultEnvFailsToStartWithTheName) {
   int status = 0;
-  const std::string output =
-      RunAndCapture(std::string(SAM_ENV_SERVER_BINARY) + " --port 0 --env NoSuchRoom", &status);
+  const std::string output = RunAndCapture(std::string(SAM_ENV_SERVER_BINARY) + " --port 0 --env NoSuchRoom", &status);
   EXPECT_EQ(status, 2);
   EXPECT_NE(output.find("NoSuchRoom"), std::string::npos) << output;
 }
@@ -56,8 +55,7 @@ TEST(ServerProcess, AnUnknownFlagExitsTwoNamingIt) {
 
 TEST(ServerProcess, AThreadQuotaTheServerCannotUseIsABadFlag) {
   int status = 0;
-  const std::string output =
-      RunAndCapture(std::string(SAM_ENV_SERVER_BINARY) + " --port 0 --max-threads 2", &status);
+  const std::string output = RunAndCapture(std::string(SAM_ENV_SERVER_BINARY) + " --port 0 --max-threads 2", &status);
   EXPECT_EQ(status, 2);
   EXPECT_NE(output.find("0 (automatic) or in [4, 100000]"), std::string::npos) << output;
 }
@@ -66,10 +64,9 @@ TEST(ServerProcess, AThreadQuotaTheServerCannotUseIsABadFlag) {
 TEST(ServerProcess, SamHostAndSamPortAreDefaults) {
   int status = -1;
   // SAM_PORT=0: any free port, so the ready line differs from the built-in default 50051.
-  const std::string output = RunAndCapture(
-      "SAM_HOST=127.0.0.1 SAM_PORT=0 timeout -s TERM 5 " + std::string(SAM_ENV_SERVER_BINARY) +
-          " --stats-interval 0",
-      &status);
+  const std::string output = RunAndCapture("SAM_HOST=127.0.0.1 SAM_PORT=0 timeout -s TERM 5 " +
+                                               std::string(SAM_ENV_SERVER_BINARY) + " --stats-interval 0",
+                                           &status);
   EXPECT_NE(output.find("ready on 127.0.0.1:"), std::string::npos) << output;
   EXPECT_EQ(output.find("ready on 127.0.0.1:50051"), std::string::npos) << output;
   // An invalid SAM_PORT is checked like the flag.

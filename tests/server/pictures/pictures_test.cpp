@@ -63,14 +63,14 @@ TEST(ScenePicture, EachThingHasItsColourWhereItIs) {
   EXPECT_EQ(picture.at<cv::Vec3b>(3, 3), kMargin);
   EXPECT_EQ(At(picture, -0.45, 0.2), kFloor);
   EXPECT_EQ(At(picture, 0.4, 0.15), kReceptacle);
-  EXPECT_EQ(At(picture, 0.45, 0.2), kReceptacle);      // its corner, 0.075 m from the centre
+  EXPECT_EQ(At(picture, 0.45, 0.2), kReceptacle);  // its corner, 0.075 m from the centre
   EXPECT_EQ(At(picture, 0.25, -0.15), kObstacle);
   EXPECT_EQ(At(picture, -0.3, 0.1), kCube);
-  EXPECT_EQ(At(picture, -0.3, -0.15), kFloor);         // a removed cube is not drawn
-  EXPECT_EQ(At(picture, -0.25, -0.2), kPath);          // half way along the path
-  EXPECT_EQ(At(picture, 0.02, 0.0), kRobotBody);       // the base box ahead of the origin
-  EXPECT_EQ(At(picture, -0.03, 0.0), kRobotBody);      // the cylinder behind it
-  EXPECT_EQ(At(picture, 0.0565, 0.0), kBlade);         // the blade at the front edge
+  EXPECT_EQ(At(picture, -0.3, -0.15), kFloor);     // a removed cube is not drawn
+  EXPECT_EQ(At(picture, -0.25, -0.2), kPath);      // half way along the path
+  EXPECT_EQ(At(picture, 0.02, 0.0), kRobotBody);   // the base box ahead of the origin
+  EXPECT_EQ(At(picture, -0.03, 0.0), kRobotBody);  // the cylinder behind it
+  EXPECT_EQ(At(picture, 0.0565, 0.0), kBlade);     // the blade at the front edge
   EXPECT_EQ(At(picture, 0.1, 0.0), kFloor);
 }
 
@@ -105,7 +105,8 @@ TEST(ChannelPicture, EachStatePixelIsAScaledBlockInJetFromBlueToRed) {
   EXPECT_GT(low[0], low[2]);    // the channel's minimum is blue
   EXPECT_GT(high[2], high[0]);  // its maximum red
   for (int dr = 0; dr < 3; ++dr) {
-    for (int dc = 0; dc < 3; ++dc) EXPECT_EQ(picture.at<cv::Vec3b>(5 * 3 + dr, 40 * 3 + dc), picture.at<cv::Vec3b>(15, 120));
+    for (int dc = 0; dc < 3; ++dc)
+      EXPECT_EQ(picture.at<cv::Vec3b>(5 * 3 + dr, 40 * 3 + dc), picture.at<cv::Vec3b>(15, 120));
   }
   // The hot pixel of channel 1 is red in its block, the rest blue.
   const cv::Mat hot = ChannelPicture(TwoChannelState(), 1, std::nullopt, 2);
@@ -126,7 +127,8 @@ TEST(ChannelPicture, TheChosenActionIsCircledAndABadChannelNamed) {
     ChannelPicture(state, 2);
     FAIL() << "channel 2 of a 2-channel state was drawn";
   } catch (const std::out_of_range& error) {
-    EXPECT_NE(std::string(error.what()).find("channel 2 of a state with 2 channels"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("channel 2 of a state with 2 channels"), std::string::npos)
+        << error.what();
   }
   EXPECT_THROW(ChannelPicture(state, -1), std::out_of_range);
 }
@@ -134,8 +136,8 @@ TEST(ChannelPicture, TheChosenActionIsCircledAndABadChannelNamed) {
 TEST(StatePicture, ChannelsSideBySideUnderTheirTitles) {
   const sim::Observation state = TwoChannelState();
   const cv::Mat picture = StatePicture(state, {"overhead_map", "robot"}, std::nullopt, 3);
-  EXPECT_EQ(picture.rows, 96 * 3 + 18);      // a title row above the tiles
-  EXPECT_EQ(picture.cols, 2 * 96 * 3 + 4);   // a 4 px gap between them
+  EXPECT_EQ(picture.rows, 96 * 3 + 18);     // a title row above the tiles
+  EXPECT_EQ(picture.cols, 2 * 96 * 3 + 4);  // a 4 px gap between them
   const cv::Mat tile0 = ChannelPicture(state, 0, std::nullopt, 3), tile1 = ChannelPicture(state, 1, std::nullopt, 3);
   // Below the titles' descenders each tile is its ChannelPicture.
   EXPECT_EQ(cv::norm(picture(cv::Rect(0, 18 + 4, 288, 284)), tile0(cv::Rect(0, 4, 288, 284)), cv::NORM_INF), 0.0);
@@ -150,7 +152,8 @@ TEST(QValuePicture, AQValuePerPixelOverTheOverheadChannel) {
   const cv::Mat picture = QValuePicture(state, q, std::nullopt, 4);
   EXPECT_EQ(picture.cols, 96 * 4);
   EXPECT_EQ(picture.rows, 96 * 4);
-  const cv::Vec3b best = picture.at<cv::Vec3b>(30 * 4 + 2, 60 * 4 + 2), other = picture.at<cv::Vec3b>(30 * 4 + 2, 61 * 4 + 2);
+  const cv::Vec3b best = picture.at<cv::Vec3b>(30 * 4 + 2, 60 * 4 + 2),
+                  other = picture.at<cv::Vec3b>(30 * 4 + 2, 61 * 4 + 2);
   EXPECT_GT(best[2], best[0]);
   EXPECT_GT(other[0], other[2]);
   try {

@@ -71,7 +71,8 @@ TEST_F(TokenFile, BadFilesAreRefusedNamingThePathAndWhatIsWrong) {
     ReadTokenFile(path);
     FAIL() << "a missing token file was read";
   } catch (const std::runtime_error& error) {
-    EXPECT_NE(std::string(error.what()).find("cannot read token file '" + path + "'"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("cannot read token file '" + path + "'"), std::string::npos)
+        << error.what();
   }
 }
 
@@ -89,7 +90,8 @@ TEST(AccessTokens, EveryRuleIsCheckedNamingTheToken) {
   EXPECT_EQ(refusal({{"alice", ""}}), "the token of 'alice' must be non-empty and without whitespace");
   EXPECT_EQ(refusal({{"alice", "x\ty"}}), "the token of 'alice' must be non-empty and without whitespace");
   EXPECT_EQ(refusal({{"alice", "x"}, {"alice", "y"}}), "token name 'alice' is given twice");
-  EXPECT_EQ(refusal({{"alice", "x"}, {"bob", "x"}}), "the token of 'bob' is also another name's token; give each its own");
+  EXPECT_EQ(refusal({{"alice", "x"}, {"bob", "x"}}),
+            "the token of 'bob' is also another name's token; give each its own");
   EXPECT_EQ(refusal({{"alice", "x"}, {"bob", "y"}}), "accepted");
 }
 
@@ -103,8 +105,8 @@ TEST(AccessTokens, ABearerValueMatchesTheNameOfItsWholeToken) {
   EXPECT_EQ(tokens.Match("Bearer s3cre"), std::nullopt);    // a prefix
   EXPECT_EQ(tokens.Match("Bearer s3cret-"), std::nullopt);  // one byte more
   EXPECT_EQ(tokens.Match("Bearer S3CRET"), std::nullopt);
-  EXPECT_EQ(tokens.Match("s3cret"), std::nullopt);          // no scheme
-  EXPECT_EQ(tokens.Match("bearer s3cret"), std::nullopt);   // the scheme as written
+  EXPECT_EQ(tokens.Match("s3cret"), std::nullopt);         // no scheme
+  EXPECT_EQ(tokens.Match("bearer s3cret"), std::nullopt);  // the scheme as written
   EXPECT_EQ(tokens.Match("Bearer "), std::nullopt);
   EXPECT_EQ(tokens.Match(""), std::nullopt);
 }

@@ -15,8 +15,7 @@ namespace sam::testing {
 namespace {
 
 bool SameBytes(const sim::Observation& a, const sim::Observation& b) {
-  return a.channels == b.channels && a.height == b.height && a.width == b.width &&
-         a.data.size() == b.data.size() &&
+  return a.channels == b.channels && a.height == b.height && a.width == b.width && a.data.size() == b.data.size() &&
          std::memcmp(a.data.data(), b.data.data(), a.data.size() * sizeof(float)) == 0;
 }
 
@@ -170,11 +169,12 @@ TEST(EnvServerCycle, InstancesReportThePresetTheyWereBuiltFrom) {
 TEST(EnvServerCycle, ConfigOverridesReachTheSimulation) {
   auto server = StartServer();
   auto client = ClientFor(*server);
-  const client::CreatedEnv steering =
-      client->CreateEnv({"SmallEmpty", {{"use_steering_commands", "true"},
-                                        {"steering_commands_num_turns", "18"},
-                                        {"fixed_step_size", "0.25"},
-                                        {"use_position_channel", "true"}}, std::nullopt});
+  const client::CreatedEnv steering = client->CreateEnv({"SmallEmpty",
+                                                         {{"use_steering_commands", "true"},
+                                                          {"steering_commands_num_turns", "18"},
+                                                          {"fixed_step_size", "0.25"},
+                                                          {"use_position_channel", "true"}},
+                                                         std::nullopt});
   EXPECT_EQ(steering.spec.action_kind, sim::ActionKind::kSteeringCommands);
   EXPECT_EQ(steering.spec.num_actions, 18);
   EXPECT_EQ(steering.spec.channels, 6);

@@ -44,9 +44,9 @@ class EnvServerErrors : public ::testing::Test {
 };
 
 TEST_F(EnvServerErrors, UnknownEnvIdIsNotFound) {
-  for (const auto& error : {ErrorOf([&] { client_->Step("env-nope", 0); }),
-                            ErrorOf([&] { client_->Reset("env-nope"); }),
-                            ErrorOf([&] { client_->CloseEnv("env-nope"); })}) {
+  for (const auto& error :
+       {ErrorOf([&] { client_->Step("env-nope", 0); }), ErrorOf([&] { client_->Reset("env-nope"); }),
+        ErrorOf([&] { client_->CloseEnv("env-nope"); })}) {
     EXPECT_EQ(error.code(), RpcCode::kNotFound);
     EXPECT_NE(error.server_message().find("env-nope"), std::string::npos) << error.what();
   }
@@ -125,8 +125,8 @@ TEST_F(EnvServerErrors, GarbageBytesOnTheWireAreRejectedWithoutHarm) {
   auto channel = grpc::CreateChannel(server_->address(), grpc::InsecureChannelCredentials());
   const std::string garbage[] = {std::string("\xff\xff\xff\xff", 4), std::string("\x0a\x05\xc3\x28\xa0\xa1\xe2", 7),
                                  std::string(300, '\x80')};
-  for (const char* method : {"/sam.v1.Environment/Step", "/sam.v1.Environment/CreateEnv",
-                             "/sam.v1.Environment/Reset", "/sam.v1.Environment/CloseEnv"}) {
+  for (const char* method : {"/sam.v1.Environment/Step", "/sam.v1.Environment/CreateEnv", "/sam.v1.Environment/Reset",
+                             "/sam.v1.Environment/CloseEnv"}) {
     for (const std::string& bytes : garbage) {
       std::string response;
       EXPECT_FALSE(RawUnaryCall(channel, method, bytes, &response).ok()) << method;

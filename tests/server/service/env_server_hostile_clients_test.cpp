@@ -2,8 +2,8 @@
 // with refused creates, build configs that validate but do not work, leave orphans behind,
 // send unparsable stream messages, flood the log with huge values, or hold threads with
 // silent streams.
-#include <gtest/gtest.h>
 #include <grpcpp/generic/generic_stub.h>
+#include <gtest/gtest.h>
 #include <spdlog/spdlog.h>
 
 #include <dirent.h>
@@ -135,9 +135,9 @@ TEST(EnvServerHostileClients, AStreamMessageThatDoesNotParseIsInvalidArgument) {
   valid.set_action(4000);
   const std::string garbage("\x0a\x05\xc3\x28\xa0\xa1\xe2", 7);  // env_id that is not UTF-8
   std::vector<std::string> responses;
-  const grpc::Status status = RawStreamMessages(ChannelTo(*server), "/sam.v1.Environment/StepStream",
-                                                {valid.SerializeAsString(), garbage, valid.SerializeAsString()},
-                                                &responses);
+  const grpc::Status status =
+      RawStreamMessages(ChannelTo(*server), "/sam.v1.Environment/StepStream",
+                        {valid.SerializeAsString(), garbage, valid.SerializeAsString()}, &responses);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
   EXPECT_NE(status.error_message().find("message 2"), std::string::npos) << status.error_message();
   EXPECT_EQ(responses.size(), 1u);  // the first step was answered, nothing after the bad message
@@ -161,8 +161,13 @@ TEST(EnvServerHostileClients, HugeValuesComeBackAsShortMessagesAndFloodsAreRateL
            {"Step", [&] { client->Step(huge, 0); }},
            {"Reset", [&] { client->Reset(huge); }},
            {"CloseEnv", [&] { client->CloseEnv(huge); }},
-           {"CreateEnv", [&] { client->CreateEnv({"", {{huge, "1"}}, std::nullopt}); }},
-           {"CreateEnv", [&] { client->CreateEnv({"", {{"num_cubes", huge}}, std::nullopt}); }}}) {
+           {"CreateEnv",
+            [&] {
+              client->CreateEnv({"", {{huge, "1"}}, std::nullopt});
+            }},
+           {"CreateEnv", [&] {
+              client->CreateEnv({"", {{"num_cubes", huge}}, std::nullopt});
+            }}}) {
     try {
       call();
       FAIL() << rpc;
@@ -199,8 +204,9 @@ class SilentStreams {
     for (int c = 0; c < connections; ++c) stubs_.push_back(std::make_unique<grpc::GenericStub>(ChannelTo(server)));
     for (int i = 0; i < count; ++i) {
       auto& call = calls_.emplace_back(std::make_unique<Call>());
-      call->stream = stubs_[static_cast<std::size_t>(i % connections)]->PrepareCall(
-          &call->context, "/sam.v1.Environment/StepStream", &queue_);
+      call->stream =
+          stubs_[static_cast<std::size_t>(i % connections)]->PrepareCall(&call->context,
+                                                                         "/sam.v1.Environment/StepStream", &queue_);
       call->stream->StartCall(call.get());
     }
     for (int i = 0; i < count; ++i) {
@@ -222,7 +228,8 @@ class SilentStreams {
     queue_.Shutdown();
     void* tag = nullptr;
     bool ok = false;
-    while (queue_.Next(&tag, &ok)) {}
+    while (queue_.Next(&tag, &ok)) {
+    }
   }
 
  private:
@@ -246,7 +253,8 @@ TEST(EnvServerHostileClients, SilentStreamsHoldNoThreadsAndAreCapped) {
   {
     SilentStreams streams(*server, 300, 3);
     const auto start = std::chrono::steady_clock::now();
-    while (server->service().streams_open() < 300 && std::chrono::steady_clock::now() - start < std::chrono::seconds(10)) {
+    while (server->service().streams_open() < 300 &&
+           std::chrono::steady_clock::now() - start < std::chrono::seconds(10)) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     EXPECT_EQ(server->service().streams_open(), 300);
@@ -300,7 +308,8 @@ TEST(EnvServerHostileClients, StreamsPastTheCapAreResourceExhausted) {
   {
     SilentStreams streams(*server, 3, 1);
     const auto start = std::chrono::steady_clock::now();
-    while (server->service().streams_open() < 3 && std::chrono::steady_clock::now() - start < std::chrono::seconds(10)) {
+    while (server->service().streams_open() < 3 &&
+           std::chrono::steady_clock::now() - start < std::chrono::seconds(10)) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     auto fourth = client->OpenStepStream(env.env_id());

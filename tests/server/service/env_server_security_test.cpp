@@ -8,8 +8,8 @@
 #include <set>
 #include <sstream>
 
-#include "server/service/access_tokens.h"
 #include "server/harness/server_process.h"
+#include "server/service/access_tokens.h"
 
 #include "tests/server/test_server.h"
 
@@ -87,14 +87,14 @@ TEST(EnvServerSecurity, InstancesBelongToTheTokenThatCreatedThem) {
 }
 
 std::filesystem::path WriteTempFile(const std::string& name, const std::string& text) {
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
   std::ofstream(path) << text;
   return path;
 }
 
 TEST(EnvServerSecurity, TokenFilesNameTheirTokensAndBadOnesSayWhatIsWrong) {
-  const auto good = WriteTempFile("sam_tokens_good", "# learners\nlearner-1 aaaaaaaaaaaaaaaa\n\nlearner-2 bbbbbbbbbbbbbbbb\n");
+  const auto good =
+      WriteTempFile("sam_tokens_good", "# learners\nlearner-1 aaaaaaaaaaaaaaaa\n\nlearner-2 bbbbbbbbbbbbbbbb\n");
   const auto tokens = service::ReadTokenFile(good.string());
   ASSERT_EQ(tokens.size(), 2u);
   EXPECT_EQ(tokens[1].name, "learner-2");
@@ -163,10 +163,10 @@ TEST(EnvServerSecurity, TlsServesClientsThatTrustTheCertificateOnly) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("sam_tls_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  const std::string command = "openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost "
-                              "-addext subjectAltName=DNS:localhost,IP:127.0.0.1 -keyout " +
-                              (dir / "key.pem").string() + " -out " + (dir / "cert.pem").string() +
-                              " 2>/dev/null";
+  const std::string command =
+      "openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost "
+      "-addext subjectAltName=DNS:localhost,IP:127.0.0.1 -keyout " +
+      (dir / "key.pem").string() + " -out " + (dir / "cert.pem").string() + " 2>/dev/null";
   ASSERT_EQ(std::system(command.c_str()), 0) << "openssl is needed to make the test certificate";
 
   auto options = TestServerOptions();

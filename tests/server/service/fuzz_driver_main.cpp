@@ -69,7 +69,8 @@ std::vector<std::string> SeedCorpus() {
     return std::string(1, static_cast<char>(key)) + static_cast<char>(value.size()) + value;
   };
   corpus.push_back(std::string(1, static_cast<char>(7)) + triple(2, "5") + triple(11, "0.5") + triple(13, "1e-310"));
-  corpus.push_back(std::string(1, static_cast<char>(7)) + triple(17, "true") + triple(16, "0.25") + triple(21, "18446744073709551616"));
+  corpus.push_back(std::string(1, static_cast<char>(7)) + triple(17, "true") + triple(16, "0.25") +
+                   triple(21, "18446744073709551616"));
   return corpus;
 }
 
@@ -80,11 +81,17 @@ std::string Mutate(std::string input, std::mt19937_64& generator) {
   for (int e = 0; e < edits; ++e) {
     const std::size_t at = input.empty() ? 0 : generator() % input.size();
     switch (kind(generator)) {
-      case 0: if (!input.empty()) input[at] = static_cast<char>(byte(generator)); break;
-      case 1: if (!input.empty()) input[at] = static_cast<char>(input[at] ^ (1 << (generator() % 8))); break;
+      case 0:
+        if (!input.empty()) input[at] = static_cast<char>(byte(generator));
+        break;
+      case 1:
+        if (!input.empty()) input[at] = static_cast<char>(input[at] ^ (1 << (generator() % 8)));
+        break;
       case 2: input.resize(at); break;
       case 3: input.insert(input.begin() + static_cast<long>(at), static_cast<char>(byte(generator))); break;
-      case 4: if (at + 1 < input.size()) input.erase(at, 1 + generator() % (input.size() - at - 1)); break;
+      case 4:
+        if (at + 1 < input.size()) input.erase(at, 1 + generator() % (input.size() - at - 1));
+        break;
     }
   }
   return input;
@@ -97,9 +104,12 @@ int main(int argc, char** argv) {
   double seconds = 60.0;
   std::uint64_t seed = 1;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (std::strcmp(argv[i], "--inputs") == 0) inputs = std::atol(argv[i + 1]);
-    else if (std::strcmp(argv[i], "--seconds") == 0) seconds = std::atof(argv[i + 1]);
-    else if (std::strcmp(argv[i], "--seed") == 0) seed = std::strtoull(argv[i + 1], nullptr, 10);
+    if (std::strcmp(argv[i], "--inputs") == 0)
+      inputs = std::atol(argv[i + 1]);
+    else if (std::strcmp(argv[i], "--seconds") == 0)
+      seconds = std::atof(argv[i + 1]);
+    else if (std::strcmp(argv[i], "--seed") == 0)
+      seed = std::strtoull(argv[i + 1], nullptr, 10);
   }
   const std::vector<std::string> corpus = SeedCorpus();
   std::mt19937_64 generator(seed);

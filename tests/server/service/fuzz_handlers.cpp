@@ -60,8 +60,7 @@ void Check(const grpc::Status& status, const char* rpc) {
     case grpc::StatusCode::NOT_FOUND:
     case grpc::StatusCode::INVALID_ARGUMENT:
     case grpc::StatusCode::FAILED_PRECONDITION:
-    case grpc::StatusCode::RESOURCE_EXHAUSTED:
-      return;
+    case grpc::StatusCode::RESOURCE_EXHAUSTED: return;
     case grpc::StatusCode::UNAVAILABLE:  // a stream whose connection broke: not the server's doing
       if (std::string(rpc) == "StepStream") return;
       [[fallthrough]];

@@ -25,12 +25,14 @@ TEST(LogRateLimiter, ManyDistinctKeysShareOneSlotInsteadOfGrowingWithoutBound) {
   LogRateLimiter limiter(1, std::chrono::seconds(10), 4);
   const Clock::time_point t0 = Clock::now();
   for (int k = 0; k < 4; ++k) EXPECT_TRUE(limiter.Check("key" + std::to_string(k), t0).log);
-  EXPECT_TRUE(limiter.Check("key-new-1", t0).log);    // the shared slot's first line
-  EXPECT_FALSE(limiter.Check("key-new-2", t0).log);   // shares its budget
+  EXPECT_TRUE(limiter.Check("key-new-1", t0).log);   // the shared slot's first line
+  EXPECT_FALSE(limiter.Check("key-new-2", t0).log);  // shares its budget
   EXPECT_TRUE(limiter.Check("key-new-3", t0 + std::chrono::seconds(11)).log) << "ended windows are forgotten";
 }
 
-TEST(LogRateLimiter, RefusesAnEmptyBurst) { EXPECT_THROW(LogRateLimiter(0, std::chrono::seconds(1)), std::invalid_argument); }
+TEST(LogRateLimiter, RefusesAnEmptyBurst) {
+  EXPECT_THROW(LogRateLimiter(0, std::chrono::seconds(1)), std::invalid_argument);
+}
 
 }  // namespace
 }  // namespace sam::service

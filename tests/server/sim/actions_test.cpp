@@ -62,7 +62,8 @@ TEST(Actions, SteeringCommandsAndFixedStep) {
   EnvConfig fixed = PresetConfig("SmallEmpty");
   fixed.fixed_step_size = 0.25;
   const Pose2 origin{0.0, 0.0, 0.0};
-  const Vec2 ahead = DecodeBladeTarget(fixed, 47 * 96 + 48, origin);  // a pixel just ahead: same direction, fixed length
+  const Vec2 ahead =
+      DecodeBladeTarget(fixed, 47 * 96 + 48, origin);  // a pixel just ahead: same direction, fixed length
   EXPECT_NEAR(ahead.x_m, 0.25 + kRobotRadius_m, 1e-12);
   EXPECT_NEAR(ahead.y_m, 0.0, 1e-12);
 }
@@ -74,8 +75,8 @@ TEST(Actions, SteeringCommandNearestInvertsSteeringTurn) {
       EXPECT_EQ(SteeringCommandNearest(SteeringTurn_rad(action, turns) + 2 * M_PI, turns), action) << turns;
     }
   }
-  EXPECT_EQ(SteeringCommandNearest(0.0, 4), 1);     // straight ahead
-  EXPECT_EQ(SteeringCommandNearest(-M_PI / 2, 4), 2);  // right
+  EXPECT_EQ(SteeringCommandNearest(0.0, 4), 1);         // straight ahead
+  EXPECT_EQ(SteeringCommandNearest(-M_PI / 2, 4), 2);   // right
   EXPECT_DOUBLE_EQ(SteeringTurn_rad(0, 18), M_PI / 2);  // command 0: a quarter turn left
 }
 

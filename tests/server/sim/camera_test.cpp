@@ -70,8 +70,8 @@ Hit CastRay(const Ray& ray, const double forward[3], const RoomLayout& layout, c
     const double x = ray.origin[0] + t * ray.direction[0], y = ray.origin[1] + t * ray.direction[1];
     best_t = t;
     const Vec2 r = layout.receptacle_center_m;
-    best_class = (std::abs(x - r.x_m) < 0.075 && std::abs(y - r.y_m) < 0.075) ? ObjectClass::kReceptacle
-                                                                                : ObjectClass::kFloor;
+    best_class =
+        (std::abs(x - r.x_m) < 0.075 && std::abs(y - r.y_m) < 0.075) ? ObjectClass::kReceptacle : ObjectClass::kFloor;
   }
   auto consider = [&](const Obstacle& box, double z_lo, double z_hi, ObjectClass object_class) {
     const double lo[3] = {box.pose.x_m - box.length_m / 2, box.pose.y_m - box.width_m / 2, z_lo};
@@ -89,7 +89,8 @@ Hit CastRay(const Ray& ray, const double forward[3], const RoomLayout& layout, c
   for (const Obstacle& box : boxes) consider(box, 0.0, kCubeWidth_m, box_class);
   Hit hit;
   hit.object_class = best_class;
-  hit.depth_m = best_t * (ray.direction[0] * forward[0] + ray.direction[1] * forward[1] + ray.direction[2] * forward[2]);
+  hit.depth_m =
+      best_t * (ray.direction[0] * forward[0] + ray.direction[1] * forward[1] + ray.direction[2] * forward[2]);
   return hit;
 }
 
@@ -115,7 +116,8 @@ TEST(Camera, DepthAndClassMatchRayBoxIntersection) {
       for (int dr = -1; dr <= 1 && !near_edge; ++dr) {
         for (int dc = -1; dc <= 1 && !near_edge; ++dc) {
           double f2[3];
-          const Hit neighbour = CastRay(PixelRay(robot, row + dr, col + dc, f2), f2, layout, {cube}, ObjectClass::kCube);
+          const Hit neighbour =
+              CastRay(PixelRay(robot, row + dr, col + dc, f2), f2, layout, {cube}, ObjectClass::kCube);
           near_edge = neighbour.object_class != expected.object_class;
         }
       }

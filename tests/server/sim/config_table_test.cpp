@@ -55,7 +55,8 @@ TEST(ConfigTable, EachRowReachesItsOwnMemberAndNoOther) {
     EXPECT_NE(config, defaults) << field.spec.name;
     for (const auto& other : EnvConfigFields()) {
       if (&other == &field) continue;
-      EXPECT_TRUE(BitIdentical(other.get(config), other.get(defaults))) << field.spec.name << " moved " << other.spec.name;
+      EXPECT_TRUE(BitIdentical(other.get(config), other.get(defaults)))
+          << field.spec.name << " moved " << other.spec.name;
     }
   }
 }

@@ -125,15 +125,12 @@ TEST(Config, EveryNumericKnobHasAFiniteRangeAndTheMessageSaysIt) {
     const char* too_big;
     const char* allowed;
   };
-  for (const Case& c : {Case{"distance_to_receptacle_channel_scale", "1e308", "[0, 100]"},
-                        Case{"shortest_path_channel_scale", "101", "[0, 100]"},
-                        Case{"position_channel_scale", "1e10", "[0, 100]"},
-                        Case{"partial_rewards_scale", "1e300", "[0, 100]"},
-                        Case{"collision_penalty", "1000", "[0, 100]"},
-                        Case{"nonmovement_penalty", "1e200", "[0, 100]"},
-                        Case{"ministep_size", "1e300", "[0.001, 20]"},
-                        Case{"fixed_step_size", "30", "[0.001, 20]"},
-                        Case{"inactivity_cutoff", "2000000", "[1, 1000000]"}}) {
+  for (const Case& c :
+       {Case{"distance_to_receptacle_channel_scale", "1e308", "[0, 100]"},
+        Case{"shortest_path_channel_scale", "101", "[0, 100]"}, Case{"position_channel_scale", "1e10", "[0, 100]"},
+        Case{"partial_rewards_scale", "1e300", "[0, 100]"}, Case{"collision_penalty", "1000", "[0, 100]"},
+        Case{"nonmovement_penalty", "1e200", "[0, 100]"}, Case{"ministep_size", "1e300", "[0.001, 20]"},
+        Case{"fixed_step_size", "30", "[0.001, 20]"}, Case{"inactivity_cutoff", "2000000", "[1, 1000000]"}}) {
     EnvConfig config;
     SetConfigValue(config, c.key, c.too_big);
     const std::string message = ErrorOf(config);
@@ -146,7 +143,7 @@ TEST(Config, EveryNumericKnobHasAFiniteRangeAndTheMessageSaysIt) {
 }
 
 TEST(Config, CubesAreBoundedByTheRoomTheyAreIn) {
-  EXPECT_EQ(MaxCubesForRoom(1.0, 0.5), 51);   // 20% of 0.5 m2 in 4.4 cm cubes
+  EXPECT_EQ(MaxCubesForRoom(1.0, 0.5), 51);  // 20% of 0.5 m2 in 4.4 cm cubes
   EXPECT_EQ(MaxCubesForRoom(1.0, 1.0), 103);
   EXPECT_EQ(MaxCubesForRoom(20.0, 20.0), kMaxCubes);
   EnvConfig crowded;

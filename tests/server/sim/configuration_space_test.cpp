@@ -76,7 +76,7 @@ TEST_F(SmallEmptyRoom, TheNearestFreePixelIsTheClosestInEuclideanDistance) {
   cspace_.AddOccupiedPixels({centre_});
   const Pixel nearest = cspace_.NearestFree(centre_);
   EXPECT_TRUE(cspace_.IsFree(nearest));
-  EXPECT_EQ(SquaredDistance(nearest, centre_), 37);  // 1 and 6 px: the closest beyond the radius
+  EXPECT_EQ(SquaredDistance(nearest, centre_), 37);         // 1 and 6 px: the closest beyond the radius
   EXPECT_EQ(cspace_.NearestFree({0, 0}), (Pixel{70, 70}));  // the room's corner
   EXPECT_EQ(cspace_.NearestFree({92, 200}), (Pixel{92, 161}));
 }

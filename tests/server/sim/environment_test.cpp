@@ -39,8 +39,8 @@ TEST(Environment, SpecAndObservationShape) {
   Environment env(PresetConfig("SmallColumns"));
   EXPECT_EQ(env.spec().channels, 4);
   EXPECT_EQ(env.spec().num_actions, 96 * 96);
-  EXPECT_EQ(env.spec().channel_names,
-            (std::vector<std::string>{"overhead_map", "robot", "shortest_path_from_robot", "shortest_path_to_receptacle"}));
+  EXPECT_EQ(env.spec().channel_names, (std::vector<std::string>{"overhead_map", "robot", "shortest_path_from_robot",
+                                                                "shortest_path_to_receptacle"}));
   const Observation& observation = env.Reset(3);
   EXPECT_EQ(observation.channels, 4);
   EXPECT_EQ(observation.data.size(), 4u * 96 * 96);
@@ -107,11 +107,13 @@ TEST(Environment, CubeAtAKnownOffsetAppearsAtTheExpectedCropPixel) {
     SCOPED_TRACE("heading " + std::to_string(heading_deg));
     const double h = DegreesToRadians(heading_deg);
     const Pose2 robot{0.0, 0.0, h};
-    const Pose2 cube{forward_m * std::cos(h) + right_m * std::sin(h), forward_m * std::sin(h) - right_m * std::cos(h), h};
+    const Pose2 cube{forward_m * std::cos(h) + right_m * std::sin(h), forward_m * std::sin(h) - right_m * std::cos(h),
+                     h};
     Arrange(env, robot, {cube});
     const Observation& observation = env.observation();
     // The crop pixel whose action targets the cube's centre shows the cube (class 4 / 8).
-    const int row = 48 - static_cast<int>(std::lround(forward_m * 96)), col = 48 + static_cast<int>(std::lround(right_m * 96));
+    const int row = 48 - static_cast<int>(std::lround(forward_m * 96)),
+              col = 48 + static_cast<int>(std::lround(right_m * 96));
     EXPECT_EQ(observation.at(0, row, col), 0.5f);
     EXPECT_EQ(observation.at(0, row + 1, col - 1), 0.5f);
     // 6 cm to the side of the cube is floor.
@@ -311,7 +313,8 @@ Trace RunRandomActions(const std::string& env_name, std::uint64_t seed, int step
 void ExpectSame(const Trace& a, const Trace& b) {
   ASSERT_EQ(a.observations.size(), b.observations.size());
   for (std::size_t k = 0; k < a.observations.size(); ++k) {
-    ASSERT_EQ(0, std::memcmp(a.observations[k].data(), b.observations[k].data(), a.observations[k].size() * sizeof(float)))
+    ASSERT_EQ(0,
+              std::memcmp(a.observations[k].data(), b.observations[k].data(), a.observations[k].size() * sizeof(float)))
         << "observation " << k;
   }
   for (std::size_t k = 0; k < a.infos.size(); ++k) {
@@ -327,7 +330,8 @@ TEST(Environment, DeterministicAcrossRunsAndThreads) {
   ExpectSame(reference, RunRandomActions("LargeColumns", 11, 25));
   std::vector<Trace> parallel(4);
   std::vector<std::thread> threads;
-  for (int t = 0; t < 4; ++t) threads.emplace_back([&parallel, t] { parallel[t] = RunRandomActions("LargeColumns", 11, 25); });
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&parallel, t] { parallel[t] = RunRandomActions("LargeColumns", 11, 25); });
   for (auto& thread : threads) thread.join();
   for (const Trace& trace : parallel) ExpectSame(reference, trace);
   // And reseeding gives the same episode whatever came before.

@@ -13,11 +13,13 @@ namespace sam::sim {
 namespace {
 
 ExplicitScene SceneOf(const RoomLayout& layout) {
-  return ExplicitScene{layout.room_length_m, layout.room_width_m, layout.obstacles, layout.robot_start, layout.cube_starts};
+  return ExplicitScene{layout.room_length_m, layout.room_width_m, layout.obstacles, layout.robot_start,
+                       layout.cube_starts};
 }
 
 TEST(ExplicitScene, JsonRoundTripKeepsEveryObstacleAndPose) {
-  const RoomLayout layout = testing::EmptyRoom(Pose2{0.1, -0.1, 0.5}, {Pose2{0.2, 0.1, 0.3}}, {testing::Column(-0.2, 0.0)});
+  const RoomLayout layout =
+      testing::EmptyRoom(Pose2{0.1, -0.1, 0.5}, {Pose2{0.2, 0.1, 0.3}}, {testing::Column(-0.2, 0.0)});
   const ExplicitScene scene = ParseExplicitScene(ExplicitSceneToJson(SceneOf(layout)));
   ASSERT_EQ(scene.obstacles.size(), layout.obstacles.size());
   for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
@@ -46,7 +48,8 @@ TEST(ExplicitScene, BadScenesNameTheFieldAndWhatIsAllowed) {
               "robot": {"x_m": 0, "y_m": 0, "heading_rad": 0}, "cubes": []})")
                 .find(R"(is not a kind; use "box" or "corner")"),
             std::string::npos);
-  EXPECT_NE(message_of("{" + room + R"("obstacles": [], "robot": {"x_m": "a", "y_m": 0, "heading_rad": 0}, "cubes": []})")
+  EXPECT_NE(message_of("{" + room +
+                       R"("obstacles": [], "robot": {"x_m": "a", "y_m": 0, "heading_rad": 0}, "cubes": []})")
                 .find("robot.x_m: must be a number"),
             std::string::npos);
   EXPECT_NE(message_of(R"({"room_length_m": 30, "room_width_m": 0.5, "obstacles": [], "cubes": [],
@@ -57,7 +60,8 @@ TEST(ExplicitScene, BadScenesNameTheFieldAndWhatIsAllowed) {
 
 TEST(ExplicitScene, AnEnvironmentStartsInTheSceneWithoutSettling) {
   const EnvConfig config = PresetConfig("SmallEmpty");
-  ExplicitScene scene = SceneOf(testing::EmptyRoom(Pose2{-0.2, 0.05, 1.0}, {Pose2{0.1, 0.1, 0.2}, Pose2{0.0, -0.15, 0.0}}));
+  ExplicitScene scene =
+      SceneOf(testing::EmptyRoom(Pose2{-0.2, 0.05, 1.0}, {Pose2{0.1, 0.1, 0.2}, Pose2{0.0, -0.15, 0.0}}));
   Environment env(config);
   env.ResetToScene(scene);
   const SceneSnapshot snapshot = env.Scene();

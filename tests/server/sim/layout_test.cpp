@@ -51,9 +51,7 @@ TEST_P(LayoutOverSeeds, ObeysEverySpecConstraint) {
         EXPECT_GE(columns.size(), 1u);
         EXPECT_LE(columns.size(), 8u);
         break;
-      case ObstacleConfig::kLargeDivider:
-        ASSERT_EQ(dividers.size(), 1u);
-        break;
+      case ObstacleConfig::kLargeDivider: ASSERT_EQ(dividers.size(), 1u); break;
     }
     if (columns.size() < 9) ++column_count_seen[columns.size()];
     for (std::size_t a = 0; a < columns.size(); ++a) {
@@ -68,7 +66,8 @@ TEST_P(LayoutOverSeeds, ObeysEverySpecConstraint) {
       // Grown by 0.08, it touches neither the receptacle nor another grown column.
       EXPECT_GT(AxisAlignedBoxDistance(column.pose.position(), Half(column), receptacle, receptacle_half), 0.08);
       for (std::size_t b = a + 1; b < columns.size(); ++b) {
-        EXPECT_GT(AxisAlignedBoxDistance(column.pose.position(), Half(column), columns[b].pose.position(), Half(columns[b])),
+        EXPECT_GT(AxisAlignedBoxDistance(column.pose.position(), Half(column), columns[b].pose.position(),
+                                         Half(columns[b])),
                   0.16);
       }
     }

@@ -51,17 +51,27 @@ TEST_P(LocalCropRotation, EveryCropPixelSamplesTheGlobalPixelAtItsRotatedOffset)
   EXPECT_EQ(crop.global_indices()[48 * kCrop + 48], robot_pixel.row * geometry.cols() + robot_pixel.col);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Headings, LocalCropRotation,
-    ::testing::Values(
-        // Facing +x: ahead (up the crop) is +x, i.e. the global columns to the right.
-        Rotation{0.0, [](int i, int j) { return Pixel{j - 48, 48 - i}; }},
-        // Facing +y: the crop is the global map as drawn, north up.
-        Rotation{std::numbers::pi / 2, [](int i, int j) { return Pixel{i - 48, j - 48}; }},
-        // Facing -x: the global map turned upside down and mirrored.
-        Rotation{std::numbers::pi, [](int i, int j) { return Pixel{48 - j, i - 48}; }},
-        // Facing -y.
-        Rotation{-std::numbers::pi / 2, [](int i, int j) { return Pixel{48 - i, 48 - j}; }}));
+INSTANTIATE_TEST_SUITE_P(Headings, LocalCropRotation,
+                         ::testing::Values(
+                             // Facing +x: ahead (up the crop) is +x, i.e. the global columns to the right.
+                             Rotation{0.0,
+                                      [](int i, int j) {
+                                        return Pixel{j - 48, 48 - i};
+                                      }},
+                             // Facing +y: the crop is the global map as drawn, north up.
+                             Rotation{std::numbers::pi / 2,
+                                      [](int i, int j) {
+                                        return Pixel{i - 48, j - 48};
+                                      }},
+                             // Facing -x: the global map turned upside down and mirrored.
+                             Rotation{std::numbers::pi,
+                                      [](int i, int j) {
+                                        return Pixel{48 - j, i - 48};
+                                      }},
+                             // Facing -y.
+                             Rotation{-std::numbers::pi / 2, [](int i, int j) {
+                                        return Pixel{48 - i, 48 - j};
+                                      }}));
 
 TEST(LocalCrop, AMarkedPixelAheadAppearsAboveTheCentreAndTurnsWithTheRobot) {
   const MapGeometry geometry(1.0, 0.5);

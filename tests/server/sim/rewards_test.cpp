@@ -37,13 +37,15 @@ TEST(Rewards, EuclideanPartialRewardsNeedNoMapsAndIgnoreObstacles) {
 // SmallEmpty's room; the receptacle 24 px (0.25 m) along +x from a cube, both at pixel centres.
 class ShortestPathPartialRewards : public ::testing::Test {
  protected:
-  ShortestPathPartialRewards() : geometry_(config_.room_length, config_.room_width), cspace_(geometry_, config_.room_length, config_.room_width) {}
+  ShortestPathPartialRewards()
+      : geometry_(config_.room_length, config_.room_width),
+        cspace_(geometry_, config_.room_length, config_.room_width) {}
 
   // The receptacle's field over the configuration space as it is now.
   std::optional<double> CubeDistance_m() {
     field_.Compute(cspace_.free(), cspace_.NearestFree(receptacle_pixel_));
-    return CubeDistanceToReceptacle_m(config_, geometry_.PixelCenter(cube_pixel_), geometry_.PixelCenter(receptacle_pixel_),
-                                      &cspace_, &field_);
+    return CubeDistanceToReceptacle_m(config_, geometry_.PixelCenter(cube_pixel_),
+                                      geometry_.PixelCenter(receptacle_pixel_), &cspace_, &field_);
   }
 
   // Obstacle pixels in column `col` from `first_row` to `last_row`.
@@ -127,9 +129,10 @@ TEST(Rewards, EuclideanPartialRewardsThenOnePerDeliveredCubeAndNothingForOneOutO
   const Vec2 delivered_start{0.3, 0.1}, delivered_end = room.receptacle;
   rewards.Start({{0, closer_start, kOnTheFloor_m}, {1, lost_start, kOnTheFloor_m}, {2, delivered_start, kOnTheFloor_m}},
                 room.cspace, room.receptacle_field);
-  const CubeStepOutcome outcome = rewards.Finish(
-      {{0, closer_end, kOnTheFloor_m}, {1, lost_start, kWallHeight_m + kCubeWidth_m}, {2, delivered_end, kOnTheFloor_m}},
-      room.cspace, room.receptacle_field);
+  const CubeStepOutcome outcome = rewards.Finish({{0, closer_end, kOnTheFloor_m},
+                                                  {1, lost_start, kWallHeight_m + kCubeWidth_m},
+                                                  {2, delivered_end, kOnTheFloor_m}},
+                                                 room.cspace, room.receptacle_field);
 
   const double scale = room.config.partial_rewards_scale;
   double expected = 0.0;

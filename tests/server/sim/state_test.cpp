@@ -69,15 +69,15 @@ TEST(StateChannels, TheConfigChoosesTheChannelsAndTheirOrder) {
   EnvConfig every = EnvConfig{};
   every.use_distance_to_receptacle_channel = true;
   every.use_position_channel = true;
-  EXPECT_EQ(ChannelNames(every),
-            (std::vector<std::string>{"overhead_map", "robot", "shortest_path_from_robot", "shortest_path_to_receptacle",
-                                      "distance_to_receptacle", "position_x", "position_y"}));
+  EXPECT_EQ(ChannelNames(every), (std::vector<std::string>{"overhead_map", "robot", "shortest_path_from_robot",
+                                                           "shortest_path_to_receptacle", "distance_to_receptacle",
+                                                           "position_x", "position_y"}));
   // The steering baseline: Euclidean distance and position instead of shortest paths.
   EnvConfig steering = OnlyTheMapAndRobotChannels();
   steering.use_distance_to_receptacle_channel = true;
   steering.use_position_channel = true;
-  EXPECT_EQ(ChannelNames(steering), (std::vector<std::string>{"overhead_map", "robot", "distance_to_receptacle",
-                                                              "position_x", "position_y"}));
+  EXPECT_EQ(ChannelNames(steering),
+            (std::vector<std::string>{"overhead_map", "robot", "distance_to_receptacle", "position_x", "position_y"}));
 }
 
 TEST(StateChannels, TheBuiltStateHasOneChannelPerNameOf96By96) {
@@ -130,7 +130,8 @@ TEST(StateChannels, TheRobotChannelIsTheFootprintDiskAtTheCentreWhateverThePose)
   }
   EXPECT_NEAR(area, std::numbers::pi * 6 * 6, 12);
   const Room room;
-  const Observation state = StateOnAnEmptyMap(OnlyTheMapAndRobotChannels(), room, Pose2{room.robot.x_m, room.robot.y_m, 1.0});
+  const Observation state =
+      StateOnAnEmptyMap(OnlyTheMapAndRobotChannels(), room, Pose2{room.robot.x_m, room.robot.y_m, 1.0});
   EXPECT_TRUE(std::equal(disk.begin(), disk.end(), state.data.begin() + kCrop * kCrop));
 }
 
@@ -144,7 +145,8 @@ TEST(StateChannels, ShortestPathChannelsAreMetresOverTheDiagonalTimesTheScaleFro
   config.use_shortest_path_channel = true;
   config.use_shortest_path_to_receptacle_channel = true;
   config.shortest_path_channel_scale = 0.5;
-  const Observation state = StateOnAnEmptyMap(config, room, Pose2{room.robot.x_m, room.robot.y_m, 0.0}, &from_robot, &to_receptacle);
+  const Observation state =
+      StateOnAnEmptyMap(config, room, Pose2{room.robot.x_m, room.robot.y_m, 0.0}, &from_robot, &to_receptacle);
   ASSERT_EQ(state.channels, 4);
   const double per_px = 0.5 / (kPixelsPerMeter * kCropDiagonal_m);
   // From the robot: 0 at the centre, 24 px straight ahead, 10 diagonal steps of sqrt(2) px.
@@ -183,8 +185,8 @@ TEST(StateChannels, TheEuclideanDistanceToTheReceptacleIsZeroAtItAndScaledElsewh
   const Observation state = StateOnAnEmptyMap(config, room, Pose2{room.robot.x_m, room.robot.y_m, 0.0});
   ASSERT_EQ(state.channels, 3);
   const double per_m = 0.25 / kCropDiagonal_m;
-  EXPECT_FLOAT_EQ(state.at(2, 48 - 24, 48), 0.0f);                           // the receptacle, straight ahead
-  EXPECT_FLOAT_EQ(state.at(2, 48, 48), static_cast<float>(0.25 * per_m));    // the robot, 0.25 m from it
+  EXPECT_FLOAT_EQ(state.at(2, 48 - 24, 48), 0.0f);                                   // the receptacle, straight ahead
+  EXPECT_FLOAT_EQ(state.at(2, 48, 48), static_cast<float>(0.25 * per_m));            // the robot, 0.25 m from it
   EXPECT_FLOAT_EQ(state.at(2, 48 - 24, 48 + 24), static_cast<float>(0.25 * per_m));  // 0.25 m to its right
   EXPECT_FLOAT_EQ(state.at(2, 48 + 24, 48), static_cast<float>(0.5 * per_m));        // behind the robot
 }
