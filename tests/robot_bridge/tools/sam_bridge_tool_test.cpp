@@ -4,6 +4,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <sys/wait.h>
+#include <unistd.h>
 #include <zlib.h>
 #include <cstdio>
 #include <cstring>
@@ -45,8 +46,12 @@ fs::path Folder(const std::string& name) {
 }
 
 ToolRun Tool(const std::string& arguments) {
+  // Named after this process: ctest runs the tool tests in parallel, each in its own process, and
+  // shared names let one test read another's output (a failure seen on a fresh CI machine).
   const fs::path folder = fs::path(testing::TempDir());
-  const fs::path out = folder / "bridge_tool_stdout.txt", err = folder / "bridge_tool_stderr.txt";
+  const std::string run = std::to_string(::getpid());
+  const fs::path out = folder / ("bridge_tool_stdout_" + run + ".txt");
+  const fs::path err = folder / ("bridge_tool_stderr_" + run + ".txt");
   const std::string command =
       std::string(SAM_BRIDGE_TOOL) + " " + arguments + " > " + out.string() + " 2> " + err.string();
   const int status = std::system(command.c_str());
