@@ -3,7 +3,7 @@
 #   scripts/sanitize.sh address,undefined                 every test, AddressSanitizer + UBSan (build-asan)
 #   scripts/sanitize.sh thread                            every test, ThreadSanitizer (build-tsan)
 #   scripts/sanitize.sh thread '^concurrency\.'           the tests whose names match a ctest regex
-#   scripts/sanitize.sh thread -L 'server|concurrency'    any other ctest arguments (here: by label)
+#   scripts/sanitize.sh thread -L server                  any other ctest arguments (here: by label)
 # SAM_SANITIZE_TARGETS="tests/server/all ..." builds only those Ninja targets (default: everything);
 # SAM_BUILD_JOBS and SAM_TEST_JOBS as in scripts/test.sh. Reports name the suppression files below
 # scripts/sanitizers/, which list only what uninstrumented system libraries report, each with why.

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up a fresh Debian 12 machine, checks the formatting, builds everything with warnings as errors,
-# runs every test, then the server and concurrency tests again under ThreadSanitizer.
+# runs every test, then the concurrency, worker-pool, instance-registry and log-limiter tests again
+# under ThreadSanitizer.
 #   scripts/test.sh
 # SAM_BUILD_DIR, SAM_BUILD_JOBS and SAM_TEST_JOBS choose the build folder and the parallelism;
 # SAM_SKIP_TSAN=1 leaves out the ThreadSanitizer pass (a quicker local run).

@@ -13,8 +13,8 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 add_library(sam_viewer_lib STATIC viewer_session.cpp viewer_http.cpp viewer_page.cpp)
 target_include_directories(sam_viewer_lib PUBLIC ${SAM_SOURCE_ROOT})
-target_link_libraries(sam_viewer_lib PUBLIC sam_env_client sam_learner_config sam_learner_outputs sam_vector_env nlohmann_json::nlohmann_json
+target_link_libraries(sam_viewer_lib PUBLIC sam_env_client sam_q_networks nlohmann_json::nlohmann_json
                       PRIVATE sam_pictures PkgConfig::HTTPLIB spdlog::spdlog Threads::Threads)
 
 add_executable(sam_viewer sam_viewer_main.cpp)
-target_link_libraries(sam_viewer PRIVATE sam_viewer_lib sam_q_networks sam_cli spdlog::spdlog)
+target_link_libraries(sam_viewer PRIVATE sam_viewer_lib sam_vector_env sam_cli spdlog::spdlog)

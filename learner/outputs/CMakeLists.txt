@@ -1,7 +1,8 @@
-# What a run writes: crash-safe files, CSV tables, TensorBoard events, Q-map pictures, videos.
+# What a run writes: CSV tables, TensorBoard events, Q-map pictures, videos, and file digests (the
+# atomic writes themselves are server/files).
 add_library(sam_learner_outputs STATIC
   crc32c.cpp
-  durable_files.cpp
+  file_digest.cpp
   tensorboard_writer.cpp
   metrics_log.cpp
   q_map_picture.cpp

@@ -10,7 +10,7 @@
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
 
-#include "learner/outputs/durable_files.h"
+#include "learner/outputs/file_digest.h"
 #include "server/files/atomic_file.h"
 
 namespace sam::learner {

@@ -4,7 +4,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -26,8 +25,8 @@ namespace sam::learner {
 EvaluationResult Evaluate(QFunction* policy, VectorEnv& env, const EvaluationOptions& options) {
   const sim::EnvSpec& spec = env.spec();
   if (policy && policy->num_actions() != spec.num_actions) {
-    throw std::runtime_error("the policy has " + std::to_string(policy->num_actions()) +
-                             " actions but the environment has " + std::to_string(spec.num_actions));
+    throw std::invalid_argument("the policy has " + std::to_string(policy->num_actions()) +
+                                " actions but the environment has " + std::to_string(spec.num_actions));
   }
   std::mt19937_64 rng(options.seed);
   EvaluationResult result;

@@ -44,8 +44,8 @@ void UseRunEnvironments(const fs::path& file, TrainerOptions& options) {
     if (connection.tls_root_cert_path.empty()) connection.tls_root_cert_path = json.at("tls_root_cert");
     if (connection.tls_server_name.empty()) connection.tls_server_name = json.at("tls_server_name");
     if (json.at("token").get<bool>() && connection.token.empty()) {
-      throw std::runtime_error("--resume: the run trained on servers that need a token (" + file.string() +
-                               "); give it with --token-file or SAM_TOKEN");
+      throw std::invalid_argument("--resume: the run trained on servers that need a token (" + file.string() +
+                                  "); give it with --token-file or SAM_TOKEN");
     }
   } catch (const nlohmann::json::exception& error) {
     throw std::runtime_error("--resume: " + file.string() + " is malformed: " + error.what());

@@ -46,10 +46,10 @@ const sim::Observation& ReconnectingEnvironment::Reset(std::optional<std::uint64
   }
 }
 
-StepReturn ReconnectingEnvironment::Step(int action) {
+const sim::StepResult& ReconnectingEnvironment::Step(int action) {
   if (!instance_) throw InstanceLostError("instance lost; reset the slot first");
   try {
-    StepReturn result = instance_->Step(action);
+    const sim::StepResult& result = instance_->Step(action);
     delay_ = kFirstRetryDelay;
     return result;
   } catch (const client::EnvClientError& error) {

@@ -14,16 +14,11 @@
 #include <optional>
 #include <random>
 #include <string>
-#include <utility>
 
 #include "server/client/env_client.h"
 #include "server/sim/environment_interface.h"
 
 namespace sam::learner {
-
-// What EnvironmentInterface::Step returns (a value, or a reference valid until the next call),
-// so that a wrapper overrides it whichever it is.
-using StepReturn = decltype(std::declval<sim::EnvironmentInterface&>().Step(0));
 
 class ReconnectingEnvironment : public sim::EnvironmentInterface {
  public:
@@ -40,7 +35,7 @@ class ReconnectingEnvironment : public sim::EnvironmentInterface {
   // (INVALID_ARGUMENT) or a refused token (UNAUTHENTICATED, PERMISSION_DENIED): retrying would
   // not help.
   const sim::Observation& Reset(std::optional<std::uint64_t> seed = std::nullopt) override;
-  StepReturn Step(int action) override;
+  const sim::StepResult& Step(int action) override;
 
  private:
   // Drops the instance, schedules the next attempt; the error to throw.

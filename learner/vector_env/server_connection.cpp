@@ -21,11 +21,11 @@ std::string TrimTrailingWhitespace(std::string text) {
 
 std::string ReadPem(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("--tls-root-cert '" + path + "' cannot be read");
+  if (!in) throw std::invalid_argument("--tls-root-cert '" + path + "' cannot be read");
   std::ostringstream text;
   text << in.rdbuf();
   if (text.str().find("-----BEGIN") == std::string::npos) {
-    throw std::runtime_error("--tls-root-cert '" + path + "' holds no PEM certificate");
+    throw std::invalid_argument("--tls-root-cert '" + path + "' holds no PEM certificate");
   }
   return text.str();
 }
@@ -52,11 +52,11 @@ std::string ResolveToken(const std::string& token_file) {
     return variable ? TrimTrailingWhitespace(variable) : std::string();
   }
   std::ifstream in(token_file, std::ios::binary);
-  if (!in) throw std::runtime_error("--token-file '" + token_file + "' cannot be read");
+  if (!in) throw std::invalid_argument("--token-file '" + token_file + "' cannot be read");
   std::ostringstream text;
   text << in.rdbuf();
   const std::string token = TrimTrailingWhitespace(text.str());
-  if (token.empty()) throw std::runtime_error("--token-file '" + token_file + "' holds no token (it is empty)");
+  if (token.empty()) throw std::invalid_argument("--token-file '" + token_file + "' holds no token (it is empty)");
   return token;
 }
 

@@ -21,12 +21,12 @@ struct ServerConnection {
 };
 
 // The token to send: the contents of `token_file` without trailing whitespace when a file is
-// given, else $SAM_TOKEN (likewise trimmed), else "". Throws std::runtime_error naming the file
+// given, else $SAM_TOKEN (likewise trimmed), else "". Throws std::invalid_argument naming the file
 // when it cannot be read or holds no token.
 std::string ResolveToken(const std::string& token_file);
 
 // Client options for one server address: the token, TLS and the PEM read from
-// tls_root_cert_path (throws std::runtime_error naming the file when it cannot be read or holds
+// tls_root_cert_path (throws std::invalid_argument naming the file when it cannot be read or holds
 // no PEM certificate), with 20 s call and 10 s connect deadlines.
 client::EnvClientOptions ClientOptionsFor(const std::string& address, const ServerConnection& connection);
 

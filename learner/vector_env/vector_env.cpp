@@ -81,10 +81,9 @@ void VectorEnv::RunOne(const SlotCommand& command, Slot& slot, SlotOutcome& outc
     if (command.kind == SlotCommand::Kind::kReset) {
       slot.observation = slot.instance->Reset(command.seed);  // one copy, into the slot's buffer
     } else {
-      // Step returns a value or a reference valid until the next call: the value's observation
-      // is moved into the slot, the referenced one copied once.
-      decltype(auto) result = slot.instance->Step(command.action);
-      slot.observation = std::move(result.observation);
+      // Valid until the instance's next call: copied once, into the slot's buffer.
+      const sim::StepResult& result = slot.instance->Step(command.action);
+      slot.observation = result.observation;
       outcome.info = result.info;
     }
     outcome.ok = true;

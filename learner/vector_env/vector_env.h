@@ -46,8 +46,8 @@ class InstanceLostError : public std::runtime_error {
 
 class VectorEnv {
  public:
-  // Makes slot `slot`'s instance. Called on that slot's worker thread, the only thread that
-  // ever touches the instance (it is also destroyed there).
+  // Makes slot `slot`'s instance. Called on that slot's worker thread, which runs every Reset
+  // and Step of it and destroys it (the constructor reads its spec once, after it is made).
   using InstanceFactory = std::function<std::unique_ptr<sim::EnvironmentInterface>(int slot)>;
 
   // Creates `count` instances in parallel. If any creation throws, the instances already made
@@ -85,8 +85,9 @@ class VectorEnv {
 std::unique_ptr<VectorEnv> MakeInProcessVectorEnv(const sim::EnvConfig& config, int count);
 
 // `envs_per_server` instances on each server. A host name that resolves to several addresses
-// counts as one server per address. Throws std::runtime_error if no server can be reached, or
-// naming the file when the TLS root certificate cannot be read.
+// counts as one server per address. Throws std::runtime_error when an instance cannot be
+// created, std::invalid_argument when a server refuses the config, an address is malformed or
+// the TLS root certificate cannot be read (naming the file).
 std::unique_ptr<VectorEnv> MakeRemoteVectorEnv(const sim::EnvConfig& config, const std::vector<std::string>& servers,
                                                int envs_per_server, const ServerConnection& connection = {});
 

@@ -27,8 +27,8 @@ struct WaypointControllerOptions {
   double return_heading_rad = 0.524;     // driving stops and turns in place again past 30°
   double heading_gain_per_s = 3.0;       // turn rate per radian of heading error
   double min_turn_rate_rad_per_s = 0.3;  // turning in place no slower than this
-  double slow_down_distance_m =
-      0.08;  // within this of a stop (the last waypoint or a sharp turn) the speed falls linearly
+  // Within this of a stop (the last waypoint or a sharp turn) the speed falls linearly ...
+  double slow_down_distance_m = 0.08;
   double min_speed_fraction = 0.1;    // ... down to this fraction of the top speed
   double reverse_near_goal_m = 0.03;  // this close to the goal, back up to it rather than turn round
   double blocked_after_s = 1.5;       // commanded for this long with no progress: blocked

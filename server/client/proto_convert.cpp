@@ -18,6 +18,13 @@ void ObservationToProto(const sim::Observation& observation, v1::Observation* ou
 }
 
 void ObservationFromProto(const v1::Observation& proto, sim::Observation& out) {
+  // Bounded first, so that the product below cannot wrap round for absurd shapes.
+  constexpr std::uint32_t kMaxDimension = 1u << 16;
+  if (proto.channels() > kMaxDimension || proto.height() > kMaxDimension || proto.width() > kMaxDimension) {
+    throw std::invalid_argument("observation shape [" + std::to_string(proto.channels()) + ", " +
+                                std::to_string(proto.height()) + ", " + std::to_string(proto.width()) +
+                                "] has a dimension above " + std::to_string(kMaxDimension));
+  }
   const std::size_t expected_bytes =
       static_cast<std::size_t>(proto.channels()) * proto.height() * proto.width() * sizeof(float);
   if (proto.data().size() != expected_bytes) {

@@ -29,9 +29,9 @@ std::shared_ptr<grpc::ServerCredentials> MakeCredentials(const EnvServerOptions&
   const bool has_cert = !options.tls_cert_path.empty();
   const bool has_key = !options.tls_key_path.empty();
   if (has_cert != has_key) {
-    throw std::runtime_error("TLS needs both --tls-cert and --tls-key; got only " +
-                             std::string(has_cert ? "--tls-cert '" + options.tls_cert_path + "'"
-                                                  : "--tls-key '" + options.tls_key_path + "'"));
+    throw std::invalid_argument("TLS needs both --tls-cert and --tls-key; got only " +
+                                std::string(has_cert ? "--tls-cert '" + options.tls_cert_path + "'"
+                                                     : "--tls-key '" + options.tls_key_path + "'"));
   }
   if (!has_cert) return grpc::InsecureServerCredentials();
   sam::tls::InitialiseOpenSslWithoutExitCleanup();

@@ -60,14 +60,6 @@ std::string_view ObstacleConfigName(ObstacleConfig config) {
   return "?";
 }
 
-ObstacleConfig ParseObstacleConfig(std::string_view name) {
-  for (const auto& [text, config] : ObstacleConfigNames()) {
-    if (text == name) return config;
-  }
-  throw ConfigError("config key 'obstacle_config': unknown value '" + ExcerptForMessage(name) +
-                    "' (allowed: small_empty, small_columns, large_columns, large_divider)");
-}
-
 const std::vector<ConfigField<EnvConfig>>& EnvConfigFields() {
   using C = EnvConfig;
   static const std::vector<ConfigField<EnvConfig>> table = {

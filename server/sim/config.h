@@ -18,7 +18,6 @@ namespace sam::sim {
 enum class ObstacleConfig { kSmallEmpty, kSmallColumns, kLargeColumns, kLargeDivider };
 
 std::string_view ObstacleConfigName(ObstacleConfig config);  // "small_empty", ...
-ObstacleConfig ParseObstacleConfig(std::string_view name);   // throws ConfigError
 
 struct EnvConfig {
   // Room

@@ -147,6 +147,7 @@ class Environment::Impl {
       physics_steps += world_->SettleUntilStill(kActionPhysicsStepLimit, random_);
     } catch (const StepAbandonedError&) {
       active_ = false;
+      cube_rewards_.Abandon();
       throw;
     }
 

@@ -3,7 +3,7 @@
 // the robot bridge's mirror (through the mirror hooks at the bottom).
 //
 // Threads: the rule of every environment (environment_interface.h); distinct Environments share
-// nothing (each owns its Bullet world and its own EGL context).
+// only the process's EGL display (each owns its Bullet world and its own EGL context).
 #pragma once
 
 #include <atomic>

@@ -54,6 +54,8 @@ class StepCubeRewards {
   // `cubes` are those in play before any is removed, the same indices Start saw or fewer.
   CubeStepOutcome Finish(const std::vector<CubeInPlay>& cubes, const ConfigurationSpace& cspace,
                          const ShortestPathField& receptacle_field);
+  // A step abandoned between Start and Finish: nothing is scored, and nothing more is kept.
+  void Abandon() { measuring_ = false; }
 
  private:
   bool UsesStartSpace() const;

@@ -26,8 +26,10 @@ inline const std::vector<std::string>& BoolSpellings() {
 }
 
 inline std::optional<bool> ParseBoolText(std::string_view text) {
-  if (text == "true" || text == "True" || text == "TRUE" || text == "1") return true;
-  if (text == "false" || text == "False" || text == "FALSE" || text == "0") return false;
+  const std::vector<std::string>& spellings = BoolSpellings();
+  for (std::size_t i = 0; i < spellings.size(); ++i) {
+    if (text == spellings[i]) return i < spellings.size() / 2;
+  }
   return std::nullopt;
 }
 

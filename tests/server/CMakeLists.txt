@@ -1,5 +1,5 @@
 # Tests of server/: one folder per part, mirroring server/ (sim, concurrency, client, service,
-# harness, tools, pictures), and the Python client against a real sam_env_server process.
+# harness, tools, pictures, files), and the Python client against a real sam_env_server process.
 
 add_subdirectory(files)
 

@@ -8,9 +8,8 @@ find_package(Torch REQUIRED)  # imported targets are directory-scoped
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
-add_executable(sam_viewer_tests viewer_session_test.cpp viewer_http_test.cpp ${SAM_SOURCE_ROOT}/tests/server/test_server.cpp)
-target_link_libraries(sam_viewer_tests PRIVATE sam_viewer_lib sam_q_networks sam_env_service PkgConfig::HTTPLIB
-                      GTest::gtest_main)
+add_executable(sam_viewer_tests viewer_session_test.cpp viewer_http_test.cpp)
+target_link_libraries(sam_viewer_tests PRIVATE sam_viewer_lib sam_server_test_support PkgConfig::HTTPLIB GTest::gtest_main)
 gtest_discover_tests(sam_viewer_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS viewer)
 
 # Skipped (exit 77) only when chromium or chromedriver or python3-selenium is missing.

@@ -88,11 +88,13 @@ def main():
                                  "--stats-interval", "0"], "sam_env_server ready on ", env)
         processes.append(server)
         # Bad input exits 2 (docs/ERRORS.md): a room the server does not serve, a --server that is not host:port.
-        for bad in (["--server", address, "--env", "NoSuchRoom"], ["--server", "no-port-here"]):
+        for bad, named in ((["--server", address, "--env", "NoSuchRoom"], "NoSuchRoom"),
+                           (["--server", "no-port-here"], "no-port-here")):
             result = subprocess.run([args.viewer_binary, "--port", "0"] + bad, capture_output=True, text=True, env=env,
                                     timeout=60)
             check(result.returncode == 2,
                   f"sam_viewer {' '.join(bad)} exits 2, not {result.returncode}: {result.stderr[-500:]}")
+            check(named in result.stderr, f"sam_viewer {' '.join(bad)} names '{named}': {result.stderr[-500:]}")
         viewer, base = start([args.viewer_binary, "--server", address, "--port", "0", "--seed", "3"],
                              "sam_viewer ready on ", env)
         processes.append(viewer)

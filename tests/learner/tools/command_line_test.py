@@ -73,7 +73,8 @@ def main():
 
     # Servers that cannot be reached leave no empty run folder behind.
     result = run([args.learner, '--env', 'SmallEmpty', '--servers', '127.0.0.1:1', '--out', str(work / 'nothing')])
-    check(result.returncode != 0 and not (work / 'nothing').exists(), 'no run folder when no server answers', result)
+    check(result.returncode == 1 and not (work / 'nothing').exists(),
+          'exit 1 (a runtime failure) and no run folder when no server answers', result)
 
     # Ctrl-C: checkpoint, say how to resume, exit 130; --resume then continues.
     run_dir = work / 'interrupted'

@@ -2,6 +2,7 @@
 // a self-signed certificate made by openssl at test time: --token-file or $SAM_TOKEN,
 // --tls-root-cert and --tls-server-name, and clear errors for a wrong, missing or empty token.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -54,7 +55,7 @@ class SecuredServer : public ::testing::Test {
     const fs::path log = *dir_ / (name + ".log");
     const int status = std::system((command + " > " + log.string() + " 2>&1").c_str());
     *output = ReadText(log);
-    return status;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
 
   static std::string LearnerCommand(const std::string& out, const std::string& security) {
@@ -111,15 +112,16 @@ TEST_F(SecuredServer, AWrongMissingOrEmptyTokenIsAClearError) {
   EXPECT_NE(output.find("UNAUTHENTICATED"), std::string::npos) << output;
 
   const std::string missing = (*dir_ / "no-such-token").string();
-  EXPECT_NE(Run(LearnerCommand("missing", "--token-file " + missing + " " + Tls()), "missing", &output), 0);
+  EXPECT_EQ(Run(LearnerCommand("missing", "--token-file " + missing + " " + Tls()), "missing", &output), 2)
+      << "a bad flag exits 2 (docs/ERRORS.md)";
   EXPECT_NE(output.find(missing), std::string::npos) << output;
 
   std::ofstream(*dir_ / "empty") << " \n";
   const std::string empty = (*dir_ / "empty").string();
-  EXPECT_NE(Run(std::string(SAM_EVAL_BINARY) + " --random --servers " + server_->address() + " --token-file " + empty +
+  EXPECT_EQ(Run(std::string(SAM_EVAL_BINARY) + " --random --servers " + server_->address() + " --token-file " + empty +
                     " " + Tls(),
                 "empty", &output),
-            0);
+            2);
   EXPECT_NE(output.find(empty), std::string::npos) << output;
   EXPECT_NE(output.find("holds no token"), std::string::npos) << output;
 }
@@ -134,9 +136,9 @@ TEST_F(SecuredServer, PlaintextOrAnUntrustedCertificateDoesNotConnect) {
                 "wrong_name", &output),
             0);
   const std::string unreadable = (*dir_ / "no-such-cert.pem").string();
-  EXPECT_NE(Run("SAM_TOKEN=s3cret-token " + LearnerCommand("no_cert", "--tls-root-cert " + unreadable), "no_cert",
+  EXPECT_EQ(Run("SAM_TOKEN=s3cret-token " + LearnerCommand("no_cert", "--tls-root-cert " + unreadable), "no_cert",
                 &output),
-            0);
+            2);
   EXPECT_NE(output.find(unreadable), std::string::npos) << output;
 }
 

@@ -16,7 +16,7 @@
 #include <sstream>
 
 #include "learner/config/config_loading.h"
-#include "learner/outputs/durable_files.h"
+#include "learner/outputs/file_digest.h"
 #include "learner/training/checkpoint.h"
 #include "learner/training/trainer.h"
 

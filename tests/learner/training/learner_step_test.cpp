@@ -25,7 +25,6 @@ TEST(LearnerStep, UpdatesFollowTheScheduleAndTheLossHistoryKeepsItsWindow) {
   config.learning_starts = 2;
   config.batch_size = 2;
   config.updates_per_transition = 2;
-  config.target_update_freq = 3;
   DqnAgent agent(SmallNetworkOnCpu());
   ReplayBuffer replay(16, {4, 96, 96}, 1);
   LearnerStep learner(agent, replay, config, /*loss_window=*/3);

@@ -70,7 +70,7 @@ class FakeEnvironment : public sim::EnvironmentInterface {
     return result_.observation;
   }
 
-  StepReturn Step(int action) override {
+  const sim::StepResult& Step(int action) override {
     world_.Record(slot_, "step " + std::to_string(slot_) + " action " + std::to_string(action));
     if (world_.server_down) throw client::EnvClientError(client::RpcCode::kUnavailable, "Step", "fake:1", "gone");
     if (world_.fail_step_of_slot == slot_) throw std::logic_error("a bug in slot " + std::to_string(slot_));

@@ -28,7 +28,7 @@ TEST(ResolveToken, FileBeforeEnvironmentTrailingWhitespaceDropped) {
   try {
     ResolveToken(file.string());
     FAIL() << "an absent token file was accepted";
-  } catch (const std::runtime_error& error) {
+  } catch (const std::invalid_argument& error) {
     EXPECT_NE(std::string(error.what()).find(file.string()), std::string::npos) << error.what();
   }
 }

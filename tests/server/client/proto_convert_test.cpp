@@ -69,6 +69,23 @@ TEST(ProtoConvert, AnEmptyObservationRoundTrips) {
   EXPECT_TRUE(back.data.empty());
 }
 
+TEST(ProtoConvert, AnAbsurdShapeIsRefusedBeforeItsSizeCanWrapRound) {
+  v1::Observation proto;
+  // 2^22 * 2^21 * 2^21 floats is 2^66 bytes: 0 in 64 bits, which the empty data would match.
+  proto.set_channels(1u << 22);
+  proto.set_height(1u << 21);
+  proto.set_width(1u << 21);
+  sim::Observation out;
+  try {
+    ObservationFromProto(proto, out);
+    FAIL() << "a shape of 2^64 floats was accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("[4194304, 2097152, 2097152] has a dimension above 65536"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
 TEST(ProtoConvert, ObservationBytesThatDoNotFitTheShapeAreRefusedNamingBoth) {
   v1::Observation proto;
   proto.set_channels(1);

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "server/harness/server_process.h"
 #include "server/service/access_tokens.h"
@@ -199,12 +200,12 @@ TEST(EnvServerSecurity, TlsServesClientsThatTrustTheCertificateOnly) {
 TEST(EnvServerSecurity, TlsNeedsBothCertificateAndKey) {
   auto options = TestServerOptions();
   options.tls_cert_path = "/nonexistent/cert.pem";
-  EXPECT_THROW(StartServer(options), std::runtime_error);
+  EXPECT_THROW(StartServer(options), std::invalid_argument) << "a flag left out is bad input (exit 2)";
   options.tls_key_path = "/nonexistent/key.pem";
   try {
     StartServer(options);
     FAIL() << "a server started with unreadable TLS files";
-  } catch (const std::runtime_error& error) {
+  } catch (const std::exception& error) {
     EXPECT_NE(std::string(error.what()).find("/nonexistent/"), std::string::npos) << error.what();
   }
 }

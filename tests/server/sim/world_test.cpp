@@ -59,7 +59,7 @@ TEST(World, ColumnStopsTheRobot) {
 
 // The authors' drive: pybullet's fixed constraint corrects a fifth of its error per physics
 // step, so a target 15 degrees or 5 mm ahead of the current pose turns the robot 3 degrees or
-// moves it 1 mm per step (measured on their environment: ../shared/anchor/probe_drive.py).
+// moves it 1 mm per step (measured on their environment, driving their robot straight with a probe script).
 TEST(World, ATargetFifteenDegreesAheadTurnsTheRobotThreeDegreesPerStep) {
   World world(testing::EmptyRoom(Pose2{0.0, 0.0, 0.0}, {}));
   for (int k = 0; k < 20; ++k) {

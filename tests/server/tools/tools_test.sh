@@ -32,4 +32,5 @@ done
 [ "$(exit_code "$bench" --env NoSuchRoom --steps 1 2> "$out/bad4.txt")" -eq 2 ]
 grep -q "NoSuchRoom" "$out/bad4.txt"
 [ "$(exit_code "$bench" --steps 0 2> "$out/bad5.txt")" -eq 2 ]
+grep -q "steps" "$out/bad5.txt"
 echo "tools test passed"

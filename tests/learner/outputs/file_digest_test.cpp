@@ -1,6 +1,6 @@
 // Digests of the bytes on disk (checkpoint manifests); failures named by path. The atomic write
 // itself is tested with its module, tests/server/files/atomic_file_test.cpp.
-#include "learner/outputs/durable_files.h"
+#include "learner/outputs/file_digest.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -18,7 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class DurableFiles : public ::testing::Test {
+class FileDigestTest : public ::testing::Test {
  protected:
   void SetUp() override {
     fs::remove_all(dir_);
@@ -26,10 +26,10 @@ class DurableFiles : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  fs::path dir_ = fs::temp_directory_path() / ("sam_durable_files_" + std::to_string(::getpid()));
+  fs::path dir_ = fs::temp_directory_path() / ("sam_file_digest_" + std::to_string(::getpid()));
 };
 
-TEST_F(DurableFiles, TheDigestIsTheSizeAndCrc32cOfTheBytesOnDisk) {
+TEST_F(FileDigestTest, TheDigestIsTheSizeAndCrc32cOfTheBytesOnDisk) {
   const fs::path path = dir_ / "weights.pt";
   // More than one read chunk (1 MiB), so that the CRC is carried across chunks.
   std::string text;

@@ -1,4 +1,4 @@
-#include "learner/outputs/durable_files.h"
+#include "learner/outputs/file_digest.h"
 
 #include <cerrno>
 #include <cstring>
