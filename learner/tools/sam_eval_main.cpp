@@ -15,6 +15,7 @@
 #include "learner/vector_env/server_flags.h"
 #include "learner/vector_env/vector_env.h"
 #include "server/cli/exit_codes.h"
+#include "server/cli/number_checks.h"
 #include "server/files/atomic_file.h"
 
 int main(int argc, char** argv) {
@@ -35,13 +36,13 @@ int main(int argc, char** argv) {
   app.add_option("--set", sources.overrides, "key=value override (repeatable)");
   app.add_option("--episodes", options.episodes, "episodes")->check(CLI::PositiveNumber);
   app.add_option("--seed", options.seed, "seed of the first episode's layout; the rest follow");
-  app.add_option("--epsilon", options.epsilon, "exploration during evaluation")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--epsilon", options.epsilon, "exploration during evaluation")->check(sam::cli::FiniteRange(0.0, 1.0));
   app.add_option("--envs", num_envs, "in-process instances in parallel")->check(CLI::PositiveNumber);
   server_flags.AddTo(app);
   app.add_option("--out", out_dir, "where eval.json, the curve CSV/PNG and the video go (default <model dir>/eval)");
   app.add_option("--device", device, "auto, cpu or cuda")->check(CLI::IsMember({"auto", "cpu", "cuda"}));
   app.add_flag("--random", random_policy, "uniformly random actions instead of a model");
-  app.add_flag("--video", video, "record the first episode (in-process instances only)");
+  app.add_flag("--video", video, "record the first episode (with --servers, from each step's GetScene)");
   int pictures = 0;
   app.add_option("--pictures", pictures, "write state + Q-map pictures of the first episode's first N greedy steps");
   if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;

@@ -13,6 +13,7 @@
 #include "learner/training/trainer.h"
 #include "learner/vector_env/server_flags.h"
 #include "server/cli/exit_codes.h"
+#include "server/sim/config_key_listing.h"
 
 namespace {
 
@@ -31,7 +32,7 @@ int main(int argc, char** argv) {
   TrainerOptions options;
   ServerFlags server_flags;
   std::string resume_dir;
-  bool dry_run = false, no_progress = false;
+  bool dry_run = false, list_keys = false, no_progress = false;
   app.add_option("--config", sources.config_path, "experiment YAML (the authors' format)")->check(CLI::ExistingFile);
   app.add_option("--env", sources.env_name, "preset environment: SmallEmpty, SmallColumns, LargeColumns, LargeDivider");
   app.add_option("--set", sources.overrides, "key=value override (repeatable)");
@@ -43,6 +44,8 @@ int main(int argc, char** argv) {
   app.add_option("--device", options.device, "auto, cpu or cuda")->check(CLI::IsMember({"auto", "cpu", "cuda"}));
   app.add_option("--stop-after", options.stop_after_transitions, "stop after this many transitions (for tests)");
   app.add_flag("--dry-run", dry_run, "validate and print the resolved config as JSON, then exit");
+  app.add_flag("--list-keys", list_keys,
+               "print every config key with its type, value (after --env, --config and --set) and meaning, then exit");
   app.add_flag("--no-progress", no_progress, "no live progress line");
   if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   try {
@@ -59,6 +62,10 @@ int main(int argc, char** argv) {
     options.config = LoadConfig(sources);
     if (dry_run) {
       std::cout << ToJson(options.config) << std::endl;
+      return 0;
+    }
+    if (list_keys) {
+      std::cout << sam::sim::FormatKeyListing(LearnerConfigFields(), options.config);
       return 0;
     }
     if (options.out_dir.empty()) {

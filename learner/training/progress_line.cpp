@@ -35,10 +35,13 @@ void ProgressLine::Show(bool force, const TrainingState& state, double epsilon, 
   const double rate = window_s > 0 ? (state.timestep - oldest_timestep) / window_s : 0.0;
   // While warming up, the training rate is not known yet: no ETA rather than a wrong one.
   const double eta = rate > 0 && !warming_up ? (total_ - state.timestep) / rate : std::nan("");
-  std::fprintf(stderr, "%s%s [%lld/%lld] %.2f steps/s ETA %s eps %.3f loss %.4g episodes %lld cubes/ep %.2f   ",
+  // The loss is the mean of the last log interval: none yet during the warm-up or just after a resume.
+  char loss_text[32] = "-";
+  if (!std::isnan(last_loss)) std::snprintf(loss_text, sizeof loss_text, "%.4g", last_loss);
+  std::fprintf(stderr, "%s%s [%lld/%lld] %.2f steps/s ETA %s eps %.3f loss %s episodes %lld cubes/ep %.2f   ",
                isatty(2) ? "\r" : "", warming_up ? "random warm-up" : "training",
                static_cast<long long>(state.timestep), static_cast<long long>(total_), rate,
-               FormatDuration(eta).c_str(), epsilon, last_loss, static_cast<long long>(state.episodes),
+               FormatDuration(eta).c_str(), epsilon, loss_text, static_cast<long long>(state.episodes),
                MeanRecentCubes(state));
   if (!isatty(2)) std::fputc('\n', stderr);
   std::fflush(stderr);

@@ -20,6 +20,7 @@ std::string EnvironmentsToJson(const TrainerOptions& options) {
     json["tls"] = options.connection.use_tls;
     json["tls_root_cert"] = options.connection.tls_root_cert_path;
     json["tls_server_name"] = options.connection.tls_server_name;
+    if (options.connection.call_timeout_s) json["call_timeout_s"] = *options.connection.call_timeout_s;
   }
   return json.dump(1) + "\n";
 }
@@ -43,6 +44,9 @@ void UseRunEnvironments(const fs::path& file, TrainerOptions& options) {
     connection.use_tls = connection.use_tls || json.at("tls").get<bool>();
     if (connection.tls_root_cert_path.empty()) connection.tls_root_cert_path = json.at("tls_root_cert");
     if (connection.tls_server_name.empty()) connection.tls_server_name = json.at("tls_server_name");
+    if (!connection.call_timeout_s && json.contains("call_timeout_s")) {
+      connection.call_timeout_s = json.at("call_timeout_s").get<double>();
+    }
     if (json.at("token").get<bool>() && connection.token.empty()) {
       throw std::invalid_argument("--resume: the run trained on servers that need a token (" + file.string() +
                                   "); give it with --token-file or SAM_TOKEN");

@@ -5,6 +5,7 @@
 #include <sys/socket.h>
 
 #include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <set>
@@ -35,7 +36,8 @@ std::string ReadPem(const std::string& path) {
 client::EnvClientOptions ClientOptionsFor(const std::string& address, const ServerConnection& connection) {
   client::EnvClientOptions options;
   options.address = address;
-  options.call_timeout = std::chrono::milliseconds(20000);
+  options.call_timeout =
+      std::chrono::milliseconds(std::llround(1000 * connection.call_timeout_s.value_or(kDefaultCallTimeout_s)));
   options.connect_timeout = std::chrono::milliseconds(10000);
   options.token = connection.token;
   options.use_tls = connection.use_tls;

@@ -1,6 +1,6 @@
 // The flags of sam_learner, sam_eval and sam_viewer that say which sam_env_servers to use and how
 // to reach them: --servers, --envs-per-server, --token-file (or $SAM_TOKEN), --tls, --tls-root-cert,
-// --tls-server-name. The token is never taken on the command line, where `ps` would show it.
+// --tls-server-name, --call-timeout. The token is never taken on the command line, where `ps` would show it.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -9,16 +9,19 @@
 #include <vector>
 
 #include "learner/vector_env/server_connection.h"
+#include "server/cli/number_checks.h"
 #include "server/client/env_client.h"
 
 namespace sam::learner {
 
-// How to reach a server: --token-file (or $SAM_TOKEN), --tls, --tls-root-cert, --tls-server-name.
+// How to reach a server: --token-file (or $SAM_TOKEN), --tls, --tls-root-cert, --tls-server-name,
+// --call-timeout.
 struct ConnectionFlags {
   std::string token_file;
   bool tls = false;
   std::string tls_root_cert;
   std::string tls_server_name;
+  double call_timeout_s = 0;  // 0: not given
 
   void AddTo(CLI::App& app) {
     app.add_option("--token-file", token_file,
@@ -27,6 +30,10 @@ struct ConnectionFlags {
     app.add_option("--tls-root-cert", tls_root_cert, "PEM certificate to trust for TLS (implies --tls)");
     app.add_option("--tls-server-name", tls_server_name,
                    "name the servers' certificate carries, when not the host of the address (implies --tls)");
+    app.add_option("--call-timeout", call_timeout_s,
+                   "seconds a call may take before its server counts as lost (default 20; a robot bridge needs "
+                   "more than its reset_timeout_s and action_timeout_s + 10)")
+        ->check(cli::FiniteRange(kMinCallTimeout_s, kMaxCallTimeout_s));
   }
 
   // Reads the token (from --token-file or $SAM_TOKEN).
@@ -36,6 +43,7 @@ struct ConnectionFlags {
     connection.use_tls = tls || !tls_root_cert.empty() || !tls_server_name.empty();
     connection.tls_root_cert_path = tls_root_cert;
     connection.tls_server_name = tls_server_name;
+    if (call_timeout_s > 0) connection.call_timeout_s = call_timeout_s;
     return connection;
   }
 };

@@ -7,6 +7,7 @@
 #include <future>
 #include <utility>
 
+#include "learner/vector_env/reconnecting_environment.h"
 #include "server/concurrency/serial_worker.h"
 
 namespace sam::learner {
@@ -98,9 +99,13 @@ std::optional<sim::SceneSnapshot> VectorEnv::Scene(int slot) {
   Slot* s = slots_.at(slot).get();
   return s->worker
       .Submit([s]() -> std::optional<sim::SceneSnapshot> {
-        const auto* simulation = dynamic_cast<const sim::Environment*>(s->instance.get());
-        if (simulation == nullptr) return std::nullopt;
-        return simulation->Scene();
+        if (const auto* simulation = dynamic_cast<const sim::Environment*>(s->instance.get())) {
+          return simulation->Scene();
+        }
+        if (const auto* remote = dynamic_cast<const ReconnectingEnvironment*>(s->instance.get())) {
+          return remote->Scene();
+        }
+        return std::nullopt;
       })
       .get();
 }

@@ -66,8 +66,8 @@ class VectorEnv {
   // The slot's latest observation, held in the slot until its next command (no copy out).
   // After an outcome with ok = false it is stale: the slot must be reset.
   const sim::Observation& observation(int slot) const;
-  // The true scene of a slot, for pictures; nullopt where the instance is not an in-process
-  // simulation.
+  // The true scene of a slot, for pictures and videos: an in-process simulation's own, a remote
+  // instance's through GetScene; nullopt for other instances or when GetScene fails.
   std::optional<sim::SceneSnapshot> Scene(int slot);
   const std::string& Describe() const { return description_; }  // "4 in-process instance(s)", ...
 

@@ -26,6 +26,7 @@
 #include "robot_bridge/vision/tracking_view.h"
 #include "robot_bridge/vision/vision_errors.h"
 #include "server/cli/exit_codes.h"
+#include "server/cli/number_checks.h"
 #include "server/files/atomic_file.h"
 #include "server/pictures/pictures.h"
 
@@ -149,7 +150,7 @@ int main(int argc, char** argv) {
   CLI::App* tags = app.add_subcommand("tags", "print a tag layout's corner, robot and cube tags at exact size");
   tags->add_option("--layout", layout_path, "tag layout YAML")->required();
   tags->add_option("--out", tags_out, "output folder")->required();
-  tags->add_option("--dpi", dpi, "print resolution, dots per inch")->check(CLI::Range(72.0, 1200.0));
+  tags->add_option("--dpi", dpi, "print resolution, dots per inch")->check(sam::cli::FiniteRange(72.0, 1200.0));
   tags->add_option("--format", tags_format, "png, pdf or both")->check(CLI::IsMember({"png", "pdf", "both"}));
   tags->add_option("--page", page, "a4 or letter")->check(CLI::IsMember({"a4", "letter"}));
 
@@ -161,8 +162,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"chessboard", "charuco"}));
   calibrate->add_option("--squares-x", board.squares_x, "squares along the board's width")->check(CLI::Range(3, 100));
   calibrate->add_option("--squares-y", board.squares_y, "squares along the board's height")->check(CLI::Range(3, 100));
-  calibrate->add_option("--square-m", board.square_m, "square side, metres")->check(CLI::PositiveNumber);
-  calibrate->add_option("--marker-m", board.marker_m, "ChArUco marker side, metres")->check(CLI::PositiveNumber);
+  calibrate->add_option("--square-m", board.square_m, "square side, metres")->check(sam::cli::FiniteRange(1e-4, 10.0));
+  calibrate->add_option("--marker-m", board.marker_m, "ChArUco marker side, metres")
+      ->check(sam::cli::FiniteRange(1e-4, 10.0));
   calibrate->add_option("--dictionary", board.dictionary, "ChArUco ArUco dictionary")
       ->check(CLI::IsMember(CharucoDictionaryNames()));
   calibrate->add_option("--out", calibration_out, "calibration YAML to write")->required();
@@ -172,7 +174,7 @@ int main(int argc, char** argv) {
   CLI::App* detect = app.add_subcommand("detect", "print the AprilTags in an image as one JSON object");
   detect->add_option("--image", image_path, "image file")->required();
   detect->add_option("--family", family, "tag family")->check(CLI::IsMember(TagFamily::Names()));
-  detect->add_option("--decimate", decimate, "quad decimation, >= 1")->check(CLI::Range(1.0, 16.0));
+  detect->add_option("--decimate", decimate, "quad decimation, >= 1")->check(sam::cli::FiniteRange(1.0, 16.0));
 
   std::string config_path, station_name, track_out;
   int frames = 100;

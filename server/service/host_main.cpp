@@ -14,11 +14,15 @@
 #include <stdexcept>
 
 #include "server/cli/exit_codes.h"
+#include "server/cli/number_checks.h"
 #include "server/service/access_tokens.h"
 
 namespace sam::service {
 
 namespace {
+
+// --idle-timeout and --stats-interval: up to 115 days, so that a duration in ms cannot overflow.
+constexpr double kMaxFlagSeconds = 1e7;
 
 // SIGINT/SIGTERM write their number to this pipe; the host waits on it. A handler (rather than
 // a blocked mask and sigwait) works whichever thread the signal lands on, including threads
@@ -83,7 +87,7 @@ void AddServerFlags(CLI::App& app, ServerFlags& flags, const std::string& env_he
       ->check(CLI::NonNegativeNumber);
   app.add_option("--idle-timeout", flags.idle_timeout_s, "seconds: instances unused this long are closed (0 = never)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::FiniteRange(0.0, kMaxFlagSeconds));
   auto* token_option =
       app.add_option("--token", options.service.token,
                      "require 'authorization: Bearer <token>' metadata on every Environment call "
@@ -118,7 +122,7 @@ void AddServerFlags(CLI::App& app, ServerFlags& flags, const std::string& env_he
   app.add_option("--tls-key", options.tls_key_path, "PEM private key of --tls-cert")->check(CLI::ExistingFile);
   app.add_option("--stats-interval", flags.stats_interval_s, "seconds between throughput log lines (0 = never)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::FiniteRange(0.0, kMaxFlagSeconds));
   app.add_option("--log-level", flags.log_level, "trace, debug, info, warn, error, critical or off")
       ->capture_default_str()
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));

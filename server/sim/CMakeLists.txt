@@ -1,6 +1,6 @@
 # sam_sim_config: the environment's config table and the typed values every config reader
 # shares; plain C++ (no Bullet, no EGL), so the wire and the learner's config need nothing else.
-add_library(sam_sim_config STATIC config.cpp config_value.cpp)
+add_library(sam_sim_config STATIC config.cpp config_key_listing.cpp config_value.cpp)
 target_include_directories(sam_sim_config PUBLIC ${SAM_SOURCE_ROOT})
 target_link_libraries(sam_sim_config PUBLIC nlohmann_json::nlohmann_json)
 set_target_properties(sam_sim_config PROPERTIES POSITION_INDEPENDENT_CODE ON)

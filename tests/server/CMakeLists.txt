@@ -1,7 +1,8 @@
 # Tests of server/: one folder per part, mirroring server/ (sim, concurrency, client, service,
-# harness, tools, pictures, files), and the Python client against a real sam_env_server process.
+# harness, tools, pictures, files, cli), and the Python client against a real sam_env_server process.
 
 add_subdirectory(files)
+add_subdirectory(cli)
 
 # The helpers every test of an Environment host uses (a real server on loopback, raw calls);
 # the robot bridge's and the viewer's tests link it too.

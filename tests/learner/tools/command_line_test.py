@@ -65,6 +65,16 @@ def main():
     result = run([args.eval, '--random', '--env', 'NoSuchRoom', '--out', str(work / 'bad_env')])
     check(result.returncode == 2 and 'NoSuchRoom' in result.stderr, 'sam_eval exits 2 for an unknown environment', result)
 
+    # --list-keys: every key, learner's and environment's, with the value the flags give it and its meaning.
+    result = run([args.learner, '--env', 'LargeColumns', '--set', 'batch_size=16', '--list-keys'])
+    check(result.returncode == 0, 'sam_learner --list-keys runs', result)
+    rows = {line.split()[0]: line for line in result.stdout.splitlines()[1:]}
+    dry = json.loads(run([args.learner, '--env', 'LargeColumns', '--dry-run']).stdout)
+    check(set(rows) == set(dry), 'it lists exactly the keys --dry-run prints', result)
+    check(rows['batch_size'].split()[2] == '16' and rows['obstacle_config'].split()[2] == 'large_columns',
+          'with the values --env and --set give them', result)
+    check(all(len(line.split()) >= 4 for line in rows.values()), 'and a meaning for every key', result)
+
     # A flag CLI11 does not know, or a value its check refuses: exit 2 (not CLI11's own 105-109).
     for command in ([args.learner, '--no-such-flag'], [args.eval, '--random', '--episodes', '0'],
                     [args.learner, '--servers', 'no-port-here', '--env', 'SmallEmpty', '--out', str(work / 'bad')]):
@@ -97,6 +107,8 @@ def main():
     lines = stderr.splitlines()
     check(any(line.startswith('random warm-up [') and 'ETA ?' in line for line in lines),
           'progress names the warm-up phase and promises no ETA from it', result)
+    check(not any(' loss nan ' in line for line in lines) and any(' loss - ' in line for line in lines),
+          'before the first loss is logged it shows "loss -", not nan', result)
     check(any(line.startswith('training [') and 'ETA ?' not in line for line in lines),
           'then the training phase, with an ETA from the recent rate', result)
     check('budget: 20 random warm-up transitions' in stderr and '= 100020 transitions in all' in stderr,

@@ -33,6 +33,15 @@ TEST(ResolveToken, FileBeforeEnvironmentTrailingWhitespaceDropped) {
   }
 }
 
+TEST(ClientOptionsFor, CallsWaitTwentySecondsUnlessTheConnectionSaysOtherwise) {
+  ServerConnection connection;
+  EXPECT_EQ(ClientOptionsFor("127.0.0.1:1", connection).call_timeout, std::chrono::milliseconds(20000));
+  connection.call_timeout_s = 90.5;  // a robot bridge: a Reset waits up to a minute for the table
+  const client::EnvClientOptions options = ClientOptionsFor("127.0.0.1:1", connection);
+  EXPECT_EQ(options.call_timeout, std::chrono::milliseconds(90500));
+  EXPECT_EQ(options.address, "127.0.0.1:1");
+}
+
 TEST(ServerAddresses, NamesExpandToOneServerPerAddress) {
   EXPECT_EQ(ExpandServerAddresses({"localhost:50051"}), (std::vector<std::string>{"127.0.0.1:50051"}));
   EXPECT_EQ(ExpandServerAddresses({"10.1.2.3:7", "[::1]:9"}), (std::vector<std::string>{"10.1.2.3:7", "[::1]:9"}));

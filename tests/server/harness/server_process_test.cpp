@@ -60,6 +60,17 @@ TEST(ServerProcess, AThreadQuotaTheServerCannotUseIsABadFlag) {
   EXPECT_NE(output.find("0 (automatic) or in [4, 100000]"), std::string::npos) << output;
 }
 
+// A duration of nan or 1e300 seconds would be undefined behaviour once converted to milliseconds.
+TEST(ServerProcess, ADurationFlagThatIsNotAFiniteNumberInRangeIsABadFlag) {
+  for (const std::string flag :
+       {"--idle-timeout nan", "--idle-timeout 1e300", "--stats-interval inf", "--stats-interval -1"}) {
+    int status = 0;
+    const std::string output = RunAndCapture(std::string(SAM_ENV_SERVER_BINARY) + " --port 0 " + flag, &status);
+    EXPECT_EQ(status, 2) << flag;
+    EXPECT_NE(output.find("is not a finite number in [0, 1e+07]"), std::string::npos) << flag << ": " << output;
+  }
+}
+
 // The images set SAM_HOST/SAM_PORT as defaults; a flag on the command line must still win.
 TEST(ServerProcess, SamHostAndSamPortAreDefaults) {
   int status = -1;

@@ -3,6 +3,7 @@
 add_executable(sam_server_sim_tests
   actions_test.cpp
   camera_test.cpp
+  config_key_listing_test.cpp
   config_table_test.cpp
   config_test.cpp
   configuration_space_test.cpp
