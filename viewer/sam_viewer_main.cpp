@@ -64,6 +64,10 @@ int main(int argc, char** argv) {
     spdlog::error("{}", error.what());
     // INVALID_ARGUMENT: the server refused --env or the config, which the user can fix.
     return error.code() == client::RpcCode::kInvalidArgument ? cli::kExitBadInput : cli::kExitFailure;
+  } catch (const viewer::ViewerError& error) {
+    spdlog::error("{}", error.what());
+    // INVALID_ARGUMENT: a --model whose actions do not fit the environment.
+    return error.code() == "INVALID_ARGUMENT" ? cli::kExitBadInput : cli::kExitFailure;
   } catch (const std::exception& error) {
     spdlog::error("{}", error.what());
     return cli::ExitCodeFor(error);

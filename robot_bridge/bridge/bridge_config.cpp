@@ -134,6 +134,7 @@ StationConfig ParseStation(const YAML::Node& node, std::size_t index, const std:
                               sim::FormatDoubleText(preset.room_length) + " x " +
                               sim::FormatDoubleText(preset.room_width) + " m; measure the table the preset describes");
     }
+    station.measured_obstacles = std::move(scene.obstacles);
   }
   if (const YAML::Node tracking = node["tracking"]) {
     if (!tracking.IsMap()) place.Fail("tracking", "must be a map of tracker settings, got " + Quoted(tracking));

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "server/sim/layout.h"
+
 namespace sam::bridge {
 
 // A config that cannot be used; the message names the file, the station and the key.
@@ -48,6 +50,7 @@ struct StationConfig {
   // Optional: a measured room (server/sim/explicit_scene.h JSON; its obstacles are what the mirror
   // is given, its robot and cubes are ignored); "" = the preset's walls and corner fillets.
   std::filesystem::path scene_path;
+  std::vector<sim::Obstacle> measured_obstacles;  // scene_path's, read and checked once
   StationTiming timing;
 };
 

@@ -34,8 +34,7 @@ TrackedStationParts RealStationParts(const StationConfig& station, Clock& clock)
   TrackedStationParts parts;
   parts.name = station.name;
   parts.room = sim::PresetConfig(station.room);
-  parts.obstacles = station.scene_path.empty() ? RoomWallsAndFillets(parts.room)
-                                               : sim::LoadExplicitScene(station.scene_path.string()).obstacles;
+  parts.obstacles = station.scene_path.empty() ? RoomWallsAndFillets(parts.room) : station.measured_obstacles;
   parts.timing = station.timing;
   const CameraConfig camera = ParseCameraConfig(station.camera, kResolvedPaths);
   if (camera.calibration_path.empty()) {

@@ -26,7 +26,7 @@ std::vector<sim::Obstacle> RoomWallsAndFillets(const sim::EnvConfig& config);
 sim::Pose2 ClampedIntoRoom(const sim::Pose2& pose, double room_length_m, double room_width_m, double margin_m = 0.0);
 
 // Cubes in tag-id order, so the same table gives the same cube indices. `obstacles` are the
-// room's static obstacles: RoomWallsAndFillets, or a measured scene's (StationConfig::scene_path).
+// room's static obstacles: RoomWallsAndFillets, or a measured scene's (StationConfig::measured_obstacles).
 MirrorTable MirrorTableFromTracking(const sim::EnvConfig& config, const std::vector<sim::Obstacle>& obstacles,
                                     const sim::Pose2& robot, const std::map<int, sim::Pose2>& cubes_by_tag);
 

@@ -19,8 +19,4 @@ sim::EnvConfig BuildEnvConfig(const v1::EnvConfig& wire, std::optional<std::uint
   return config;
 }
 
-std::vector<std::string> ConfigKeysMissingFromProto() { return wire::KeysMissingFromProto(wire::EnvConfigSpecs()); }
-
-std::vector<std::string> ProtoFieldsNotConfigKeys() { return wire::ProtoFieldsNotKeys(wire::EnvConfigSpecs()); }
-
 }  // namespace sam::service

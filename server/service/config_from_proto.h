@@ -19,10 +19,4 @@ namespace sam::service {
 sim::EnvConfig BuildEnvConfig(const v1::EnvConfig& wire, std::optional<std::uint64_t> seed,
                               const std::string& default_env_name);
 
-// The config keys that have no typed field of the same name and type in v1::EnvConfig, and
-// the typed fields that are not config keys (both must be empty: the contract and the
-// simulation are in sync).
-std::vector<std::string> ConfigKeysMissingFromProto();
-std::vector<std::string> ProtoFieldsNotConfigKeys();
-
 }  // namespace sam::service

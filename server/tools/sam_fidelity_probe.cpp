@@ -16,6 +16,7 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 #include "server/cli/exit_codes.h"
@@ -82,15 +83,12 @@ int RunRandom(const std::string& env_name, int n, std::uint64_t seed, bool strai
     std::cout << record.dump() << '\n';
     if (record["done"].get<bool>()) env.Reset();
   }
-  return 0;
+  return sam::cli::kExitSuccess;
 }
 
 int RunCases(const std::string& cases_path, bool straight, bool free_run) {
   std::ifstream cases(cases_path);
-  if (!cases) {
-    std::cerr << "sam_fidelity_probe: cannot read --cases " << cases_path << "\n";
-    return 2;
-  }
+  if (!cases) throw std::invalid_argument("cannot read --cases " + cases_path);
   std::map<std::string, std::unique_ptr<Environment>> envs;
   std::string line;
   int line_number = 0;
@@ -102,13 +100,11 @@ int RunCases(const std::string& cases_path, bool straight, bool free_run) {
     try {
       input = Json::parse(line);
     } catch (const Json::parse_error& error) {
-      std::cerr << "sam_fidelity_probe: " << where << " is not JSON: " << error.what() << "\n";
-      return 2;
+      throw std::invalid_argument(where + " is not JSON: " + error.what());
     }
     if (!input.contains("env") || !input["env"].is_string() || !input.contains("scene") || !input.contains("action") ||
         !input["action"].is_number_integer()) {
-      std::cerr << "sam_fidelity_probe: " << where << " needs \"env\" (a preset), \"scene\" and \"action\"\n";
-      return 2;
+      throw std::invalid_argument(where + " needs \"env\" (a preset), \"scene\" and \"action\"");
     }
     const std::string env_name = input["env"].get<std::string>();
     auto& env = envs[env_name];
@@ -125,9 +121,8 @@ int RunCases(const std::string& cases_path, bool straight, bool free_run) {
     }
     const int action = input["action"].get<int>();
     if (action < 0 || action >= env->spec().num_actions) {
-      std::cerr << "sam_fidelity_probe: " << where << ": action " << action << " is outside [0, "
-                << env->spec().num_actions << ")\n";
-      return 2;
+      throw std::invalid_argument(where + ": action " + std::to_string(action) + " is outside [0, " +
+                                  std::to_string(env->spec().num_actions) + ")");
     }
     Json record = StepRecord(*env, action);
     for (const auto& [key, value] : input.items()) {
@@ -135,7 +130,7 @@ int RunCases(const std::string& cases_path, bool straight, bool free_run) {
     }
     std::cout << record.dump() << '\n';
   }
-  return 0;
+  return sam::cli::kExitSuccess;
 }
 
 }  // namespace

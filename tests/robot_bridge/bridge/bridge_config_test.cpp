@@ -97,6 +97,9 @@ TEST(BridgeConfig, AMeasuredSceneGivesTheMirrorItsObstaclesAndMustFitTheRoom) {
   std::ofstream(folder + "/measured_table.json") << sim::ExplicitSceneToJson(scene);
   const BridgeConfig config = ParseBridgeConfig(Station("    scene: measured_table.json\n"), "stations.yaml", folder);
   EXPECT_EQ(config.stations[0].scene_path, std::filesystem::path(folder) / "measured_table.json");
+  ASSERT_EQ(config.stations[0].measured_obstacles.size(), measured.obstacles.size());
+  EXPECT_DOUBLE_EQ(config.stations[0].measured_obstacles.back().pose.x_m, measured.obstacles.back().pose.x_m);
+  EXPECT_DOUBLE_EQ(config.stations[0].measured_obstacles.back().length_m, measured.obstacles.back().length_m);
   EXPECT_TRUE(ParseBridgeConfig(Station(""), "stations.yaml", folder).stations[0].scene_path.empty());
 
   const std::string other_room = ErrorOf(Station("    scene: " + folder + "/measured_table.json\n", "LargeColumns"));

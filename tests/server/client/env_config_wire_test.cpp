@@ -105,6 +105,7 @@ TEST(EnvConfigWire, TextKnobsBecomeTypedFieldsAndTheLastSettingWins) {
 TEST(EnvConfigWire, TheContractCheckCatchesAKeyWithoutItsField) {
   std::vector<sim::FieldSpec> specs = EnvConfigSpecs();
   EXPECT_EQ(KeysMissingFromProto(specs), std::vector<std::string>{});
+  EXPECT_EQ(ProtoFieldsNotKeys(specs), std::vector<std::string>{});
   specs.push_back(sim::FieldSpec{"num_boxes", sim::ValueType::kInt32, false, {}, ""});
   EXPECT_EQ(KeysMissingFromProto(specs), std::vector<std::string>{"num_boxes"});
   // A field of the same name but another type is as good as missing.

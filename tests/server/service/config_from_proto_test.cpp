@@ -1,5 +1,5 @@
-// The wire config and the simulation config stay in sync: every knob has a typed field of the
-// same name, and each way of setting it (preset, typed field, override, seed) reaches the sim.
+// Each way of setting a knob on the wire (preset, typed field, override, seed) reaches the sim, in
+// that order. (That every knob has a typed field is env_config_wire_test's.)
 #include <gtest/gtest.h>
 
 #include "server/client/env_config_wire.h"
@@ -7,11 +7,6 @@
 
 namespace sam::service {
 namespace {
-
-TEST(ConfigFromProto, EveryConfigKeyHasATypedFieldAndNoFieldIsUnknown) {
-  EXPECT_EQ(ConfigKeysMissingFromProto(), std::vector<std::string>{});
-  EXPECT_EQ(ProtoFieldsNotConfigKeys(), std::vector<std::string>{});
-}
 
 TEST(ConfigFromProto, EmptyConfigIsTheServerDefaultPreset) {
   EXPECT_EQ(BuildEnvConfig(v1::EnvConfig(), std::nullopt, "LargeDivider"), sim::PresetConfig("LargeDivider"));

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # sam_env_tool writes both pictures per step and one line per step; sam_bench_env prints one
-# JSON line per environment with every field; bad flags fail with a message and exit code 2.
+# JSON line per environment with every field; sam_fidelity_probe one JSON record per action; bad
+# flags and inputs fail with a message and exit code 2.
 set -euo pipefail
-tool=$1 bench=$2
+tool=$1 bench=$2 probe=$3
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 
@@ -33,4 +34,17 @@ done
 grep -q "NoSuchRoom" "$out/bad4.txt"
 [ "$(exit_code "$bench" --steps 0 2> "$out/bad5.txt")" -eq 2 ]
 grep -q "steps" "$out/bad5.txt"
+"$probe" random --env SmallColumns --n 3 --seed 2 > "$out/probe.txt"
+[ "$(wc -l < "$out/probe.txt")" -eq 3 ]
+for key in action collision distance_m physics_steps cube_displacement_m nonmovement robot_after step_cpu_ms; do
+  [ "$(grep -c "\"$key\":" "$out/probe.txt")" -eq 3 ]
+done
+[ "$(exit_code "$probe" cases --cases "$out/no-such-cases.jsonl" 2> "$out/bad6.txt")" -eq 2 ]
+grep -q "no-such-cases.jsonl" "$out/bad6.txt"
+printf '{"env": "SmallEmpty"}\n' > "$out/cases.jsonl"
+[ "$(exit_code "$probe" cases --cases "$out/cases.jsonl" 2> "$out/bad7.txt")" -eq 2 ]
+grep -q "cases.jsonl:1 needs" "$out/bad7.txt"
+printf 'not json\n' > "$out/cases.jsonl"
+[ "$(exit_code "$probe" cases --cases "$out/cases.jsonl" 2> "$out/bad8.txt")" -eq 2 ]
+grep -q "cases.jsonl:1 is not JSON" "$out/bad8.txt"
 echo "tools test passed"
