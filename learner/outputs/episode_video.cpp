@@ -11,11 +11,6 @@
 
 namespace sam::learner {
 
-std::vector<unsigned char> SceneImagePng(const sim::SceneSnapshot& scene, const std::vector<sim::Vec2>& trajectory,
-                                         int pixels_per_metre) {
-  return pictures::EncodePng(pictures::ScenePicture(scene, trajectory, pixels_per_metre));
-}
-
 class EpisodeVideo::Impl {
  public:
   std::string stem;

@@ -4,7 +4,6 @@
 
 #include <memory>
 #include <string>
-#include <vector>
 
 #include "server/sim/environment.h"
 
@@ -23,9 +22,5 @@ class EpisodeVideo {
   class Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-// One top-down picture of a scene with a trajectory drawn in (BGR, 8-bit), encoded as PNG.
-std::vector<unsigned char> SceneImagePng(const sim::SceneSnapshot& scene, const std::vector<sim::Vec2>& trajectory,
-                                         int pixels_per_metre = 400);
 
 }  // namespace sam::learner
