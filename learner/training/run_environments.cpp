@@ -45,7 +45,12 @@ void UseRunEnvironments(const fs::path& file, TrainerOptions& options) {
     if (connection.tls_root_cert_path.empty()) connection.tls_root_cert_path = json.at("tls_root_cert");
     if (connection.tls_server_name.empty()) connection.tls_server_name = json.at("tls_server_name");
     if (!connection.call_timeout_s && json.contains("call_timeout_s")) {
-      connection.call_timeout_s = json.at("call_timeout_s").get<double>();
+      const double seconds = json.at("call_timeout_s").get<double>();
+      if (!(seconds >= kMinCallTimeout_s && seconds <= kMaxCallTimeout_s)) {
+        throw std::runtime_error("--resume: " + file.string() + " has call_timeout_s " + std::to_string(seconds) +
+                                 ", outside [0.1, 86400]");
+      }
+      connection.call_timeout_s = seconds;
     }
     if (json.at("token").get<bool>() && connection.token.empty()) {
       throw std::invalid_argument("--resume: the run trained on servers that need a token (" + file.string() +

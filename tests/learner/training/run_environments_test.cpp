@@ -65,15 +65,21 @@ TEST(RunEnvironments, AFileFromBeforeCallTimeoutsKeepsTheDefault) {
 }
 
 TEST(RunEnvironments, AMalformedFileIsAnErrorNamingIt) {
-  const fs::path file = WriteFile("sam_run_environments_bad", R"({"servers": "not a list"})");
-  TrainerOptions resumed;
-  try {
-    UseRunEnvironments(file, resumed);
-    FAIL() << "a malformed environments.json was accepted";
-  } catch (const std::runtime_error& error) {
-    EXPECT_NE(std::string(error.what()).find(file.string()), std::string::npos) << error.what();
+  const std::string server_fields = R"("envs_per_server": 1, "token": false, "tls": false, "tls_root_cert": "",
+                                       "tls_server_name": "")";
+  for (const std::string& text : {std::string(R"({"servers": "not a list"})"),
+                                  R"({"servers": ["a:1"], "call_timeout_s": -3, )" + server_fields + "}",
+                                  R"({"servers": ["a:1"], "call_timeout_s": null, )" + server_fields + "}"}) {
+    const fs::path file = WriteFile("sam_run_environments_bad", text);
+    TrainerOptions resumed;
+    try {
+      UseRunEnvironments(file, resumed);
+      ADD_FAILURE() << "a malformed environments.json was accepted: " << text;
+    } catch (const std::runtime_error& error) {
+      EXPECT_NE(std::string(error.what()).find(file.string()), std::string::npos) << error.what();
+    }
+    fs::remove(file);
   }
-  fs::remove(file);
 }
 
 }  // namespace
