@@ -2,7 +2,7 @@
 """Our simulation against the authors', side by side on this machine (issue #8).
 
   /usr/bin/python3 scripts/fidelity/compare.py --anchor ~/sam-anchor [--rooms SmallEmpty,...]
-      [--n 3000] [--layouts 20] [--actions 30] [--out fidelity-out] [--reuse]
+      [--n 3000] [--seeds 1] [--layouts 20] [--actions 30] [--out fidelity-out] [--reuse]
 
 --anchor is a folder where ../shared/anchor/build.sh built the authors' environment (their
 environment.py, unmodified, with pybullet from the bullet3 sources). Two comparisons, each run
@@ -14,7 +14,9 @@ for every room, the authors' side through authors_env.py and ours through sam_fi
    and ours plays the same action from exactly that scene. Per action: the difference of the
    robot's end pose and of the physics steps taken.
 2. Statistics: --n uniformly random actions with each room's paper config on each side (their
-   layouts and ours are drawn independently); the table of fidelity_records.summarize().
+   layouts and ours are drawn independently), for each of --seeds seeds; the table of
+   fidelity_records.summarize() over the pooled records of each side, and with several seeds the
+   spread of each figure between seeds (a rare event's rate moves by more than 10% between them).
 
 Prints Markdown (the tables that go into docs/SIMULATION.md) and writes every record under --out.
 --reuse keeps record files that already exist there (the authors' side is slow: ~0.1 s a step).
@@ -121,6 +123,8 @@ def main():
     parser.add_argument('--layouts', type=int, default=20)
     parser.add_argument('--actions', type=int, default=30)
     parser.add_argument('--seed', type=int, default=0)
+    parser.add_argument('--seeds', type=int, default=1,
+                        help='statistics: pool the records of this many seeds (--seed, --seed + 1, ...) on each side')
     parser.add_argument('--probe', default=str(HERE.parent.parent / 'build' / 'server' / 'tools' / 'sam_fidelity_probe'))
     parser.add_argument('--out', default='fidelity-out')
     parser.add_argument('--reuse', action='store_true')
@@ -164,16 +168,26 @@ def main():
     if args.skip_statistics:
         return
 
-    print(f'\n## Statistics: {args.n} uniformly random actions per room, paper configs\n')
+    seeds = list(range(args.seed, args.seed + args.seeds))
+    print(f'\n## Statistics: {args.n} uniformly random actions per room and seed, paper configs, '
+          f'{len(seeds)} seed(s) pooled on each side\n')
     summaries = {}
+    per_seed = {}  # room -> (our summaries, their summaries), one per seed
     for room in rooms:
-        authors_path = out / f'authors_random_{room}.jsonl'
-        run_to_file(authors_env + ['random', '--env', room, '--n', str(args.n), '--seed', str(args.seed)], authors_path,
-                    args.reuse)
-        ours_path = out / f'our_random_{room}.jsonl'
-        run_to_file([args.probe, 'random', '--env', room, '--n', str(args.n), '--seed', str(args.seed)], ours_path, False)
-        summaries[room] = (fidelity_records.summarize(read_records(ours_path)),
-                           fidelity_records.summarize(read_records(authors_path)))
+        pooled_ours, pooled_theirs = [], []
+        per_seed[room] = ([], [])
+        for seed in seeds:
+            authors_path = out / f'authors_random_{room}_seed{seed}.jsonl'
+            run_to_file(authors_env + ['random', '--env', room, '--n', str(args.n), '--seed', str(seed)], authors_path,
+                        args.reuse)
+            ours_path = out / f'our_random_{room}_seed{seed}.jsonl'
+            run_to_file([args.probe, 'random', '--env', room, '--n', str(args.n), '--seed', str(seed)], ours_path, False)
+            ours, theirs = read_records(ours_path), read_records(authors_path)
+            pooled_ours += ours
+            pooled_theirs += theirs
+            per_seed[room][0].append(fidelity_records.summarize(ours))
+            per_seed[room][1].append(fidelity_records.summarize(theirs))
+        summaries[room] = (fidelity_records.summarize(pooled_ours), fidelity_records.summarize(pooled_theirs))
     rows = [
         ('collision rate', 'collision_rate', '{:.3f}'),
         ('distance per step without collision (m)', 'distance_per_free_step_m', '{:.3f}'),
@@ -211,6 +225,21 @@ def main():
     print(f'| speed-up of the median step (CPU) | {speedups} |')
     print('\n**x**: outside ±10% of the authors\' figure (cubes per 100 steps: outside two standard errors).')
     print('Failures: ' + (', '.join(failures) if failures else 'none'))
+    if len(seeds) > 1:
+        print(f'\n### Spread between seeds: lowest-highest of the {len(seeds)} seeds, ours / authors\'\n')
+        print('| ours / authors\' | ' + ' | '.join(rooms) + ' |')
+        print('| --- |' + ' --- |' * len(rooms))
+        for label, key, fmt in rows:
+            if key.startswith('median_step'):
+                continue
+            cells = []
+            for room in rooms:
+                sides = []
+                for side in per_seed[room]:
+                    values = [summary[key] for summary in side]
+                    sides.append(f'{fmt.format(min(values))}-{fmt.format(max(values))}')
+                cells.append(' / '.join(sides))
+            print(f'| {label} | ' + ' | '.join(cells) + ' |')
 
 
 if __name__ == '__main__':
