@@ -19,6 +19,7 @@
 
 #include "sam/v1/environment.grpc.pb.h"
 #include "server/cli/exit_codes.h"
+#include "server/cli/number_checks.h"
 #include "server/client/env_client.h"
 #include "server/harness/server_process.h"
 #include "server/sim/config.h"
@@ -61,9 +62,13 @@ int main(int argc, char** argv) try {
   CLI::App app{"sam_bench_grpc: step latency and throughput through sam_env_server vs in-process"};
   app.add_option("--env", env_name, "preset")->capture_default_str();
   app.add_option("--server-binary", server_binary, "sam_env_server to start")->capture_default_str();
-  app.add_option("--steps", steps, "steps per latency run")->capture_default_str();
-  app.add_option("--seconds", seconds_per_run, "seconds per throughput run")->capture_default_str();
-  app.add_option("--server-threads", server_threads, "the server's --threads")->capture_default_str();
+  app.add_option("--steps", steps, "steps per latency run")->capture_default_str()->check(CLI::Range(1, 1000000));
+  app.add_option("--seconds", seconds_per_run, "seconds per throughput run")
+      ->capture_default_str()
+      ->check(sam::cli::FiniteRange(0.1, 3600.0));
+  app.add_option("--server-threads", server_threads, "the server's --threads")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
   app.add_option("--seed", seed, "first episode seed; actions are drawn from it too")->capture_default_str();
   if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   spdlog::set_level(spdlog::level::warn);
