@@ -22,6 +22,7 @@ Prints Markdown (the tables that go into docs/SIMULATION.md) and writes every re
 --reuse keeps record files that already exist there (the authors' side is slow: ~0.1 s a step).
 """
 import argparse
+import itertools
 import json
 import math
 import os
@@ -113,6 +114,14 @@ def trajectory_summary(rows):
 
 def ratio_ok(ours, theirs):
     return theirs != 0 and abs(ours - theirs) <= STATISTIC_TOLERANCE * abs(theirs)
+
+
+def figure_agrees(key, ours, theirs):
+    """Issue #8's test of one figure: within 10% of theirs; cubes per 100 steps within two of
+    their standard errors."""
+    if key == 'cubes_per_100_steps':
+        return abs(ours[key] - theirs[key]) <= 2 * theirs['cubes_per_100_steps_se']
+    return ratio_ok(ours[key], theirs[key])
 
 
 def main():
@@ -208,13 +217,7 @@ def main():
         for room in rooms:
             ours, theirs = summaries[room]
             cell = f'{fmt.format(ours[key])} / {fmt.format(theirs[key])}'
-            if key == 'cubes_per_100_steps':
-                # within two standard errors of theirs
-                ok = abs(ours[key] - theirs[key]) <= 2 * theirs['cubes_per_100_steps_se']
-            elif key.startswith('median_step'):
-                ok = True
-            else:
-                ok = ratio_ok(ours[key], theirs[key])
+            ok = key.startswith('median_step') or figure_agrees(key, ours, theirs)
             if not ok:
                 cell += ' **x**'
                 failures.append(f'{room} {label}')
@@ -240,6 +243,19 @@ def main():
                     sides.append(f'{fmt.format(min(values))}-{fmt.format(max(values))}')
                 cells.append(' / '.join(sides))
             print(f'| {label} | ' + ' | '.join(cells) + ' |')
+        # The noise floor of the test: the authors' environment against itself, seed against seed.
+        self_failures = []
+        for room in rooms:
+            theirs = per_seed[room][1]
+            for a, b in itertools.combinations(range(len(seeds)), 2):
+                for label, key, fmt in rows:
+                    if key.startswith('median_step'):
+                        continue
+                    if not figure_agrees(key, theirs[a], theirs[b]):
+                        self_failures.append(f'{room} {label} (seed {seeds[a]} {fmt.format(theirs[a][key])}, '
+                                             f'seed {seeds[b]} {fmt.format(theirs[b][key])})')
+        print('\nThe same test between the authors\' own seeds (each pair): ' +
+              (f'{len(self_failures)} failures: ' + '; '.join(self_failures) if self_failures else 'no failures'))
 
 
 if __name__ == '__main__':
