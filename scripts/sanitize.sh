@@ -40,7 +40,13 @@ read -r -a targets <<< "${SAM_SANITIZE_TARGETS:-all}"
 cmake --build "$build_dir" -j "${SAM_BUILD_JOBS:-2}" --target "${targets[@]}"
 
 # halt_on_error / abort_on_error: a report fails the test that caused it, not only a line in its log.
+# (Not fast_unwind_on_malloc=0: the slow unwinder allocates inside libgcc's unwinder lock and
+# deadlocks when Mesa's LLVM registers its JIT frames.)
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
+# OpenCV's gPhoto2 video backend autodetects USB cameras whenever a source is opened; its port
+# plugins (dlopened and closed again, so their frames are "<unknown module>" in a report) and
+# libusb keep what they allocate until exit. The bridge never uses gPhoto2 cameras.
+export OPENCV_VIDEOIO_PRIORITY_GPHOTO2=0
 export LSAN_OPTIONS="suppressions=$suppressions/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$suppressions/ubsan.supp"
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$suppressions/tsan.supp:print_suppressions=0"

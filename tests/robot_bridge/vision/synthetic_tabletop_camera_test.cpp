@@ -42,9 +42,10 @@ TEST(SyntheticTabletopCameraTest, DrawsTheReceptacleTintAndTheThingsWhereTheyAre
   EXPECT_NE(floor, cube_top);
 }
 
-// The fake world renders every frame: it must stay cheap. Measured in processor time (all
-// threads), which other work on a shared machine does not inflate the way it does wall time.
-TEST(SyntheticTabletopCameraTest, RendersA720pFrameInTensOfMilliseconds) {
+// The fake world renders every frame at the camera's full size. The processor time per frame is
+// printed for docs/BENCHMARKS.md, not checked: a timed assertion fails on a slow or sanitized
+// build without anything being wrong.
+TEST(SyntheticTabletopCameraTest, RendersEveryFrameAtTheCamerasFullSize) {
   const TagLayout layout = testing_scene::Layout();
   SyntheticTabletopCamera camera(testing_scene::Intrinsics(), testing_scene::Pose(), testing_scene::Room(), layout);
   std::map<int, sim::Pose2> cubes;
@@ -52,10 +53,14 @@ TEST(SyntheticTabletopCameraTest, RendersA720pFrameInTensOfMilliseconds) {
   camera.Render(sim::Pose2{}, cubes);
   const std::clock_t start = std::clock();
   constexpr int kFrames = 5;
-  for (int i = 0; i < kFrames; ++i) camera.Render(sim::Pose2{0.01 * i, 0, 0}, cubes);
+  for (int i = 0; i < kFrames; ++i) {
+    const cv::Mat frame = camera.Render(sim::Pose2{0.01 * i, 0, 0}, cubes);
+    ASSERT_EQ(frame.size(), testing_scene::Intrinsics().image_size);
+    ASSERT_EQ(frame.type(), CV_8UC3);
+  }
   const double per_frame_ms = 1000.0 * static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC / kFrames;
-  std::printf("%.1f ms of processor time per 1280x720 frame\n", per_frame_ms);
-  EXPECT_LT(per_frame_ms, 80.0);  // about 17 ms
+  std::printf("%.1f ms of processor time per %dx%d frame\n", per_frame_ms, testing_scene::Intrinsics().image_size.width,
+              testing_scene::Intrinsics().image_size.height);
 }
 
 }  // namespace
