@@ -19,6 +19,7 @@
 #include "learner/outputs/file_digest.h"
 #include "learner/training/checkpoint.h"
 #include "learner/training/trainer.h"
+#include "tests/learner/training/tiny_run.h"
 
 namespace sam::learner {
 namespace {
@@ -42,26 +43,13 @@ class LogCapture {
   std::shared_ptr<spdlog::sinks::ostream_sink_mt> sink_;
 };
 
+// tiny_run.h's run made longer (10 + 40 transitions) with longer episodes, so that the
+// checkpoints at 30 and 40 fall inside an episode that a resume must replay.
 TrainerOptions RunOptions(const std::string& name) {
-  ConfigSources sources;
-  sources.env_name = "SmallEmpty";
-  sources.overrides = {"network=small",
-                       "learning_starts=10",
-                       "total_timesteps=40",
-                       "batch_size=4",
-                       "replay_buffer_size=64",
-                       "checkpoint_freq=10",
-                       "target_update_freq=7",
-                       "exploration_timesteps=20",
-                       "log_freq_steps=5",
-                       "inactivity_cutoff=15",
-                       "seed=11"};
-  TrainerOptions options;
-  options.config = LoadConfig(sources);
-  options.out_dir = (fs::temp_directory_path() / name).string();
-  fs::remove_all(options.out_dir);
-  options.device = "cpu";
-  options.show_progress = false;
+  TrainerOptions options = Options(name);
+  ApplyOverrides(options.config,
+                 {"total_timesteps=40", "inactivity_cutoff=15", "visualization_freq_episodes=10", "seed=11"});
+  Validate(options.config);
   return options;
 }
 
