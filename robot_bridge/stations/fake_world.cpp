@@ -74,11 +74,14 @@ void FakeWorld::BeginEpisode() {
     table = *next_table_;
     next_table_.reset();
   } else {
-    // A person setting the table leaves the floor's corner tags uncovered.
+    // A person setting the table puts nothing inside an obstacle and leaves the floor's corner
+    // tags uncovered.
+    sim::EnvConfig table_rule = room_;
+    table_rule.spawn_clear_of_obstacles = true;
     sim::Random random(options_.seed + episodes_);
-    sim::RoomLayout layout = sim::GenerateRoomLayout(room_, random);
+    sim::RoomLayout layout = sim::GenerateRoomLayout(table_rule, random);
     for (int attempt = 1; attempt < kMaxTableDraws && !ClearOfCornerTags(layout); ++attempt) {
-      layout = sim::GenerateRoomLayout(room_, random);
+      layout = sim::GenerateRoomLayout(table_rule, random);
     }
     table.room_length_m = room_.room_length;
     table.room_width_m = room_.room_width;

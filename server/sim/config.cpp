@@ -91,6 +91,8 @@ const std::vector<ConfigField<EnvConfig>>& EnvConfigFields() {
       MemberField("steering_commands_num_turns", &C::steering_commands_num_turns, "turn directions to choose from"),
       MemberField("ministep_size", &C::ministep_size, "metres per ministep"),
       MemberField("inactivity_cutoff", &C::inactivity_cutoff, "steps without a delivered cube that end an episode"),
+      MemberField("spawn_clear_of_obstacles", &C::spawn_clear_of_obstacles,
+                  "starts clear of columns and the divider too (false: the authors' starts, which may overlap them)"),
       MemberField("random_seed", &C::random_seed, "the instance's generator seed; null = 0"),
   };
   return table;

@@ -48,8 +48,11 @@ struct EnvConfig {
   int steering_commands_num_turns = 4;
 
   // Episode
-  double ministep_size = 0.25;               // metres
-  int inactivity_cutoff = 100;               // steps without a delivered cube
+  double ministep_size = 0.25;  // metres
+  int inactivity_cutoff = 100;  // steps without a delivered cube
+  // false: the authors' starts (robot clear of the walls, cubes outside the receptacle, both
+  // possibly inside a column or the divider); true: every start also clear of every obstacle.
+  bool spawn_clear_of_obstacles = false;
   std::optional<std::uint64_t> random_seed;  // null = seed 0
 
   bool operator==(const EnvConfig&) const = default;

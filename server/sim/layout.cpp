@@ -223,22 +223,24 @@ RoomLayout GenerateRoomLayout(const EnvConfig& config, Random& random) {
                 random.Uniform(-config.room_width / 2 + clearance_m, config.room_width / 2 - clearance_m)};
   };
 
-  // Robot: clear of the walls by its radius, and (beyond the authors' code) of every obstacle.
+  // The authors draw the robot clear of the walls only and each cube anywhere outside the
+  // receptacle, so either may start inside a column or the divider and be pushed out, or stay
+  // wedged, while the world settles. spawn_clear_of_obstacles draws again until it is clear.
+  const bool clear = config.spawn_clear_of_obstacles;
   Vec2 robot = random_position(kRobotRadius_m);
-  for (int attempt = 0; attempt < kMaxStartTries && DistanceToObstacles(robot, layout.obstacles) <= kRobotRadius_m;
-       ++attempt) {
+  for (int attempt = 0;
+       clear && attempt < kMaxStartTries && DistanceToObstacles(robot, layout.obstacles) <= kRobotRadius_m; ++attempt) {
     robot = random_position(kRobotRadius_m);
   }
   layout.robot_start = Pose2{robot.x_m, robot.y_m, random.Uniform(-std::numbers::pi, std::numbers::pi)};
 
-  // Cubes: not in the receptacle and not inside an obstacle (a cube's half diagonal clear).
-  const double cube_clearance_m = kCubeWidth_m / std::sqrt(2.0);
+  const double cube_clearance_m = kCubeWidth_m / std::sqrt(2.0);  // a cube's half diagonal
   for (int c = 0; c < config.num_cubes; ++c) {
     const double yaw = random.Uniform(-std::numbers::pi, std::numbers::pi);
     Vec2 cube = random_position(kCubeWidth_m / 2);
     for (int attempt = 0; attempt < kMaxStartTries; ++attempt) {
       if (!CubeInReceptacle(cube, config.room_length, config.room_width) &&
-          DistanceToObstacles(cube, layout.obstacles) > cube_clearance_m) {
+          (!clear || DistanceToObstacles(cube, layout.obstacles) > cube_clearance_m)) {
         break;
       }
       cube = random_position(kCubeWidth_m / 2);

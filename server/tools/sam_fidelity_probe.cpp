@@ -1,8 +1,8 @@
 // Our side of the fidelity comparison with the authors' environment (scripts/fidelity/): writes
 // one JSON line per action with the fields of scripts/fidelity/fidelity_records.py.
-//   sam_fidelity_probe random --env SmallEmpty --n 3000 --seed 0 > steps.jsonl
+//   sam_fidelity_probe random --env SmallEmpty --n 3000 --seed 0 [--set key=value] > steps.jsonl
 //       uniformly random actions with the room's paper config (an episode that ends is reset)
-//   sam_fidelity_probe cases --cases cases.jsonl [--straight] > results.jsonl
+//   sam_fidelity_probe cases --cases cases.jsonl [--straight] [--set key=value] > results.jsonl
 //       each input line {"env", "scene" (explicit_scene.h's JSON), "action", ...} is played from
 //       exactly that scene; the input's other fields are passed through
 #include <CLI/CLI.hpp>
@@ -18,8 +18,10 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "server/cli/exit_codes.h"
+#include "server/sim/config.h"
 #include "server/sim/environment.h"
 #include "server/sim/explicit_scene.h"
 #include "server/sim/geometry.h"
@@ -70,9 +72,24 @@ Json StepRecord(Environment& env, int action) {
               {"cubes_after", cubes_after}};
 }
 
-int RunRandom(const std::string& env_name, int n, std::uint64_t seed, bool straight) {
+using KeyValues = std::vector<std::string>;
+
+// The preset with --straight and each --set key=value applied, in order.
+sam::sim::EnvConfig ProbeConfig(const std::string& env_name, bool straight, const KeyValues& overrides) {
   sam::sim::EnvConfig config = sam::sim::PresetConfig(env_name);
   if (straight) config.use_shortest_path_movement = false;
+  for (const std::string& key_value : overrides) {
+    const std::size_t equals = key_value.find('=');
+    if (equals == std::string::npos) {
+      throw std::invalid_argument("--set " + key_value + " is not key=value (keys: sam_learner --list-keys)");
+    }
+    sam::sim::SetConfigValue(config, key_value.substr(0, equals), key_value.substr(equals + 1));
+  }
+  sam::sim::ValidateConfig(config);
+  return config;
+}
+
+int RunRandom(const std::string& env_name, int n, std::uint64_t seed, const sam::sim::EnvConfig& config) {
   Environment env(config);
   std::mt19937_64 random(seed);
   std::uniform_int_distribution<int> random_action(0, env.spec().num_actions - 1);
@@ -86,7 +103,7 @@ int RunRandom(const std::string& env_name, int n, std::uint64_t seed, bool strai
   return sam::cli::kExitSuccess;
 }
 
-int RunCases(const std::string& cases_path, bool straight, bool free_run) {
+int RunCases(const std::string& cases_path, bool straight, const KeyValues& overrides, bool free_run) {
   std::ifstream cases(cases_path);
   if (!cases) throw std::invalid_argument("cannot read --cases " + cases_path);
   std::map<std::string, std::unique_ptr<Environment>> envs;
@@ -108,11 +125,7 @@ int RunCases(const std::string& cases_path, bool straight, bool free_run) {
     }
     const std::string env_name = input["env"].get<std::string>();
     auto& env = envs[env_name];
-    if (!env) {
-      sam::sim::EnvConfig config = sam::sim::PresetConfig(env_name);
-      if (straight) config.use_shortest_path_movement = false;
-      env = std::make_unique<Environment>(config);
-    }
+    if (!env) env = std::make_unique<Environment>(ProbeConfig(env_name, straight, overrides));
     // Free-running, only the first case of each layout sets the scene; the rest follow on from
     // wherever our own simulation has got to.
     const bool first_of_layout = !input.contains("index") || input["index"] == 0;
@@ -153,9 +166,14 @@ int main(int argc, char** argv) {
   cases->add_flag("--straight", straight, "straight-line movement (no shortest paths), as the cases were recorded");
   bool free_run = false;
   cases->add_flag("--free-run", free_run, "set only each layout's first scene, then play its actions in sequence");
+  KeyValues overrides;
+  for (CLI::App* command : {random, cases}) {
+    command->add_option("--set", overrides, "key=value change to the preset (repeatable)");
+  }
   if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   try {
-    return random->parsed() ? RunRandom(env_name, n, seed, straight) : RunCases(cases_path, straight, free_run);
+    return random->parsed() ? RunRandom(env_name, n, seed, ProbeConfig(env_name, straight, overrides))
+                            : RunCases(cases_path, straight, overrides, free_run);
   } catch (const std::exception& error) {
     std::cerr << "sam_fidelity_probe: " << error.what() << "\n";
     return sam::cli::ExitCodeFor(error);

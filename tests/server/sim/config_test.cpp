@@ -70,7 +70,7 @@ TEST(Config, KeysRoundTripThroughText) {
   EnvConfig copy;
   for (const auto& [key, value] : ConfigToKeyValues(config)) SetConfigValue(copy, key, value);
   EXPECT_EQ(copy, config);
-  EXPECT_EQ(ConfigKeys().size(), 22u);
+  EXPECT_EQ(ConfigKeys().size(), 23u);
   for (const auto& key : ConfigKeys()) EXPECT_TRUE(IsConfigKey(key)) << key;
   EXPECT_FALSE(IsConfigKey("num_boxes"));
 }

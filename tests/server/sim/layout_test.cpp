@@ -101,10 +101,6 @@ TEST_P(LayoutOverSeeds, ObeysEverySpecConstraint) {
     }
     EXPECT_LE(std::abs(layout.robot_start.x_m), L / 2 - kRobotRadius_m);
     EXPECT_LE(std::abs(layout.robot_start.y_m), W / 2 - kRobotRadius_m);
-    for (const Obstacle& column : columns) {
-      EXPECT_GT(AxisAlignedBoxDistance(layout.robot_start.position(), {0, 0}, column.pose.position(), Half(column)),
-                kRobotRadius_m);
-    }
   }
   if (config.obstacle_config == ObstacleConfig::kLargeColumns) {
     EXPECT_GT(column_count_seen[1], 0);
@@ -114,6 +110,52 @@ TEST_P(LayoutOverSeeds, ObeysEverySpecConstraint) {
 
 INSTANTIATE_TEST_SUITE_P(AllEnvironments, LayoutOverSeeds,
                          ::testing::Values("SmallEmpty", "SmallColumns", "LargeColumns", "LargeDivider"));
+
+// Columns and the divider, the obstacles inside the room.
+std::vector<Obstacle> Interior(const RoomLayout& layout) {
+  std::vector<Obstacle> result = OfKind(layout, ObstacleKind::kColumn);
+  for (const Obstacle& divider : OfKind(layout, ObstacleKind::kDivider)) result.push_back(divider);
+  return result;
+}
+
+struct Overlaps {
+  int robots = 0;  // robot starts closer than its radius to a column or the divider
+  int cubes = 0;   // cube centres inside a column or the divider
+};
+
+Overlaps CountOverlaps(const std::string& env, bool spawn_clear, int seeds) {
+  EnvConfig config = PresetConfig(env);
+  config.spawn_clear_of_obstacles = spawn_clear;
+  Overlaps overlaps;
+  for (int seed = 0; seed < seeds; ++seed) {
+    Random random(seed);
+    const RoomLayout layout = GenerateRoomLayout(config, random);
+    for (const Obstacle& box : Interior(layout)) {
+      const double robot_m =
+          AxisAlignedBoxDistance(layout.robot_start.position(), {0, 0}, box.pose.position(), Half(box));
+      if (robot_m <= kRobotRadius_m) ++overlaps.robots;
+      for (const Pose2& cube : layout.cube_starts) {
+        if (AxisAlignedBoxDistance(cube.position(), {0, 0}, box.pose.position(), Half(box)) == 0) ++overlaps.cubes;
+      }
+    }
+  }
+  return overlaps;
+}
+
+// The authors draw the robot clear of the walls only, and cubes anywhere outside the receptacle:
+// in their SmallColumns a robot drawn into a column can stay wedged there for a whole episode,
+// and the non-movement rate depends on it (docs/SIMULATION.md). That is the default here too.
+TEST(Layout, StartsMayOverlapColumnsAndTheDividerAsTheAuthorsUnlessAskedToBeClear) {
+  for (const std::string env : {"SmallColumns", "LargeColumns", "LargeDivider"}) {
+    SCOPED_TRACE(env);
+    const Overlaps authors = CountOverlaps(env, /*spawn_clear=*/false, 200);
+    EXPECT_GT(authors.robots, 0);
+    EXPECT_GT(authors.cubes, 0);
+    const Overlaps clear = CountOverlaps(env, /*spawn_clear=*/true, 200);
+    EXPECT_EQ(clear.robots, 0);
+    EXPECT_EQ(clear.cubes, 0);
+  }
+}
 
 TEST(Layout, SameSeedSameLayoutAndDifferentSeedsDiffer) {
   const EnvConfig config = PresetConfig("LargeColumns");

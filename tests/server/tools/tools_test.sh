@@ -47,4 +47,15 @@ grep -q "cases.jsonl:1 needs" "$out/bad7.txt"
 printf 'not json\n' > "$out/cases.jsonl"
 [ "$(exit_code "$probe" cases --cases "$out/cases.jsonl" 2> "$out/bad8.txt")" -eq 2 ]
 grep -q "cases.jsonl:1 is not JSON" "$out/bad8.txt"
+# --set changes the preset: the same seed with the starts kept clear of obstacles is another run.
+"$probe" random --env SmallColumns --n 3 --seed 2 --set spawn_clear_of_obstacles=true > "$out/probe_clear.txt"
+[ "$(wc -l < "$out/probe_clear.txt")" -eq 3 ]
+poses() { grep -o '"robot_after":\[[^]]*\]' "$1"; }
+if [ "$(poses "$out/probe.txt")" = "$(poses "$out/probe_clear.txt")" ]; then
+  echo "--set spawn_clear_of_obstacles=true changed nothing"; exit 1
+fi
+[ "$(exit_code "$probe" random --n 1 --set no_such_key=1 2> "$out/bad9.txt")" -eq 2 ]
+grep -q "no_such_key" "$out/bad9.txt"
+[ "$(exit_code "$probe" random --n 1 --set spawn_clear_of_obstacles 2> "$out/bad10.txt")" -eq 2 ]
+grep -q "not key=value" "$out/bad10.txt"
 echo "tools test passed"
