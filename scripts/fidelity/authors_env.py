@@ -2,7 +2,7 @@
 """Runs the authors' environment (their environment.py, unmodified, with pybullet built from the
 bullet3 sources: see ../shared/anchor or docs/SIMULATION.md) and writes one JSON line per action.
 
-  authors_env.py --anchor DIR random --env SmallEmpty --n 3000 --seed 0 > steps.jsonl
+  authors_env.py --anchor DIR random --env SmallEmpty --n 3000 --seed 0 [--episode-actions K] > steps.jsonl
   authors_env.py --anchor DIR cases --env SmallEmpty --layouts 20 --actions 30 --seed 0 > cases.jsonl
 
 `random`: uniformly random actions with the paper's config of the room; a record per action
@@ -170,13 +170,16 @@ def run_random(args, out, yaml, p, environment, observer):
     observer.env = env
     rng = np.random.RandomState(args.seed)
     env.reset()
+    episode, in_episode = 0, 0
     for _ in range(args.n):
         record = step_record(p, env, observer, int(rng.randint(env.get_action_space())))
-        record['env'] = args.env
+        record.update({'env': args.env, 'episode': episode})
         fidelity_records.check_step_record(record)
         out.write(json.dumps(record) + '\n')
-        if record['done']:
+        in_episode += 1
+        if record['done'] or in_episode == args.episode_actions:
             env.reset()
+            episode, in_episode = episode + 1, 0
 
 
 def run_cases(args, out, yaml, p, environment, observer):
@@ -210,6 +213,9 @@ def main():
     random_parser.add_argument('--n', type=int, default=3000)
     random_parser.add_argument('--seed', type=int, default=0)
     random_parser.add_argument('--straight', action='store_true', help='straight-line movement (no shortest paths)')
+    random_parser.add_argument('--episode-actions', type=int, default=0,
+                               help='reset after this many actions (0: when the episode ends); many short '
+                                    'episodes measure what follows a start, such as a robot wedged in a column')
     cases_parser = sub.add_parser('cases')
     cases_parser.add_argument('--env', required=True, choices=sorted(ENVS))
     cases_parser.add_argument('--layouts', type=int, default=20)
@@ -217,6 +223,8 @@ def main():
     cases_parser.add_argument('--seed', type=int, default=0)
     cases_parser.add_argument('--straight', action='store_true', help='straight-line movement (no shortest paths)')
     args = parser.parse_args()
+    if args.mode == 'random' and args.episode_actions < 0:
+        parser.error(f'--episode-actions {args.episode_actions}: must be 0 (play each episode out) or more')
     if not (Path(args.anchor) / 'env' / 'environment.py').exists():
         parser.error(f'--anchor {args.anchor}: no env/environment.py there; build it with ../shared/anchor/build.sh')
     out, yaml, p, environment = load_authors(args.anchor)

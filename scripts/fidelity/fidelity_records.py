@@ -19,6 +19,10 @@ STEP_FIELDS = {
     'step_cpu_ms': 'process CPU time of the step',
     'robot_after': 'robot pose after the step [x_m, y_m, heading_rad]',
 }
+# Fields only `random` records have.
+RANDOM_FIELDS = {
+    'episode': 'which episode of the run (counted from 0; --episode-actions K resets after K actions)',
+}
 
 
 def check_step_record(record):
@@ -59,3 +63,13 @@ def summarize(records):
         'median_step_ms': percentile([r['step_ms'] for r in records], 50),
         'median_step_cpu_ms': percentile([r['step_cpu_ms'] for r in records], 50),
     }
+
+
+def wedged_starts(records, actions=3):
+    """Episodes whose first `actions` actions all fail to move the robot, over episodes with that many."""
+    by_episode = {}
+    for r in records:
+        by_episode.setdefault(r['episode'], []).append(r)
+    long_enough = [steps[:actions] for steps in by_episode.values() if len(steps) >= actions]
+    wedged = sum(all(step['nonmovement'] for step in steps) for steps in long_enough)
+    return wedged, len(long_enough)

@@ -37,12 +37,6 @@ constexpr int kCubeTag = 1;
 constexpr int kObstacleTag = 2;
 constexpr int kRobotTag = 3;
 constexpr int kFloorTag = 4;
-// Broadphase groups: the robot's colliders have their own, which the floor's mask leaves out. The
-// authors' robot also rests on the floor, but their fixed constraint holds its height and tilt,
-// and the floor's friction (0.49 N against the 10 N drive) never limits it: without those 8
-// contact points the trajectories match theirs as well (docs/SIMULATION.md) at a third of the
-// cost of a physics step.
-constexpr int kRobotFilter = 1 << 6;
 
 void ConfigureBulletOnce() {
   static std::once_flag once;
@@ -186,8 +180,6 @@ struct World::Bodies {
     int group = is_static ? btBroadphaseProxy::StaticFilter : btBroadphaseProxy::DefaultFilter;
     int mask =
         is_static ? btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter : btBroadphaseProxy::AllFilter;
-    if (tag == kRobotTag) group = kRobotFilter;
-    if (tag == kFloorTag) mask ^= kRobotFilter;
     world.addCollisionObject(collider.get(), group, mask);
     btMultiBodyLinkCollider* raw = collider.get();
     colliders.push_back(std::move(collider));

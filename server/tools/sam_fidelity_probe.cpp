@@ -1,6 +1,6 @@
 // Our side of the fidelity comparison with the authors' environment (scripts/fidelity/): writes
 // one JSON line per action with the fields of scripts/fidelity/fidelity_records.py.
-//   sam_fidelity_probe random --env SmallEmpty --n 3000 --seed 0 [--set key=value] > steps.jsonl
+//   sam_fidelity_probe random --env SmallEmpty --n 3000 --seed 0 [--episode-actions K] [--set key=value] > steps.jsonl
 //       uniformly random actions with the room's paper config (an episode that ends is reset)
 //   sam_fidelity_probe cases --cases cases.jsonl [--straight] [--set key=value] > results.jsonl
 //       each input line {"env", "scene" (explicit_scene.h's JSON), "action", ...} is played from
@@ -89,16 +89,24 @@ sam::sim::EnvConfig ProbeConfig(const std::string& env_name, bool straight, cons
   return config;
 }
 
-int RunRandom(const std::string& env_name, int n, std::uint64_t seed, const sam::sim::EnvConfig& config) {
+// episode_actions > 0 resets after that many actions as well as when an episode ends.
+int RunRandom(const std::string& env_name, int n, std::uint64_t seed, int episode_actions,
+              const sam::sim::EnvConfig& config) {
   Environment env(config);
   std::mt19937_64 random(seed);
   std::uniform_int_distribution<int> random_action(0, env.spec().num_actions - 1);
   env.Reset(seed);
+  int episode = 0, in_episode = 0;
   for (int s = 0; s < n; ++s) {
     Json record = StepRecord(env, random_action(random));
     record["env"] = env_name;
+    record["episode"] = episode;
     std::cout << record.dump() << '\n';
-    if (record["done"].get<bool>()) env.Reset();
+    if (record["done"].get<bool>() || ++in_episode == episode_actions) {
+      env.Reset();
+      ++episode;
+      in_episode = 0;
+    }
   }
   return sam::cli::kExitSuccess;
 }
@@ -161,6 +169,12 @@ int main(int argc, char** argv) {
   std::string cases_path;
   bool straight = false;
   random->add_flag("--straight", straight, "straight-line movement (no shortest paths)");
+  int episode_actions = 0;
+  random
+      ->add_option("--episode-actions", episode_actions,
+                   "reset after this many actions (0: when the episode ends); many short episodes measure what "
+                   "follows a start")
+      ->check(CLI::NonNegativeNumber);
   auto* cases = app.add_subcommand("cases", "replay each case's action from its scene");
   cases->add_option("--cases", cases_path, "JSON lines with env, scene and action")->required();
   cases->add_flag("--straight", straight, "straight-line movement (no shortest paths), as the cases were recorded");
@@ -172,7 +186,7 @@ int main(int argc, char** argv) {
   }
   if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   try {
-    return random->parsed() ? RunRandom(env_name, n, seed, ProbeConfig(env_name, straight, overrides))
+    return random->parsed() ? RunRandom(env_name, n, seed, episode_actions, ProbeConfig(env_name, straight, overrides))
                             : RunCases(cases_path, straight, overrides, free_run);
   } catch (const std::exception& error) {
     std::cerr << "sam_fidelity_probe: " << error.what() << "\n";

@@ -72,14 +72,45 @@ TEST(World, ATargetFifteenDegreesAheadTurnsTheRobotThreeDegreesPerStep) {
   }
 }
 
+// From rest on the floor, the first physics step moves a little less (here 0.79 mm; the authors:
+// 0.89-0.99 mm in three SmallEmpty starts), then the drive moves it exactly 1 mm a step.
 TEST(World, ATargetFiveMillimetresAheadMovesTheRobotOneMillimetrePerStep) {
   World world(testing::EmptyRoom(Pose2{-0.3, 0.0, 0.0}, {}));
+  Random random(0);
+  world.SettleUntilStill(kActionPhysicsStepLimit, random);
   for (int k = 0; k < 50; ++k) {
     const Pose2 before = world.RobotPose();
-    world.Step(Pose2{before.x_m + kMoveStep_m, before.y_m, 0.0}, kRobotDriveForce_N);
-    EXPECT_NEAR(world.RobotPose().x_m - before.x_m, 0.001, 0.00005) << "step " << k;
+    world.Step(Pose2{before.x_m + kMoveStep_m, before.y_m, before.heading_rad}, kRobotDriveForce_N);
+    const double moved_m = world.RobotPose().x_m - before.x_m;
+    if (k == 0) {
+      EXPECT_GT(moved_m, 0.0007);
+      EXPECT_LE(moved_m, 0.00105);
+    } else {
+      EXPECT_NEAR(moved_m, 0.001, 0.00005) << "step " << k;
+    }
   }
   EXPECT_NEAR(world.RobotPose().y_m, 0.0, 1e-4);
+}
+
+// The authors' starts may put the robot inside a column. Pushed down by the column and held up by
+// the floor, it stays wedged there, as theirs does (docs/SIMULATION.md, "Starts"): settling leaves
+// it in place, pressed into the floor, and the drive cannot move it.
+TEST(World, ARobotDrawnIntoAColumnStaysWedgedBetweenTheColumnAndTheFloor) {
+  const Vec2 drawn{-0.18, 0.0};
+  World world(testing::EmptyRoom(Pose2{drawn.x_m, drawn.y_m, 2.5}, {}, {testing::Column(-0.2, 0.0)}));
+  Random random(0);
+  world.SettleUntilStill(kActionPhysicsStepLimit, random);
+  EXPECT_LT(Distance(world.RobotPose().position(), drawn), 0.005);
+  EXPECT_LT(world.RobotHeight_m(), -0.002) << "pressed into the floor";
+  double moved_m = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    const Pose2 before = world.RobotPose();
+    world.Step(Pose2{before.x_m + kMoveStep_m * std::cos(before.heading_rad),
+                     before.y_m + kMoveStep_m * std::sin(before.heading_rad), before.heading_rad},
+               kRobotDriveForce_N);
+    moved_m += Distance(world.RobotPose().position(), before.position());
+  }
+  EXPECT_LT(moved_m, 0.002) << "20 physics steps of driving ahead, free, move 20 mm";
 }
 
 TEST(World, ACubeAtRestSleepsAndWakesWhenPushed) {
