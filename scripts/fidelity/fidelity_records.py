@@ -19,10 +19,6 @@ STEP_FIELDS = {
     'step_cpu_ms': 'process CPU time of the step',
     'robot_after': 'robot pose after the step [x_m, y_m, heading_rad]',
 }
-# Fields only `random` records have.
-RANDOM_FIELDS = {
-    'episode': 'which episode of the run (counted from 0; --episode-actions K resets after K actions)',
-}
 
 
 def check_step_record(record):
@@ -66,7 +62,9 @@ def summarize(records):
 
 
 def wedged_starts(records, actions=3):
-    """Episodes whose first `actions` actions all fail to move the robot, over episodes with that many."""
+    """Episodes whose first `actions` actions all fail to move the robot, over episodes with that many.
+    Reads `random` records, whose 'episode' field counts the run's episodes from 0 (with
+    --episode-actions K, each episode is at most K actions)."""
     by_episode = {}
     for r in records:
         by_episode.setdefault(r['episode'], []).append(r)

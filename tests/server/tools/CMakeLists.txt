@@ -2,3 +2,7 @@
 # sam_fidelity_probe's JSON.
 add_test(NAME sim.tools COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_test.sh
          $<TARGET_FILE:sam_env_tool> $<TARGET_FILE:sam_bench_env> $<TARGET_FILE:sam_fidelity_probe>)
+
+# The fidelity statistics (scripts/fidelity/fidelity_records.py) on our probe's records.
+add_test(NAME sim.fidelity_records
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fidelity_records_test.py $<TARGET_FILE:sam_fidelity_probe>)
