@@ -167,11 +167,9 @@ void ApplyYamlFile(LearnerConfig& config, const std::string& path) {
 
 void ApplyOverrides(LearnerConfig& config, const std::vector<std::string>& key_equals_value) {
   for (const auto& item : key_equals_value) {
-    const auto equals = item.find('=');
-    if (equals == std::string::npos || equals == 0) {
-      throw LearnerConfigError("--set '" + item + "': expected key=value");
-    }
-    SetKey(config, item.substr(0, equals), item.substr(equals + 1), "--set " + item);
+    const std::optional<sim::KeyValueText> split = sim::SplitKeyValueText(item);
+    if (!split) throw LearnerConfigError("--set '" + item + "': expected key=value");
+    SetKey(config, split->key, split->value, "--set " + item);
   }
 }
 

@@ -115,4 +115,17 @@ inline std::string JoinNames(const std::vector<std::string>& names) {
   return joined;
 }
 
+// A --set flag's "key=value", split at its first '=' (the value may hold more of them, or none);
+// nullopt when there is no '=' or no key before it. The one split of every tool's --set.
+struct KeyValueText {
+  std::string key;
+  std::string value;
+};
+
+inline std::optional<KeyValueText> SplitKeyValueText(std::string_view text) {
+  const std::size_t equals = text.find('=');
+  if (equals == std::string_view::npos || equals == 0) return std::nullopt;
+  return KeyValueText{std::string(text.substr(0, equals)), std::string(text.substr(equals + 1))};
+}
+
 }  // namespace sam::sim

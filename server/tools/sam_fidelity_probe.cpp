@@ -15,6 +15,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -25,6 +26,7 @@
 #include "server/sim/environment.h"
 #include "server/sim/explicit_scene.h"
 #include "server/sim/geometry.h"
+#include "server/sim/text_values.h"
 
 namespace {
 
@@ -79,11 +81,11 @@ sam::sim::EnvConfig ProbeConfig(const std::string& env_name, bool straight, cons
   sam::sim::EnvConfig config = sam::sim::PresetConfig(env_name);
   if (straight) config.use_shortest_path_movement = false;
   for (const std::string& key_value : overrides) {
-    const std::size_t equals = key_value.find('=');
-    if (equals == std::string::npos) {
-      throw std::invalid_argument("--set " + key_value + " is not key=value (keys: sam_learner --list-keys)");
+    const std::optional<sam::sim::KeyValueText> split = sam::sim::SplitKeyValueText(key_value);
+    if (!split) {
+      throw std::invalid_argument("--set '" + key_value + "': expected key=value (keys: sam_learner --list-keys)");
     }
-    sam::sim::SetConfigValue(config, key_value.substr(0, equals), key_value.substr(equals + 1));
+    sam::sim::SetConfigValue(config, split->key, split->value);
   }
   sam::sim::ValidateConfig(config);
   return config;

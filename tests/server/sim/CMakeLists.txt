@@ -18,6 +18,7 @@ add_executable(sam_server_sim_tests
   shortest_path_field_test.cpp
   state_test.cpp
   step_bookkeeping_test.cpp
+  text_values_test.cpp
   world_test.cpp)
 target_include_directories(sam_server_sim_tests PRIVATE ${SAM_SOURCE_ROOT})
 target_link_libraries(sam_server_sim_tests PRIVATE sam_sim sam_pictures GTest::gtest GTest::gtest_main)

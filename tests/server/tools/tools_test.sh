@@ -57,5 +57,7 @@ fi
 [ "$(exit_code "$probe" random --n 1 --set no_such_key=1 2> "$out/bad9.txt")" -eq 2 ]
 grep -q "no_such_key" "$out/bad9.txt"
 [ "$(exit_code "$probe" random --n 1 --set spawn_clear_of_obstacles 2> "$out/bad10.txt")" -eq 2 ]
-grep -q "not key=value" "$out/bad10.txt"
+grep -q "expected key=value" "$out/bad10.txt"
+[ "$(exit_code "$probe" random --n 1 --set =true 2> "$out/bad11.txt")" -eq 2 ]
+grep -q "expected key=value" "$out/bad11.txt"
 echo "tools test passed"
