@@ -16,6 +16,7 @@ add_library(sam_sim
   local_crop.cpp
   overhead_map.cpp
   path_simplification.cpp
+  multibody_row_solver.cpp
   rewards.cpp
   step_bookkeeping.cpp
   shortest_path_field.cpp

@@ -15,6 +15,7 @@
 
 #include "server/sim/constants.h"
 #include "server/sim/environment.h"
+#include "server/sim/multibody_row_solver.h"
 
 // The broadphase's AABB padding, a process-wide Bullet global; pybullet sets it to 0 at reset.
 extern btScalar gDbvtMargin;
@@ -129,7 +130,7 @@ struct World::Bodies {
   btCollisionDispatcher dispatcher{&collision_configuration};
   btHashedOverlappingPairCache pair_cache;
   btDbvtBroadphase broadphase{&pair_cache};
-  btMultiBodyConstraintSolver solver;
+  MultiBodyRowSolver solver;
   MultiBodyWorld world{&dispatcher, &broadphase, &solver, &collision_configuration};
 
   double room_length_m = 0.0;

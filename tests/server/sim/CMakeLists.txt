@@ -12,6 +12,7 @@ add_executable(sam_server_sim_tests
   explicit_scene_test.cpp
   layout_test.cpp
   local_crop_test.cpp
+  multibody_row_solver_test.cpp
   overhead_map_test.cpp
   path_simplification_test.cpp
   rewards_test.cpp
@@ -21,5 +22,5 @@ add_executable(sam_server_sim_tests
   text_values_test.cpp
   world_test.cpp)
 target_include_directories(sam_server_sim_tests PRIVATE ${SAM_SOURCE_ROOT})
-target_link_libraries(sam_server_sim_tests PRIVATE sam_sim sam_pictures GTest::gtest GTest::gtest_main)
+target_link_libraries(sam_server_sim_tests PRIVATE sam_sim sam_pictures PkgConfig::BULLET_FLOAT64 GTest::gtest GTest::gtest_main)
 gtest_discover_tests(sam_server_sim_tests TEST_PREFIX "sim." DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,242 @@
+#include "server/sim/multibody_row_solver.h"
+
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+
+#include <cmath>
+
+namespace sam::sim {
+namespace {
+
+// Summed in index order from 0, as Bullet sums it (no reassociation: the same bits).
+inline btScalar Dot(const btScalar* a, const btScalar* b, int n) {
+  btScalar sum = 0;
+  for (int i = 0; i < n; ++i) sum += a[i] * b[i];
+  return sum;
+}
+
+inline void AddScaled(btScalar* target, const btScalar* direction, btScalar scale, int n) {
+  for (int i = 0; i < n; ++i) target[i] += direction[i] * scale;
+}
+
+inline int DofsOf(const btMultiBody* body) { return body->getNumDofs() + 6; }
+
+// A row's impulse sum clamped to [lower, upper]; `delta` becomes the change actually applied.
+inline void Clamp(const btMultiBodySolverConstraint& row, btScalar sum, btScalar& delta) {
+  if (sum < row.m_lowerLimit) {
+    delta = row.m_lowerLimit - row.m_appliedImpulse;
+    row.m_appliedImpulse = row.m_lowerLimit;
+  } else if (sum > row.m_upperLimit) {
+    delta = row.m_upperLimit - row.m_appliedImpulse;
+    row.m_appliedImpulse = row.m_upperLimit;
+  } else {
+    row.m_appliedImpulse = sum;
+  }
+}
+
+// Clamped to [-bound, bound], bound >= 0.
+inline void ClampSymmetric(const btMultiBodySolverConstraint& row, btScalar sum, btScalar bound, btScalar& delta) {
+  if (sum < -bound) {
+    delta = -bound - row.m_appliedImpulse;
+    row.m_appliedImpulse = -bound;
+  } else if (sum > bound) {
+    delta = bound - row.m_appliedImpulse;
+    row.m_appliedImpulse = bound;
+  } else {
+    row.m_appliedImpulse = sum;
+  }
+}
+
+}  // namespace
+
+// One end of a row: a multibody (its Jacobian and velocity-change entries) or a rigid body.
+struct MultiBodyRowSolver::RowSide {
+  btMultiBody* multibody;
+  int jacobian_index;
+  int velocity_index;
+  int solver_body;
+  const btVector3& normal;
+  const btVector3& relpos_cross_normal;
+  const btVector3& angular_component;
+};
+
+inline MultiBodyRowSolver::RowSide MultiBodyRowSolver::SideA(const btMultiBodySolverConstraint& row) {
+  return {row.m_multiBodyA,     row.m_jacAindex,          row.m_deltaVelAindex,    row.m_solverBodyIdA,
+          row.m_contactNormal1, row.m_relpos1CrossNormal, row.m_angularComponentA};
+}
+
+inline MultiBodyRowSolver::RowSide MultiBodyRowSolver::SideB(const btMultiBodySolverConstraint& row) {
+  return {row.m_multiBodyB,     row.m_jacBindex,          row.m_deltaVelBindex,    row.m_solverBodyIdB,
+          row.m_contactNormal2, row.m_relpos2CrossNormal, row.m_angularComponentB};
+}
+
+[[gnu::always_inline]] inline btScalar MultiBodyRowSolver::VelocityChange(const RowSide& side) {
+  if (side.multibody != nullptr) {
+    return Dot(&m_data.m_jacobians[side.jacobian_index], &m_data.m_deltaVelocities[side.velocity_index],
+               DofsOf(side.multibody));
+  }
+  if (side.solver_body >= 0) {
+    btSolverBody& body = m_tmpSolverBodyPool[side.solver_body];
+    return btScalar(0) + (side.normal.dot(body.internalGetDeltaLinearVelocity()) +
+                          side.relpos_cross_normal.dot(body.internalGetDeltaAngularVelocity()));
+  }
+  return 0;
+}
+
+[[gnu::always_inline]] inline void MultiBodyRowSolver::ApplyImpulse(const RowSide& side, btScalar impulse) {
+  if (side.multibody != nullptr) {
+    const btScalar* unit_response = &m_data.m_deltaVelocitiesUnitImpulse[side.jacobian_index];
+    AddScaled(&m_data.m_deltaVelocities[side.velocity_index], unit_response, impulse, DofsOf(side.multibody));
+    // Bullet is built with DIRECTLY_UPDATE_VELOCITY_DURING_SOLVER_ITERATIONS: the multibody's own
+    // velocity change is kept up to date with the solver's copy.
+    side.multibody->applyDeltaVeeMultiDof2(unit_response, impulse);
+  } else if (side.solver_body >= 0) {
+    btSolverBody& body = m_tmpSolverBodyPool[side.solver_body];
+    body.internalApplyImpulse(side.normal * body.internalGetInvMass(), side.angular_component, impulse);
+  }
+}
+
+[[gnu::always_inline]] inline void MultiBodyRowSolver::ApplyImpulse(const btMultiBodySolverConstraint& row, btScalar impulse) {
+  ApplyImpulse(SideA(row), impulse);
+  ApplyImpulse(SideB(row), impulse);
+}
+
+[[gnu::always_inline]] inline btScalar MultiBodyRowSolver::UnclampedSum(const btMultiBodySolverConstraint& row, btScalar& delta) {
+  const btScalar change_a = VelocityChange(SideA(row));
+  const btScalar change_b = VelocityChange(SideB(row));
+  delta = row.m_rhs - btScalar(row.m_appliedImpulse) * row.m_cfm;
+  delta -= change_a * row.m_jacDiagABInv;
+  delta -= change_b * row.m_jacDiagABInv;
+  return btScalar(row.m_appliedImpulse) + delta;
+}
+
+inline void MultiBodyRowSolver::MarkVelocitiesChanged(const btMultiBodySolverConstraint& row) {
+  if (row.m_multiBodyA != nullptr) row.m_multiBodyA->setPosUpdated(false);
+  if (row.m_multiBodyB != nullptr) row.m_multiBodyB->setPosUpdated(false);
+}
+
+inline btScalar MultiBodyRowSolver::ResolveRow(const btMultiBodySolverConstraint& row) {
+  btScalar delta = 0;
+  const btScalar sum = UnclampedSum(row, delta);
+  Clamp(row, sum, delta);
+  ApplyImpulse(row, delta);
+  return delta / row.m_jacDiagABInv;
+}
+
+inline btScalar MultiBodyRowSolver::ResolveFrictionPair(const btMultiBodySolverConstraint& first,
+                                                 const btMultiBodySolverConstraint& second) {
+  btScalar delta_second = 0;
+  const btScalar sum_second = UnclampedSum(second, delta_second);
+  btScalar delta_first = 0;
+  const btScalar sum_first = UnclampedSum(first, delta_first);
+
+  const btScalar magnitude_sq = sum_first * sum_first + sum_second * sum_second;
+  if (magnitude_sq >= first.m_lowerLimit * second.m_lowerLimit) {
+    // Outside the cone (the limits are -mu N): both rows are scaled back onto it along the
+    // direction of the pair's impulse. Bullet takes that direction's sine and cosine as
+    // sin(atan2(first, second)) and cos(...); the quotients below are the same numbers to a
+    // rounding, at a fraction of the cost (atan2 of (0, 0) is 0: sine 0, cosine 1).
+    btScalar sine = 0, cosine = 1;
+    if (cone_clip_ == ConeClip::kBulletsTrigonometry) {
+      const btScalar angle = std::atan2(sum_first, sum_second);
+      sine = std::sin(angle);
+      cosine = std::cos(angle);
+    } else if (magnitude_sq > 0) {
+      const btScalar magnitude = std::sqrt(magnitude_sq);
+      sine = sum_first / magnitude;
+      cosine = sum_second / magnitude;
+    }
+    const btScalar first_bound = std::abs(first.m_lowerLimit * sine);
+    const btScalar second_bound = std::abs(second.m_lowerLimit * cosine);
+    ClampSymmetric(first, sum_first, first_bound, delta_first);
+    ClampSymmetric(second, sum_second, second_bound, delta_second);
+  } else {
+    first.m_appliedImpulse = sum_first;
+    second.m_appliedImpulse = sum_second;
+  }
+  ApplyImpulse(first, delta_first);
+  ApplyImpulse(second, delta_second);
+  return delta_first / first.m_jacDiagABInv + delta_second / second.m_jacDiagABInv;
+}
+
+btScalar MultiBodyRowSolver::solveSingleIteration(int iteration, btCollisionObject** bodies, int num_bodies,
+                                                  btPersistentManifold** manifolds, int num_manifolds,
+                                                  btTypedConstraint** constraints, int num_constraints,
+                                                  const btContactSolverInfo& info, btIDebugDraw* debug) {
+  // Rows between rigid bodies (a room has none; kept for any that come).
+  btScalar residual_sq = btSequentialImpulseConstraintSolver::solveSingleIteration(
+      iteration, bodies, num_bodies, manifolds, num_manifolds, constraints, num_constraints, info, debug);
+
+  // Joint and drive rows, alternating their order from one iteration to the next.
+  btScalar non_contact_sq = 0;
+  const int num_non_contact = m_multiBodyNonContactConstraints.size();
+  for (int inner = 0; inner < info.m_numNonContactInnerIterations; ++inner) {
+    non_contact_sq = 0;
+    for (int j = 0; j < num_non_contact; ++j) {
+      const int index = (iteration & 1) != 0 ? j : num_non_contact - 1 - j;
+      const btMultiBodySolverConstraint& row = m_multiBodyNonContactConstraints[index];
+      const btScalar residual = ResolveRow(row);
+      non_contact_sq = btMax(non_contact_sq, residual * residual);
+      MarkVelocitiesChanged(row);
+    }
+  }
+  residual_sq = btMax(residual_sq, non_contact_sq);
+
+  const bool iterate = iteration < info.m_numIterations;
+  for (int j = 0; j < m_multiBodyNormalContactConstraints.size(); ++j) {
+    const btMultiBodySolverConstraint& row = m_multiBodyNormalContactConstraints[j];
+    const btScalar residual = iterate ? ResolveRow(row) : btScalar(0);
+    residual_sq = btMax(residual_sq, residual * residual);
+    MarkVelocitiesChanged(row);
+  }
+  if (!iterate) return residual_sq;
+
+  // A friction row's limits follow the impulse of its contact's normal row: +-(mu x impulse).
+  auto normal_impulse_of = [this](const btMultiBodySolverConstraint& row) {
+    return btScalar(m_multiBodyNormalContactConstraints[row.m_frictionIndex].m_appliedImpulse);
+  };
+  auto set_limits = [](btMultiBodySolverConstraint& row, btScalar normal_impulse) {
+    row.m_lowerLimit = -(row.m_friction * normal_impulse);
+    row.m_upperLimit = row.m_friction * normal_impulse;
+  };
+  // Rows resolved one at a time, while their contact presses.
+  auto resolve_single_rows = [&](btMultiBodyConstraintArray& rows) {
+    for (int j = 0; j < rows.size(); ++j) {
+      btMultiBodySolverConstraint& row = rows[j];
+      const btScalar normal_impulse = normal_impulse_of(row);
+      if (normal_impulse <= 0) continue;
+      set_limits(row, normal_impulse);
+      const btScalar residual = ResolveRow(row);
+      residual_sq = btMax(residual_sq, residual * residual);
+      MarkVelocitiesChanged(row);
+    }
+  };
+  // Rows stored in pairs (the two directions of one contact), clipped together to the cone.
+  auto resolve_row_pairs = [&](btMultiBodyConstraintArray& rows, bool only_while_pressing) {
+    for (int j = 0; j + 1 < rows.size(); j += 2) {
+      btMultiBodySolverConstraint& first = rows[j];
+      btMultiBodySolverConstraint& second = rows[j + 1];
+      const btScalar normal_impulse = normal_impulse_of(first);
+      if (only_while_pressing && normal_impulse <= 0) continue;
+      if (first.m_frictionIndex != second.m_frictionIndex) continue;
+      set_limits(first, normal_impulse);
+      set_limits(second, normal_impulse);
+      const btScalar residual = ResolveFrictionPair(first, second);
+      residual_sq = btMax(residual_sq, residual * residual);
+      MarkVelocitiesChanged(first);
+      MarkVelocitiesChanged(second);
+    }
+  };
+  const bool cone_friction = (info.m_solverMode & SOLVER_USE_2_FRICTION_DIRECTIONS) != 0 &&
+                             (info.m_solverMode & SOLVER_DISABLE_IMPLICIT_CONE_FRICTION) == 0;
+  if (!cone_friction) {
+    resolve_single_rows(m_multiBodyFrictionContactConstraints);
+    return residual_sq;
+  }
+  resolve_single_rows(m_multiBodySpinningFrictionContactConstraints);
+  resolve_row_pairs(m_multiBodyTorsionalFrictionContactConstraints, /*only_while_pressing=*/true);
+  // Bullet clips sliding friction even where the contact no longer presses (limits of zero).
+  resolve_row_pairs(m_multiBodyFrictionContactConstraints, /*only_while_pressing=*/false);
+  return residual_sq;
+}
+
+}  // namespace sam::sim

@@ -1,0 +1,50 @@
+// Bullet's btMultiBodyConstraintSolver with its iterations (solveSingleIteration) rewritten for
+// speed, measured on the same scenes (docs/BENCHMARKS.md): 11% less CPU an action in every room.
+// - Row by row in Bullet 3.24's order, with its arithmetic in its order, but compiled here where
+//   the row functions inline: Debian's shared library calls them, and applyDeltaVee, out of line
+//   for every row. With ConeClip::kBulletsTrigonometry that alone is Bullet's solver bit for bit
+//   (every golden hash held) and saves 4%.
+// - A sliding contact's two friction rows are clipped to the friction cone (pybullet's implicit
+//   cone friction) by sum / magnitude where Bullet takes sin and cos of atan2 of the same sums:
+//   the same projection, rounded differently (1e-16 relative), without three libm calls per row
+//   pair and iteration (8-10% of a SmallEmpty step in perf). That is what the world uses.
+// Only the iterations change; Bullet sets the rows up, warm-starts and writes back as before.
+#pragma once
+
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+
+namespace sam::sim {
+
+class MultiBodyRowSolver final : public btMultiBodyConstraintSolver {
+ public:
+  enum class ConeClip {
+    kQuotients,            // sum / magnitude: what the world uses
+    kBulletsTrigonometry,  // sin and cos of atan2, as Bullet: Bullet's solver bit for bit (tests)
+  };
+  explicit MultiBodyRowSolver(ConeClip cone_clip = ConeClip::kQuotients) : cone_clip_(cone_clip) {}
+
+ protected:
+  btScalar solveSingleIteration(int iteration, btCollisionObject** bodies, int num_bodies,
+                                btPersistentManifold** manifolds, int num_manifolds, btTypedConstraint** constraints,
+                                int num_constraints, const btContactSolverInfo& info, btIDebugDraw* debug) override;
+
+ private:
+  struct RowSide;
+  static RowSide SideA(const btMultiBodySolverConstraint& row);
+  static RowSide SideB(const btMultiBodySolverConstraint& row);
+  // The change of the row's relative velocity that the impulses so far have made at one end.
+  btScalar VelocityChange(const RowSide& side);
+  void ApplyImpulse(const RowSide& side, btScalar impulse);
+  void ApplyImpulse(const btMultiBodySolverConstraint& row, btScalar impulse);
+  // The unclamped impulse sum of a row after this iteration's correction; `delta` its change.
+  btScalar UnclampedSum(const btMultiBodySolverConstraint& row, btScalar& delta);
+  // One row clamped to its limits; returns the row's velocity error, as Bullet's residual.
+  btScalar ResolveRow(const btMultiBodySolverConstraint& row);
+  // A contact's two friction rows clamped together to the friction cone.
+  btScalar ResolveFrictionPair(const btMultiBodySolverConstraint& first, const btMultiBodySolverConstraint& second);
+  static void MarkVelocitiesChanged(const btMultiBodySolverConstraint& row);
+
+  ConeClip cone_clip_;
+};
+
+}  // namespace sam::sim
