@@ -60,12 +60,12 @@ struct MultiBodyRowSolver::RowSide {
 };
 
 inline MultiBodyRowSolver::RowSide MultiBodyRowSolver::SideA(const btMultiBodySolverConstraint& row) {
-  return {row.m_multiBodyA,     row.m_jacAindex,          row.m_deltaVelAindex,    row.m_solverBodyIdA,
+  return {row.m_multiBodyA,     row.m_jacAindex,          row.m_deltaVelAindex,   row.m_solverBodyIdA,
           row.m_contactNormal1, row.m_relpos1CrossNormal, row.m_angularComponentA};
 }
 
 inline MultiBodyRowSolver::RowSide MultiBodyRowSolver::SideB(const btMultiBodySolverConstraint& row) {
-  return {row.m_multiBodyB,     row.m_jacBindex,          row.m_deltaVelBindex,    row.m_solverBodyIdB,
+  return {row.m_multiBodyB,     row.m_jacBindex,          row.m_deltaVelBindex,   row.m_solverBodyIdB,
           row.m_contactNormal2, row.m_relpos2CrossNormal, row.m_angularComponentB};
 }
 
@@ -95,12 +95,14 @@ inline MultiBodyRowSolver::RowSide MultiBodyRowSolver::SideB(const btMultiBodySo
   }
 }
 
-[[gnu::always_inline]] inline void MultiBodyRowSolver::ApplyImpulse(const btMultiBodySolverConstraint& row, btScalar impulse) {
+[[gnu::always_inline]] inline void MultiBodyRowSolver::ApplyImpulse(const btMultiBodySolverConstraint& row,
+                                                                    btScalar impulse) {
   ApplyImpulse(SideA(row), impulse);
   ApplyImpulse(SideB(row), impulse);
 }
 
-[[gnu::always_inline]] inline btScalar MultiBodyRowSolver::UnclampedSum(const btMultiBodySolverConstraint& row, btScalar& delta) {
+[[gnu::always_inline]] inline btScalar MultiBodyRowSolver::UnclampedSum(const btMultiBodySolverConstraint& row,
+                                                                        btScalar& delta) {
   const btScalar change_a = VelocityChange(SideA(row));
   const btScalar change_b = VelocityChange(SideB(row));
   delta = row.m_rhs - btScalar(row.m_appliedImpulse) * row.m_cfm;
@@ -123,7 +125,7 @@ inline btScalar MultiBodyRowSolver::ResolveRow(const btMultiBodySolverConstraint
 }
 
 inline btScalar MultiBodyRowSolver::ResolveFrictionPair(const btMultiBodySolverConstraint& first,
-                                                 const btMultiBodySolverConstraint& second) {
+                                                        const btMultiBodySolverConstraint& second) {
   btScalar delta_second = 0;
   const btScalar sum_second = UnclampedSum(second, delta_second);
   btScalar delta_first = 0;
@@ -163,8 +165,9 @@ btScalar MultiBodyRowSolver::solveSingleIteration(int iteration, btCollisionObje
                                                   btTypedConstraint** constraints, int num_constraints,
                                                   const btContactSolverInfo& info, btIDebugDraw* debug) {
   // Rows between rigid bodies (a room has none; kept for any that come).
-  btScalar residual_sq = btSequentialImpulseConstraintSolver::solveSingleIteration(
-      iteration, bodies, num_bodies, manifolds, num_manifolds, constraints, num_constraints, info, debug);
+  btScalar residual_sq =
+      btSequentialImpulseConstraintSolver::solveSingleIteration(iteration, bodies, num_bodies, manifolds, num_manifolds,
+                                                                constraints, num_constraints, info, debug);
 
   // Joint and drive rows, alternating their order from one iteration to the next.
   btScalar non_contact_sq = 0;

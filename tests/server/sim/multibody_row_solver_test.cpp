@@ -31,8 +31,8 @@ class SlidingCubes {
     world_.getSolverInfo().m_numIterations = 50;
     world_.getSolverInfo().m_leastSquaresResidualThreshold = 1e-7;
     AddBody(new btBoxShape(btVector3(2, 2, 0.5)), 0, btVector3(0, 0, -0.5), 1.0);
-    free_cube_ = AddBody(new btBoxShape(btVector3(kCubeHalfWidth_m, kCubeHalfWidth_m, kCubeHalfWidth_m)),
-                         kCubeMass_kg, btVector3(0, 0, kCubeHalfWidth_m), 0.5);
+    free_cube_ = AddBody(new btBoxShape(btVector3(kCubeHalfWidth_m, kCubeHalfWidth_m, kCubeHalfWidth_m)), kCubeMass_kg,
+                         btVector3(0, 0, kCubeHalfWidth_m), 0.5);
     free_cube_->setBaseVel(btVector3(initial_speed_mps, 0.3 * initial_speed_mps, 0));
     free_cube_->setBaseOmega(btVector3(0, 0, 2));
     dragged_cube_ = AddBody(new btBoxShape(btVector3(kCubeHalfWidth_m, kCubeHalfWidth_m, kCubeHalfWidth_m)),
