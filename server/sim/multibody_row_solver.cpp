@@ -48,6 +48,10 @@ inline void ClampSymmetric(const btMultiBodySolverConstraint& row, btScalar sum,
 
 }  // namespace
 
+// The members below are `inline`, the hottest always_inline: sam_sim is built -fPIC, where GCC
+// does not inline an ordinary member function (it could be interposed), and as calls they cost
+// more than the friction cone's trigonometry saves (docs/BENCHMARKS.md: 1.07 of Bullet's time).
+
 // One end of a row: a multibody (its Jacobian and velocity-change entries) or a rigid body.
 struct MultiBodyRowSolver::RowSide {
   btMultiBody* multibody;
