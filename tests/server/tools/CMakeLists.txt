@@ -6,3 +6,7 @@ add_test(NAME sim.tools COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_test.sh
 # The fidelity statistics (scripts/fidelity/fidelity_records.py) on our probe's records.
 add_test(NAME sim.fidelity_records
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fidelity_records_test.py $<TARGET_FILE:sam_fidelity_probe>)
+
+# Two builds on the same recorded cases (scripts/fidelity/compare_builds.py), here one build twice.
+add_test(NAME sim.compare_builds
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_builds_test.py $<TARGET_FILE:sam_fidelity_probe>)
