@@ -20,27 +20,16 @@ inline void AddScaled(btScalar* target, const btScalar* direction, btScalar scal
 
 inline int DofsOf(const btMultiBody* body) { return body->getNumDofs() + 6; }
 
-// A row's impulse sum clamped to [lower, upper]; `delta` becomes the change actually applied.
-inline void Clamp(const btMultiBodySolverConstraint& row, btScalar sum, btScalar& delta) {
-  if (sum < row.m_lowerLimit) {
-    delta = row.m_lowerLimit - row.m_appliedImpulse;
-    row.m_appliedImpulse = row.m_lowerLimit;
-  } else if (sum > row.m_upperLimit) {
-    delta = row.m_upperLimit - row.m_appliedImpulse;
-    row.m_appliedImpulse = row.m_upperLimit;
-  } else {
-    row.m_appliedImpulse = sum;
-  }
-}
-
-// Clamped to [-bound, bound], bound >= 0.
-inline void ClampSymmetric(const btMultiBodySolverConstraint& row, btScalar sum, btScalar bound, btScalar& delta) {
-  if (sum < -bound) {
-    delta = -bound - row.m_appliedImpulse;
-    row.m_appliedImpulse = -bound;
-  } else if (sum > bound) {
-    delta = bound - row.m_appliedImpulse;
-    row.m_appliedImpulse = bound;
+// A row's impulse sum clamped to [lower, upper], as Bullet clamps it; `delta` becomes the change
+// actually applied.
+inline void ClampTo(const btMultiBodySolverConstraint& row, btScalar sum, btScalar lower, btScalar upper,
+                    btScalar& delta) {
+  if (sum < lower) {
+    delta = lower - row.m_appliedImpulse;
+    row.m_appliedImpulse = lower;
+  } else if (sum > upper) {
+    delta = upper - row.m_appliedImpulse;
+    row.m_appliedImpulse = upper;
   } else {
     row.m_appliedImpulse = sum;
   }
@@ -123,7 +112,7 @@ inline void MultiBodyRowSolver::MarkVelocitiesChanged(const btMultiBodySolverCon
 inline btScalar MultiBodyRowSolver::ResolveRow(const btMultiBodySolverConstraint& row) {
   btScalar delta = 0;
   const btScalar sum = UnclampedSum(row, delta);
-  Clamp(row, sum, delta);
+  ClampTo(row, sum, row.m_lowerLimit, row.m_upperLimit, delta);
   ApplyImpulse(row, delta);
   return delta / row.m_jacDiagABInv;
 }
@@ -153,8 +142,8 @@ inline btScalar MultiBodyRowSolver::ResolveFrictionPair(const btMultiBodySolverC
     }
     const btScalar first_bound = std::abs(first.m_lowerLimit * sine);
     const btScalar second_bound = std::abs(second.m_lowerLimit * cosine);
-    ClampSymmetric(first, sum_first, first_bound, delta_first);
-    ClampSymmetric(second, sum_second, second_bound, delta_second);
+    ClampTo(first, sum_first, -first_bound, first_bound, delta_first);
+    ClampTo(second, sum_second, -second_bound, second_bound, delta_second);
   } else {
     first.m_appliedImpulse = sum_first;
     second.m_appliedImpulse = sum_second;
