@@ -12,11 +12,14 @@ for every room, the authors' side through authors_env.py and ours through sam_fi
    --layouts layouts (straight-line movement, so that the plan does not depend on what the robot
    has mapped); before every action their scene (obstacles, robot and cube poses) is recorded,
    and ours plays the same action from exactly that scene. Per action: the difference of the
-   robot's end pose and of the physics steps taken.
+   robot's end pose and of the physics steps taken. Then the step times of both sides on those
+   same cases, with the speed-up for the same work (marked where --reuse kept the authors' file,
+   so that their times are not from this run).
 2. Statistics: --n uniformly random actions with each room's paper config on each side (their
    layouts and ours are drawn independently), for each of --seeds seeds; the table of
    fidelity_records.summarize() over the pooled records of each side, and with several seeds the
-   spread of each figure between seeds (a rare event's rate moves by more than 10% between them).
+   spread of each figure between seeds (a rare event's rate moves by more than 10% between them),
+   and each event rate's difference in standard errors of the difference.
 
 Prints Markdown (the tables that go into docs/SIMULATION.md) and writes every record under --out.
 --reuse keeps record files that already exist there (the authors' side is slow: ~0.1 s a step).
@@ -45,14 +48,16 @@ NO_CUBE_CONTACT_M = 1e-4  # an action moved no cube by more than this in the aut
 
 
 def run_to_file(command, path, reuse):
+    """Runs command with its output in path; returns False where --reuse kept an earlier file."""
     if reuse and path.exists() and path.stat().st_size > 0:
-        return
+        return False
     tmp = path.with_suffix('.partial')
     with open(tmp, 'w') as out:
         result = subprocess.run(command, stdout=out, stderr=subprocess.PIPE, text=True)
     if result.returncode != 0:
         sys.exit(f'compare.py: {" ".join(map(str, command))} failed ({result.returncode}):\n{result.stderr[-2000:]}')
     os.replace(tmp, path)
+    return True
 
 
 def read_records(path):
@@ -112,6 +117,23 @@ def trajectory_summary(rows):
     }
 
 
+def speed_summary(authors, ours):
+    """Step times on the same cases: each side played the same actions from the same scenes, so the
+    ratio of the CPU totals is a ratio for the same work."""
+    by_key = {(r['layout'], r['index']): r for r in ours}
+    pairs = [(by_key[(r['layout'], r['index'])], r) for r in authors]
+    mine_cpu = [m['step_cpu_ms'] for m, _ in pairs]
+    their_cpu = [t['step_cpu_ms'] for _, t in pairs]
+    return {
+        'cases': len(pairs),
+        'median_step_cpu_ms': (statistics.median(mine_cpu), statistics.median(their_cpu)),
+        'median_step_ms': (statistics.median(m['step_ms'] for m, _ in pairs),
+                           statistics.median(t['step_ms'] for _, t in pairs)),
+        'speedup_total_cpu': sum(their_cpu) / sum(mine_cpu),
+        'speedup_median_cpu': statistics.median(their_cpu) / statistics.median(mine_cpu),
+    }
+
+
 def ratio_ok(ours, theirs):
     return theirs != 0 and abs(ours - theirs) <= STATISTIC_TOLERANCE * abs(theirs)
 
@@ -122,6 +144,41 @@ def figure_agrees(key, ours, theirs):
     if key == 'cubes_per_100_steps':
         return abs(ours[key] - theirs[key]) <= 2 * theirs['cubes_per_100_steps_se']
     return ratio_ok(ours[key], theirs[key])
+
+
+EVENT_RATES = [('collision rate', 'collision_rate'), ('cubes delivered per 100 steps', 'cubes_per_100_steps'),
+               ('non-movement rate', 'nonmovement_rate')]
+
+
+def difference_z(key, ours, theirs):
+    """(ours - theirs) in standard errors of the difference, for an event rate: the binomial standard
+    error of a rate, the per-step one of cubes per 100 steps. Successive actions of an episode are not
+    independent, so this is a guide to what the noise allows, not an exact test."""
+    def se(summary):
+        if key == 'cubes_per_100_steps':
+            return summary['cubes_per_100_steps_se']
+        rate = summary[key]
+        return math.sqrt(rate * (1 - rate) / summary['actions'])
+
+    spread = math.hypot(se(ours), se(theirs))
+    return (ours[key] - theirs[key]) / spread if spread > 0 else float('nan')
+
+
+def print_speed(speeds):
+    print('\n## Step time on the same cases, side by side\n')
+    print('Each side played the trajectory cases above: the same actions from the same scenes, straight-line '
+          'movement (no shortest paths, unlike the statistics below). CPU time of '
+          'the step (process CPU for the authors\' Python, thread CPU for ours); the speed-up of the totals '
+          'is for the same work.\n')
+    print('| room | cases | median step, CPU: ours / authors\' | median step, wall: ours / authors\' | '
+          'speed-up, total CPU | speed-up, median CPU | both sides timed in this run |')
+    print('| --- | --- | --- | --- | --- | --- | --- |')
+    for room, (s, authors_ran) in speeds.items():
+        same_run = 'yes' if authors_ran else "no: --reuse kept the authors' records"
+        (mine_cpu, their_cpu), (mine_wall, their_wall) = s['median_step_cpu_ms'], s['median_step_ms']
+        print(f"| {room} | {s['cases']} | {mine_cpu:.2f} / {their_cpu:.1f} ms | "
+              f"{mine_wall:.2f} / {their_wall:.1f} ms | {s['speedup_total_cpu']:.1f}x | "
+              f"{s['speedup_median_cpu']:.1f}x | {same_run} |", flush=True)
 
 
 def main():
@@ -157,10 +214,12 @@ def main():
     print('| room | actions (no cube contact) | end pose within tolerance | physics steps within 10% | '
           'median / p90 position error, no contact | median position / heading error, all | same collision flag |')
     print('| --- | --- | --- | --- | --- | --- | --- |')
+    speeds = {}  # room -> (speed_summary, the authors' side ran in this run)
     for room in rooms:
         authors_path = out / f'authors_cases_{room}.jsonl'
-        run_to_file(authors_env + ['cases', '--env', room, '--layouts', str(args.layouts), '--actions', str(args.actions),
-                                   '--seed', str(args.seed), '--straight'], authors_path, args.reuse)
+        authors_ran = run_to_file(authors_env + ['cases', '--env', room, '--layouts', str(args.layouts),
+                                                 '--actions', str(args.actions), '--seed', str(args.seed), '--straight'],
+                                  authors_path, args.reuse)
         authors = read_records(authors_path)
         cases_path = out / f'our_cases_input_{room}.jsonl'
         with open(cases_path, 'w') as f:
@@ -169,11 +228,14 @@ def main():
                                     'action': record['action'], 'scene': our_scene(record['scene'])}) + '\n')
         ours_path = out / f'our_cases_{room}.jsonl'
         run_to_file([args.probe, 'cases', '--cases', str(cases_path), '--straight'], ours_path, False)
-        s = trajectory_summary(compare_trajectories(authors, read_records(ours_path)))
+        ours = read_records(ours_path)
+        speeds[room] = (speed_summary(authors, ours), authors_ran)
+        s = trajectory_summary(compare_trajectories(authors, ours))
         print(f"| {room} | {s['actions']} ({s['no_cube_contact']}) | {100 * s['pose_within']:.1f}% | "
               f"{100 * s['steps_within']:.1f}% | {s['median_position_error_mm_free']:.2f} / "
               f"{s['p90_position_error_mm_free']:.2f} mm | {s['median_position_error_mm_all']:.2f} mm / "
               f"{s['median_heading_error_deg_all']:.2f} deg | {100 * s['collision_agreement']:.1f}% |", flush=True)
+    print_speed(speeds)
     if args.skip_statistics:
         return
 
@@ -181,14 +243,16 @@ def main():
     print(f'\n## Statistics: {args.n} uniformly random actions per room and seed, paper configs, '
           f'{len(seeds)} seed(s) pooled on each side\n')
     summaries = {}
+    reused = []  # the authors' record files kept from an earlier run
     per_seed = {}  # room -> (our summaries, their summaries), one per seed
     for room in rooms:
         pooled_ours, pooled_theirs = [], []
         per_seed[room] = ([], [])
         for seed in seeds:
             authors_path = out / f'authors_random_{room}_seed{seed}.jsonl'
-            run_to_file(authors_env + ['random', '--env', room, '--n', str(args.n), '--seed', str(seed)], authors_path,
-                        args.reuse)
+            if not run_to_file(authors_env + ['random', '--env', room, '--n', str(args.n), '--seed', str(seed)],
+                               authors_path, args.reuse):
+                reused.append(authors_path.name)
             ours_path = out / f'our_random_{room}_seed{seed}.jsonl'
             run_to_file([args.probe, 'random', '--env', room, '--n', str(args.n), '--seed', str(seed)], ours_path, False)
             ours, theirs = read_records(ours_path), read_records(authors_path)
@@ -226,8 +290,17 @@ def main():
     speedups = ' | '.join(f"{summaries[r][1]['median_step_cpu_ms'] / summaries[r][0]['median_step_cpu_ms']:.0f}x"
                           for r in rooms)
     print(f'| speed-up of the median step (CPU) | {speedups} |')
+    if reused:
+        print(f'\nThe authors\' step times above are not from this run: --reuse kept {", ".join(reused)}. '
+              'The same-run speed-up is the table of step times on the same cases.')
     print('\n**x**: outside ±10% of the authors\' figure (cubes per 100 steps: outside two standard errors).')
     print('Failures: ' + (', '.join(failures) if failures else 'none'))
+    print('\nThe event rates\' difference in standard errors of the difference, (ours - authors\') / SE; '
+          'under the same dynamics |z| > 2 happens about one time in 20:\n')
+    print('| z | ' + ' | '.join(rooms) + ' |')
+    print('| --- |' + ' --- |' * len(rooms))
+    for label, key in EVENT_RATES:
+        print(f'| {label} | ' + ' | '.join(f'{difference_z(key, *summaries[room]):+.1f}' for room in rooms) + ' |')
     if len(seeds) > 1:
         print(f'\n### Spread between seeds: lowest-highest of the {len(seeds)} seeds, ours / authors\'\n')
         print('| ours / authors\' | ' + ' | '.join(rooms) + ' |')

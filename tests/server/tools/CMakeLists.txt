@@ -10,3 +10,6 @@ add_test(NAME sim.fidelity_records
 # Two builds on the same recorded cases (scripts/fidelity/compare_builds.py), here one build twice.
 add_test(NAME sim.compare_builds
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_builds_test.py $<TARGET_FILE:sam_fidelity_probe>)
+
+# The side-by-side harness's arithmetic (scripts/fidelity/compare.py) on made-up records.
+add_test(NAME sim.compare COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_test.py)

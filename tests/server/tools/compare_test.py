@@ -1,0 +1,67 @@
+#!/usr/bin/python3
+"""scripts/fidelity/compare.py's own arithmetic, on made-up records (the authors' side needs their
+environment built, so the whole script is not run here): the speed-up on the same cases is the
+ratio of the CPU totals, matched case by case; the table says whether both sides were timed in the
+same run; issue #8's test of a figure (within 10%; cubes per 100 steps within two standard errors);
+an event rate's difference in standard errors.
+  compare_test.py"""
+import contextlib
+import io
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[3] / 'scripts' / 'fidelity'))
+import compare  # noqa: E402
+
+
+def case(layout, index, cpu_ms, wall_ms):
+    return {'layout': layout, 'index': index, 'step_cpu_ms': cpu_ms, 'step_ms': wall_ms}
+
+
+def main():
+    # Ours listed in another order than theirs: pairs are matched by (layout, index).
+    authors = [case(0, 0, 100.0, 110.0), case(0, 1, 300.0, 320.0), case(1, 0, 200.0, 205.0)]
+    ours = [case(1, 0, 10.0, 11.0), case(0, 1, 20.0, 22.0), case(0, 0, 5.0, 6.0)]
+    s = compare.speed_summary(authors, ours)
+    assert s['cases'] == 3, s
+    assert s['median_step_cpu_ms'] == (10.0, 200.0), s
+    assert s['median_step_ms'] == (11.0, 205.0), s
+    assert abs(s['speedup_total_cpu'] - 600.0 / 35.0) < 1e-12, s
+    assert abs(s['speedup_median_cpu'] - 20.0) < 1e-12, s
+
+    try:
+        compare.speed_summary(authors, ours[:2])
+        raise AssertionError('a case missing on our side was not noticed')
+    except KeyError:
+        pass
+
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        compare.print_speed({'SmallEmpty': (s, True), 'LargeColumns': (s, False)})
+    lines = printed.getvalue().splitlines()
+    small = next(line for line in lines if line.startswith('| SmallEmpty |'))
+    large = next(line for line in lines if line.startswith('| LargeColumns |'))
+    assert '| 10.00 / 200.0 ms |' in small and '| 17.1x | 20.0x | yes |' in small, small
+    assert "no: --reuse kept the authors' records" in large, large
+
+    theirs = {'collision_rate': 0.50, 'cubes_per_100_steps': 1.00, 'cubes_per_100_steps_se': 0.20}
+    assert compare.figure_agrees('collision_rate', {'collision_rate': 0.549}, theirs)
+    assert not compare.figure_agrees('collision_rate', {'collision_rate': 0.551}, theirs)
+    assert compare.figure_agrees('cubes_per_100_steps', {'cubes_per_100_steps': 1.39}, theirs)
+    assert not compare.figure_agrees('cubes_per_100_steps', {'cubes_per_100_steps': 1.41}, theirs)
+    assert not compare.figure_agrees('collision_rate', {'collision_rate': 0.0}, {'collision_rate': 0.0})
+    # 0.016 against 0.014 over 12,000 actions each: 1.3 standard errors of the difference.
+    ours_rates = {'actions': 12000, 'nonmovement_rate': 0.016,
+                  'cubes_per_100_steps': 0.92, 'cubes_per_100_steps_se': 0.09}
+    their_rates = {'actions': 12000, 'nonmovement_rate': 0.014,
+                   'cubes_per_100_steps': 0.72, 'cubes_per_100_steps_se': 0.08}
+    z = compare.difference_z('nonmovement_rate', ours_rates, their_rates)
+    expected = 0.002 / ((0.016 * 0.984 / 12000 + 0.014 * 0.986 / 12000) ** 0.5)
+    assert abs(z - expected) < 1e-9 and 1.2 < z < 1.4, z
+    z = compare.difference_z('cubes_per_100_steps', their_rates, ours_rates)
+    assert abs(z + 0.2 / (0.09 ** 2 + 0.08 ** 2) ** 0.5) < 1e-9, z
+    print('compare test passed')
+
+
+if __name__ == '__main__':
+    main()
