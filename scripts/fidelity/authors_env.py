@@ -4,14 +4,18 @@ bullet3 sources: see ../shared/anchor or docs/SIMULATION.md) and writes one JSON
 
   authors_env.py --anchor DIR random --env SmallEmpty --n 3000 --seed 0 [--episode-actions K] > steps.jsonl
   authors_env.py --anchor DIR cases --env SmallEmpty --layouts 20 --actions 30 --seed 0 > cases.jsonl
+  authors_env.py --anchor DIR replay --cases cases.jsonl --seed 0 --straight > replay.jsonl
 
 `random`: uniformly random actions with the paper's config of the room; a record per action
 (fidelity_records.py names the fields). `cases`: for each layout, the scene after their reset and
 before every action (obstacles, robot and cube poses) is written with the action and what it did,
-so that our simulation can replay each action from exactly the same state.
+so that our simulation can replay each action from exactly the same state. `replay`: plays a
+`cases` file again in their environment from the recorded poses alone, as ours does (the floor of
+the trajectory test: what a scene of poses leaves out).
 
 The simulation is only observed: pybullet.stepSimulation and getContactPoints are wrapped to
-count physics steps and see the collision flag, and poses are read; nothing is changed.
+count physics steps and see the collision flag, and poses are read; nothing is changed (`replay` only
+places bodies, through pybullet, as their own RealEnvironment.update_poses does).
 Everything pybullet prints goes to stderr; stdout carries only the JSON lines.
 """
 import argparse
@@ -26,6 +30,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 import fidelity_records  # noqa: E402
 
+CUBE_HALF_WIDTH_M = 0.022  # their environment.py's CUBE_WIDTH / 2
 ENVS = {'SmallEmpty': 'small_empty', 'SmallColumns': 'small_columns', 'LargeColumns': 'large_columns',
         'LargeDivider': 'large_divider'}
 # The keyword arguments the authors' utils.get_env_from_cfg passes from an experiment file.
@@ -204,6 +209,55 @@ def run_cases(args, out, yaml, p, environment, observer):
         env.close()  # the next Environment connects to pybullet again
 
 
+def place_scene(p, env, start):
+    """Puts the robot and the cubes at a recorded scene's poses, at rest, the way our
+    Environment::ResetToScene starts: the robot on the floor (z = 0, as their reset places it), each
+    cube resting on the floor, a cube the scene lacks removed as their _remove_cube removes one."""
+    x, y, heading = start['robot']
+    orientation = p.getQuaternionFromEuler([0, 0, heading])
+    p.resetBasePositionAndOrientation(env.robot_id, [x, y, 0], orientation)
+    p.resetBaseVelocity(env.robot_id, [0, 0, 0], [0, 0, 0])
+    p.changeConstraint(env.robot_cid, jointChildPivot=[x, y, 0], jointChildFrameOrientation=orientation)
+    in_play = {int(cube[0]): cube for cube in start['cubes']}
+    for index, cube_id in enumerate(env.cube_ids):
+        if index in in_play:
+            _, cx, cy, _, cube_heading = in_play[index]
+            p.resetBasePositionAndOrientation(cube_id, [cx, cy, CUBE_HALF_WIDTH_M],
+                                              p.getQuaternionFromEuler([0, 0, cube_heading]))
+            env.removed_cube_ids_set.discard(cube_id)
+            env.available_cube_ids_set.add(cube_id)
+        else:
+            p.resetBasePositionAndOrientation(cube_id, [0, 0, -1000], [0, 0, 0, 1])
+            env.removed_cube_ids_set.add(cube_id)
+            env.available_cube_ids_set.discard(cube_id)
+        p.resetBaseVelocity(cube_id, [0, 0, 0], [0, 0, 0])
+
+
+def run_replay(args, out, yaml, p, environment, observer):
+    """Plays each case of a `cases` file again in their own environment, from the recorded scene's
+    poses alone, as our side does: what the poses do not carry (warm-started contact impulses, the
+    robot's residual velocity, the constraint's last target) starts afresh. The difference from their
+    own run is the floor of the trajectory test."""
+    cases = [json.loads(line) for line in open(args.cases) if line.strip()]
+    overrides = {'use_shortest_path_movement': False} if args.straight else {}
+    env, layout = None, None
+    for case in cases:
+        if case['layout'] != layout:
+            if env is not None:
+                env.close()
+            layout = case['layout']
+            env = make_env(environment, yaml, args.anchor, case['env'], args.seed + layout, **overrides)
+            observer.env = env
+            env.reset()
+        place_scene(p, env, case['scene'])
+        record = step_record(p, env, observer, case['action'])
+        record.update({'env': case['env'], 'layout': layout, 'index': case['index']})
+        fidelity_records.check_step_record(record)
+        out.write(json.dumps(record) + '\n')
+    if env is not None:
+        env.close()
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('--anchor', required=True, help="folder where ../shared/anchor/build.sh built their environment")
@@ -222,13 +276,20 @@ def main():
     cases_parser.add_argument('--actions', type=int, default=30)
     cases_parser.add_argument('--seed', type=int, default=0)
     cases_parser.add_argument('--straight', action='store_true', help='straight-line movement (no shortest paths)')
+    replay_parser = sub.add_parser('replay')
+    replay_parser.add_argument('--cases', required=True, help="a file the `cases` mode wrote")
+    replay_parser.add_argument('--seed', type=int, default=0, help='the --seed the cases were made with')
+    replay_parser.add_argument('--straight', action='store_true', help='straight-line movement (no shortest paths)')
     args = parser.parse_args()
+    if args.mode == 'replay' and not Path(args.cases).is_file():
+        parser.error(f'--cases {args.cases}: no such file (write one with the cases mode)')
     if args.mode == 'random' and args.episode_actions < 0:
         parser.error(f'--episode-actions {args.episode_actions}: must be 0 (play each episode out) or more')
     if not (Path(args.anchor) / 'env' / 'environment.py').exists():
         parser.error(f'--anchor {args.anchor}: no env/environment.py there; build it with ../shared/anchor/build.sh')
     out, yaml, p, environment = load_authors(args.anchor)
-    (run_random if args.mode == 'random' else run_cases)(args, out, yaml, p, environment, Observer(p))
+    modes = {'random': run_random, 'cases': run_cases, 'replay': run_replay}
+    modes[args.mode](args, out, yaml, p, environment, Observer(p))
 
 
 if __name__ == '__main__':

@@ -12,7 +12,9 @@ for every room, the authors' side through authors_env.py and ours through sam_fi
    --layouts layouts (straight-line movement, so that the plan does not depend on what the robot
    has mapped); before every action their scene (obstacles, robot and cube poses) is recorded,
    and ours plays the same action from exactly that scene. Per action: the difference of the
-   robot's end pose and of the physics steps taken. Then the step times of both sides on those
+   robot's end pose and of the physics steps taken. Their environment then replays its own cases
+   from the recorded poses alone, as ours does (authors_env.py replay): the floor of the test. Then
+   the step times of both sides on those
    same cases, with the speed-up for the same work (marked where --reuse kept the authors' file,
    so that their times are not from this run).
 2. Statistics: --n uniformly random actions with each room's paper config on each side (their
@@ -78,17 +80,22 @@ def our_scene(authors_scene):
             'cubes': [pose(c[1], c[2], c[4]) for c in authors_scene['cubes']]}
 
 
-def compare_trajectories(authors, ours):
+def compare_trajectories(authors, ours, reference=None):
+    """One row per case of the authors' run: ours against theirs, or against `reference` (records
+    of the same cases, such as their replay); "no cube contact" is always read from their run."""
     by_key = {(r['layout'], r['index']): r for r in ours}
+    reference_by_key = {(r['layout'], r['index']): r for r in reference} if reference is not None else None
     rows = []
-    for theirs in authors:
-        mine = by_key[(theirs['layout'], theirs['index'])]
+    for run in authors:
+        key = (run['layout'], run['index'])
+        theirs = reference_by_key[key] if reference_by_key is not None else run
+        mine = by_key[key]
         (x0, y0, h0), (x1, y1, h1) = theirs['robot_after'], mine['robot_after']
         rows.append({
             'position_error_m': math.hypot(x1 - x0, y1 - y0),
             'heading_error_rad': abs(math.remainder(h1 - h0, 2 * math.pi)),
             'physics_steps': (theirs['physics_steps'], mine['physics_steps']),
-            'no_cube_contact': theirs['cube_displacement_m'] < NO_CUBE_CONTACT_M,
+            'no_cube_contact': run['cube_displacement_m'] < NO_CUBE_CONTACT_M,
             'collision': (theirs['collision'], mine['collision']),
         })
     return rows
@@ -164,6 +171,23 @@ def difference_z(key, ours, theirs):
     return (ours[key] - theirs[key]) / spread if spread > 0 else float('nan')
 
 
+def print_floor(floors):
+    print('\n### The floor of the test: their environment replaying its own cases from the scenes\n')
+    print('Their environment plays each case again from the recorded poses alone (authors_env.py replay), as '
+          'ours does: warm-started contact impulses, residual velocities and the constraint\'s last target '
+          'start afresh. Actions with no cube contact in their run.\n')
+    print('| room | their replay against their run: end pose / physics steps within tolerance | '
+          'median / p90 position error | ours against their replay: end pose / physics steps within tolerance | '
+          'median / p90 position error |')
+    print('| --- | --- | --- | --- | --- |')
+    for room, sides in floors.items():
+        cells = []
+        for s in sides:
+            cells.append(f"{100 * s['pose_within']:.1f}% / {100 * s['steps_within']:.1f}%")
+            cells.append(f"{s['median_position_error_mm_free']:.2f} / {s['p90_position_error_mm_free']:.2f} mm")
+        print(f'| {room} | ' + ' | '.join(cells) + ' |', flush=True)
+
+
 def print_speed(speeds):
     print('\n## Step time on the same cases, side by side\n')
     print('Each side played the trajectory cases above: the same actions from the same scenes, straight-line '
@@ -215,6 +239,7 @@ def main():
           'median / p90 position error, no contact | median position / heading error, all | same collision flag |')
     print('| --- | --- | --- | --- | --- | --- | --- |')
     speeds = {}  # room -> (speed_summary, the authors' side ran in this run)
+    floors = {}  # room -> (their replay against their run, ours against their replay)
     for room in rooms:
         authors_path = out / f'authors_cases_{room}.jsonl'
         authors_ran = run_to_file(authors_env + ['cases', '--env', room, '--layouts', str(args.layouts),
@@ -230,11 +255,18 @@ def main():
         run_to_file([args.probe, 'cases', '--cases', str(cases_path), '--straight'], ours_path, False)
         ours = read_records(ours_path)
         speeds[room] = (speed_summary(authors, ours), authors_ran)
+        replay_path = out / f'authors_replay_{room}.jsonl'
+        run_to_file(authors_env + ['replay', '--cases', str(authors_path), '--seed', str(args.seed), '--straight'],
+                    replay_path, args.reuse)
+        replay = read_records(replay_path)
+        floors[room] = (trajectory_summary(compare_trajectories(authors, replay)),
+                        trajectory_summary(compare_trajectories(authors, ours, reference=replay)))
         s = trajectory_summary(compare_trajectories(authors, ours))
         print(f"| {room} | {s['actions']} ({s['no_cube_contact']}) | {100 * s['pose_within']:.1f}% | "
               f"{100 * s['steps_within']:.1f}% | {s['median_position_error_mm_free']:.2f} / "
               f"{s['p90_position_error_mm_free']:.2f} mm | {s['median_position_error_mm_all']:.2f} mm / "
               f"{s['median_heading_error_deg_all']:.2f} deg | {100 * s['collision_agreement']:.1f}% |", flush=True)
+    print_floor(floors)
     print_speed(speeds)
     if args.skip_statistics:
         return

@@ -3,7 +3,7 @@
 environment built, so the whole script is not run here): the speed-up on the same cases is the
 ratio of the CPU totals, matched case by case; the table says whether both sides were timed in the
 same run; issue #8's test of a figure (within 10%; cubes per 100 steps within two standard errors);
-an event rate's difference in standard errors.
+an event rate's difference in standard errors; trajectories against a reference such as their replay.
   compare_test.py"""
 import contextlib
 import io
@@ -60,6 +60,16 @@ def main():
     assert abs(z - expected) < 1e-9 and 1.2 < z < 1.4, z
     z = compare.difference_z('cubes_per_100_steps', their_rates, ours_rates)
     assert abs(z + 0.2 / (0.09 ** 2 + 0.08 ** 2) ** 0.5) < 1e-9, z
+    # Against a reference (their replay), the pose and steps are read from it; "no cube contact" from their run.
+    def trajectory(x_m, steps, displacement_m=0.0):
+        return {'layout': 0, 'index': 0, 'robot_after': [x_m, 0.0, 0.0], 'physics_steps': steps,
+                'cube_displacement_m': displacement_m, 'collision': False}
+    run, replay, mine = [trajectory(0.0, 100)], [trajectory(0.001, 104, 0.5)], [trajectory(0.003, 110, 0.5)]
+    row = compare.compare_trajectories(run, mine, reference=replay)[0]
+    assert abs(row['position_error_m'] - 0.002) < 1e-12 and row['physics_steps'] == (104, 110), row
+    assert row['no_cube_contact'], row
+    row = compare.compare_trajectories(run, mine)[0]
+    assert abs(row['position_error_m'] - 0.003) < 1e-12 and row['physics_steps'] == (100, 110), row
     print('compare test passed')
 
 
