@@ -332,7 +332,8 @@ def main():
     print('| z | ' + ' | '.join(rooms) + ' |')
     print('| --- |' + ' --- |' * len(rooms))
     for label, key in EVENT_RATES:
-        print(f'| {label} | ' + ' | '.join(f'{difference_z(key, *summaries[room]):+.1f}' for room in rooms) + ' |')
+        zs = [difference_z(key, *summaries[room]) for room in rooms]
+        print(f'| {label} | ' + ' | '.join(f'{z:+.1f}' if math.isfinite(z) else 'no events' for z in zs) + ' |')
     if len(seeds) > 1:
         print(f'\n### Spread between seeds: lowest-highest of the {len(seeds)} seeds, ours / authors\'\n')
         print('| ours / authors\' | ' + ' | '.join(rooms) + ' |')
