@@ -101,11 +101,17 @@ def compare_trajectories(authors, ours, reference=None):
     return rows
 
 
+def pose_within(row):
+    return row['position_error_m'] <= POSE_TOLERANCE_M and row['heading_error_rad'] <= HEADING_TOLERANCE_RAD
+
+
+def cases_outside(rows):
+    """The positions of the rows with no cube contact whose end pose is outside the tolerance."""
+    return {i for i, row in enumerate(rows) if row['no_cube_contact'] and not pose_within(row)}
+
+
 def trajectory_summary(rows):
     free = [r for r in rows if r['no_cube_contact']]
-
-    def within(r):
-        return r['position_error_m'] <= POSE_TOLERANCE_M and r['heading_error_rad'] <= HEADING_TOLERANCE_RAD
 
     def steps_within(r):
         theirs, mine = r['physics_steps']
@@ -114,7 +120,7 @@ def trajectory_summary(rows):
     return {
         'actions': len(rows),
         'no_cube_contact': len(free),
-        'pose_within': sum(map(within, free)) / max(1, len(free)),
+        'pose_within': sum(map(pose_within, free)) / max(1, len(free)),
         'steps_within': sum(map(steps_within, free)) / max(1, len(free)),
         'median_position_error_mm_free': 1000 * statistics.median(r['position_error_m'] for r in free) if free else float('nan'),
         'p90_position_error_mm_free': 1000 * fidelity_records.percentile([r['position_error_m'] for r in free], 90),
@@ -178,13 +184,14 @@ def print_floor(floors):
           'start afresh. Actions with no cube contact in their run.\n')
     print('| room | their replay against their run: end pose / physics steps within tolerance | '
           'median / p90 position error | ours against their replay: end pose / physics steps within tolerance | '
-          'median / p90 position error |')
-    print('| --- | --- | --- | --- | --- |')
-    for room, sides in floors.items():
+          'median / p90 position error | end pose outside tolerance, against their run: ours / their replay / both |')
+    print('| --- | --- | --- | --- | --- | --- |')
+    for room, (replay, ours, (ours_outside, replay_outside, both)) in floors.items():
         cells = []
-        for s in sides:
+        for s in (replay, ours):
             cells.append(f"{100 * s['pose_within']:.1f}% / {100 * s['steps_within']:.1f}%")
             cells.append(f"{s['median_position_error_mm_free']:.2f} / {s['p90_position_error_mm_free']:.2f} mm")
+        cells.append(f'{ours_outside} / {replay_outside} / {both}')
         print(f'| {room} | ' + ' | '.join(cells) + ' |', flush=True)
 
 
@@ -259,9 +266,12 @@ def main():
         run_to_file(authors_env + ['replay', '--cases', str(authors_path), '--seed', str(args.seed), '--straight'],
                     replay_path, args.reuse)
         replay = read_records(replay_path)
-        floors[room] = (trajectory_summary(compare_trajectories(authors, replay)),
-                        trajectory_summary(compare_trajectories(authors, ours, reference=replay)))
-        s = trajectory_summary(compare_trajectories(authors, ours))
+        replay_rows, our_rows = compare_trajectories(authors, replay), compare_trajectories(authors, ours)
+        floors[room] = (trajectory_summary(replay_rows),
+                        trajectory_summary(compare_trajectories(authors, ours, reference=replay)),
+                        (len(cases_outside(our_rows)), len(cases_outside(replay_rows)),
+                         len(cases_outside(our_rows) & cases_outside(replay_rows))))
+        s = trajectory_summary(our_rows)
         print(f"| {room} | {s['actions']} ({s['no_cube_contact']}) | {100 * s['pose_within']:.1f}% | "
               f"{100 * s['steps_within']:.1f}% | {s['median_position_error_mm_free']:.2f} / "
               f"{s['p90_position_error_mm_free']:.2f} mm | {s['median_position_error_mm_all']:.2f} mm / "

@@ -70,6 +70,11 @@ def main():
     assert row['no_cube_contact'], row
     row = compare.compare_trajectories(run, mine)[0]
     assert abs(row['position_error_m'] - 0.003) < 1e-12 and row['physics_steps'] == (100, 110), row
+    # 3 mm off is within the 3 mm tolerance; 3.1 mm is not; a case that moved a cube does not count.
+    far = [trajectory(0.0031, 100)]
+    assert compare.cases_outside(compare.compare_trajectories(run, mine)) == set()
+    assert compare.cases_outside(compare.compare_trajectories(run, far)) == {0}
+    assert compare.cases_outside(compare.compare_trajectories([trajectory(0.0, 100, 0.5)], far)) == set()
     print('compare test passed')
 
 
