@@ -164,16 +164,10 @@ EVENT_RATES = [('collision rate', 'collision_rate'), ('cubes delivered per 100 s
 
 
 def difference_z(key, ours, theirs):
-    """(ours - theirs) in standard errors of the difference, for an event rate: the binomial standard
-    error of a rate, the per-step one of cubes per 100 steps. Successive actions of an episode are not
-    independent, so this is a guide to what the noise allows, not an exact test."""
-    def se(summary):
-        if key == 'cubes_per_100_steps':
-            return summary['cubes_per_100_steps_se']
-        rate = summary[key]
-        return math.sqrt(rate * (1 - rate) / summary['actions'])
-
-    spread = math.hypot(se(ours), se(theirs))
+    """(ours - theirs) in standard errors of the difference, for an event rate, each side's standard
+    error taken with its episodes as clusters (fidelity_records.per_action_se_by_episode): the events
+    of an episode are not independent of each other, its episodes are."""
+    spread = math.hypot(ours[key + '_se_episodes'], theirs[key + '_se_episodes'])
     return (ours[key] - theirs[key]) / spread if spread > 0 else float('nan')
 
 
@@ -337,8 +331,9 @@ def main():
               'The same-run speed-up is the table of step times on the same cases.')
     print('\n**x**: outside ±10% of the authors\' figure (cubes per 100 steps: outside two standard errors).')
     print('Failures: ' + (', '.join(failures) if failures else 'none'))
-    print('\nThe event rates\' difference in standard errors of the difference, (ours - authors\') / SE; '
-          'under the same dynamics |z| > 2 happens about one time in 20:\n')
+    print('\nThe event rates\' difference in standard errors of the difference, (ours - authors\') / SE, with '
+          'each side\'s episodes as independent clusters; under the same dynamics |z| > 2 happens about one time '
+          'in 20:\n')
     print('| z | ' + ' | '.join(rooms) + ' |')
     print('| --- |' + ' --- |' * len(rooms))
     for label, key in EVENT_RATES:

@@ -36,6 +36,24 @@ def percentile(values, q):
     return ordered[low] + (ordered[high] - ordered[low]) * (position - low)
 
 
+def per_action_se_by_episode(records, field):
+    """Standard error of the mean of `field` per action (a flag or a count), with the episodes as
+    independent clusters: the events of one episode come in runs (a robot wedged in a column fails
+    to move for dozens of actions), so the binomial standard error understates the noise. Records
+    without an 'episode' field count as one episode each."""
+    episodes = {}
+    for i, r in enumerate(records):
+        actions, total = episodes.get(r.get('episode', ('action', i)), (0, 0.0))
+        episodes[r.get('episode', ('action', i))] = (actions + 1, total + float(r[field]))
+    n = len(records)
+    m = len(episodes)
+    if m < 2:
+        return float('nan')
+    mean = sum(total for _, total in episodes.values()) / n
+    spread = sum((total - mean * actions) ** 2 for actions, total in episodes.values())
+    return math.sqrt(m / (m - 1) * spread) / n
+
+
 def summarize(records):
     """The statistics of issue #8's table, from step records of one room."""
     n = len(records)
@@ -56,6 +74,10 @@ def summarize(records):
         'cubes_per_100_steps': cubes_per_100,
         'cubes_per_100_steps_se': cubes_se,
         'nonmovement_rate': sum(r['nonmovement'] for r in records) / n,
+        # The same three rates' standard errors with episodes as clusters (per_action_se_by_episode).
+        'collision_rate_se_episodes': per_action_se_by_episode(records, 'collision'),
+        'cubes_per_100_steps_se_episodes': 100 * per_action_se_by_episode(records, 'cubes'),
+        'nonmovement_rate_se_episodes': per_action_se_by_episode(records, 'nonmovement'),
         'median_step_ms': percentile([r['step_ms'] for r in records], 50),
         'median_step_cpu_ms': percentile([r['step_cpu_ms'] for r in records], 50),
     }

@@ -50,16 +50,12 @@ def main():
     assert compare.figure_agrees('cubes_per_100_steps', {'cubes_per_100_steps': 1.39}, theirs)
     assert not compare.figure_agrees('cubes_per_100_steps', {'cubes_per_100_steps': 1.41}, theirs)
     assert not compare.figure_agrees('collision_rate', {'collision_rate': 0.0}, {'collision_rate': 0.0})
-    # 0.016 against 0.014 over 12,000 actions each: 1.3 standard errors of the difference.
-    ours_rates = {'actions': 12000, 'nonmovement_rate': 0.016,
-                  'cubes_per_100_steps': 0.92, 'cubes_per_100_steps_se': 0.09}
-    their_rates = {'actions': 12000, 'nonmovement_rate': 0.014,
-                   'cubes_per_100_steps': 0.72, 'cubes_per_100_steps_se': 0.08}
+    # The difference in standard errors of the difference, from each side's episode-clustered SE.
+    ours_rates = {'nonmovement_rate': 0.016, 'nonmovement_rate_se_episodes': 0.0015}
+    their_rates = {'nonmovement_rate': 0.014, 'nonmovement_rate_se_episodes': 0.0020}
     z = compare.difference_z('nonmovement_rate', ours_rates, their_rates)
-    expected = 0.002 / ((0.016 * 0.984 / 12000 + 0.014 * 0.986 / 12000) ** 0.5)
-    assert abs(z - expected) < 1e-9 and 1.2 < z < 1.4, z
-    z = compare.difference_z('cubes_per_100_steps', their_rates, ours_rates)
-    assert abs(z + 0.2 / (0.09 ** 2 + 0.08 ** 2) ** 0.5) < 1e-9, z
+    assert abs(z - 0.002 / 0.0025) < 1e-9, z
+    assert abs(compare.difference_z('nonmovement_rate', their_rates, ours_rates) + 0.8) < 1e-9
     # Against a reference (their replay), the pose and steps are read from it; "no cube contact" from their run.
     def trajectory(x_m, steps, displacement_m=0.0):
         return {'layout': 0, 'index': 0, 'robot_after': [x_m, 0.0, 0.0], 'physics_steps': steps,

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """scripts/fidelity/fidelity_records.py on our probe's own records: every record has the step
 fields, --episode-actions K cuts the run into episodes of K actions, and wedged_starts counts the
-episodes whose first actions all fail to move the robot.
+episodes whose first actions all fail to move the robot, and a rate's standard error with episodes as clusters.
   fidelity_records_test.py PROBE"""
 import json
 import subprocess
@@ -36,6 +36,15 @@ def main():
                record(2, True), record(2, True)]
     assert fidelity_records.wedged_starts(made_up) == (1, 2), fidelity_records.wedged_starts(made_up)
     assert fidelity_records.wedged_starts(made_up, actions=2) == (2, 3), fidelity_records.wedged_starts(made_up, 2)
+    # Episodes as clusters: [1, 1], [0, 0], [1, 0] give sqrt(3 / 2 * 2) / 6; each action its own
+    # episode gives the sample standard deviation over sqrt(n).
+    flags = [{'episode': e, 'collision': c} for e, c in [(0, 1), (0, 1), (1, 0), (1, 0), (2, 1), (2, 0)]]
+    se = fidelity_records.per_action_se_by_episode(flags, 'collision')
+    assert abs(se - 3 ** 0.5 / 6) < 1e-12, se
+    alone = [{'collision': r['collision']} for r in flags]
+    se = fidelity_records.per_action_se_by_episode(alone, 'collision')
+    assert abs(se - 1.8 ** 0.5 / 6) < 1e-12, se
+    assert summary['nonmovement_rate_se_episodes'] >= 0 and summary['cubes_per_100_steps_se_episodes'] >= 0, summary
     print('fidelity records test passed')
 
 
