@@ -14,9 +14,9 @@ for every room, the authors' side through authors_env.py and ours through sam_fi
    and ours plays the same action from exactly that scene. Per action: the difference of the
    robot's end pose and of the physics steps taken. Their environment then replays its own cases
    from the recorded poses alone, as ours does (authors_env.py replay): the floor of the test. Then
-   the step times of both sides on those
-   same cases, with the speed-up for the same work (marked where --reuse kept the authors' file,
-   so that their times are not from this run).
+   the step times of both sides on the same actions played in sequence from each layout's first
+   scene (ours with --free-run; marked where --reuse kept the authors' file, so that their times
+   are not from this run).
 2. Statistics: --n uniformly random actions with each room's paper config on each side (their
    layouts and ours are drawn independently), for each of --seeds seeds; the table of
    fidelity_records.summarize() over the pooled records of each side, and with several seeds the
@@ -131,14 +131,15 @@ def trajectory_summary(rows):
 
 
 def speed_summary(authors, ours):
-    """Step times on the same cases: each side played the same actions from the same scenes, so the
-    ratio of the CPU totals is a ratio for the same work."""
+    """Step times on the same cases: each side played the same actions in the same sequence from the
+    same layouts; the physics steps of each say how close the work was."""
     by_key = {(r['layout'], r['index']): r for r in ours}
     pairs = [(by_key[(r['layout'], r['index'])], r) for r in authors]
     mine_cpu = [m['step_cpu_ms'] for m, _ in pairs]
     their_cpu = [t['step_cpu_ms'] for _, t in pairs]
     return {
         'cases': len(pairs),
+        'physics_steps': (sum(m['physics_steps'] for m, _ in pairs), sum(t['physics_steps'] for _, t in pairs)),
         'median_step_cpu_ms': (statistics.median(mine_cpu), statistics.median(their_cpu)),
         'median_step_ms': (statistics.median(m['step_ms'] for m, _ in pairs),
                            statistics.median(t['step_ms'] for _, t in pairs)),
@@ -190,18 +191,20 @@ def print_floor(floors):
 
 
 def print_speed(speeds):
-    print('\n## Step time on the same cases, side by side\n')
-    print('Each side played the trajectory cases above: the same actions from the same scenes, straight-line '
-          'movement (no shortest paths, unlike the statistics below). CPU time of '
-          'the step (process CPU for the authors\' Python, thread CPU for ours); the speed-up of the totals '
-          'is for the same work.\n')
-    print('| room | cases | median step, CPU: ours / authors\' | median step, wall: ours / authors\' | '
-          'speed-up, total CPU | speed-up, median CPU | both sides timed in this run |')
-    print('| --- | --- | --- | --- | --- | --- | --- |')
+    print('\n## Step time on the same action sequences, side by side\n')
+    print('Each side played the actions of the trajectory cases in sequence, from each layout\'s first scene, '
+          'straight-line movement (no shortest paths, unlike the statistics below): the same work but for where '
+          'the runs drift apart (the physics steps of each). CPU time of the step (process CPU for the authors\' '
+          'Python, thread CPU for ours).\n')
+    print('| room | actions | physics steps, ours / authors\' | median step, CPU: ours / authors\' | '
+          'median step, wall: ours / authors\' | speed-up, total CPU | speed-up, median CPU | '
+          'both sides timed in this run |')
+    print('| --- | --- | --- | --- | --- | --- | --- | --- |')
     for room, (s, authors_ran) in speeds.items():
         same_run = 'yes' if authors_ran else "no: --reuse kept the authors' records"
         (mine_cpu, their_cpu), (mine_wall, their_wall) = s['median_step_cpu_ms'], s['median_step_ms']
-        print(f"| {room} | {s['cases']} | {mine_cpu:.2f} / {their_cpu:.1f} ms | "
+        print(f"| {room} | {s['cases']} | {s['physics_steps'][0]} / {s['physics_steps'][1]} | "
+              f"{mine_cpu:.2f} / {their_cpu:.1f} ms | "
               f"{mine_wall:.2f} / {their_wall:.1f} ms | {s['speedup_total_cpu']:.1f}x | "
               f"{s['speedup_median_cpu']:.1f}x | {same_run} |", flush=True)
 
@@ -255,7 +258,11 @@ def main():
         ours_path = out / f'our_cases_{room}.jsonl'
         run_to_file([args.probe, 'cases', '--cases', str(cases_path), '--straight'], ours_path, False)
         ours = read_records(ours_path)
-        speeds[room] = (speed_summary(authors, ours), authors_ran)
+        # For the step times, ours plays each layout's actions in sequence as theirs did: a scene
+        # loaded for every case starts a fresh world, every cube awake, that an episode never has.
+        free_run_path = out / f'our_cases_free_run_{room}.jsonl'
+        run_to_file([args.probe, 'cases', '--cases', str(cases_path), '--straight', '--free-run'], free_run_path, False)
+        speeds[room] = (speed_summary(authors, read_records(free_run_path)), authors_ran)
         replay_path = out / f'authors_replay_{room}.jsonl'
         run_to_file(authors_env + ['replay', '--cases', str(authors_path), '--seed', str(args.seed), '--straight'],
                     replay_path, args.reuse)
@@ -328,7 +335,7 @@ def main():
     print(f'| speed-up of the median step (CPU) | {speedups} |')
     if reused:
         print(f'\nThe authors\' step times above are not from this run: --reuse kept {", ".join(reused)}. '
-              'The same-run speed-up is the table of step times on the same cases.')
+              'The same-run speed-up is the table of step times on the same action sequences.')
     print('\n**x**: outside ±10% of the authors\' figure (cubes per 100 steps: outside two standard errors).')
     print('Failures: ' + (', '.join(failures) if failures else 'none'))
     print('\nThe event rates\' difference in standard errors of the difference, (ours - authors\') / SE, with '

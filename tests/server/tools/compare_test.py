@@ -14,16 +14,16 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[3] / 'scripts' / 'fideli
 import compare  # noqa: E402
 
 
-def case(layout, index, cpu_ms, wall_ms):
-    return {'layout': layout, 'index': index, 'step_cpu_ms': cpu_ms, 'step_ms': wall_ms}
+def case(layout, index, cpu_ms, wall_ms, physics_steps=100):
+    return {'layout': layout, 'index': index, 'step_cpu_ms': cpu_ms, 'step_ms': wall_ms, 'physics_steps': physics_steps}
 
 
 def main():
     # Ours listed in another order than theirs: pairs are matched by (layout, index).
     authors = [case(0, 0, 100.0, 110.0), case(0, 1, 300.0, 320.0), case(1, 0, 200.0, 205.0)]
-    ours = [case(1, 0, 10.0, 11.0), case(0, 1, 20.0, 22.0), case(0, 0, 5.0, 6.0)]
+    ours = [case(1, 0, 10.0, 11.0), case(0, 1, 20.0, 22.0), case(0, 0, 5.0, 6.0, physics_steps=90)]
     s = compare.speed_summary(authors, ours)
-    assert s['cases'] == 3, s
+    assert s['cases'] == 3 and s['physics_steps'] == (290, 300), s
     assert s['median_step_cpu_ms'] == (10.0, 200.0), s
     assert s['median_step_ms'] == (11.0, 205.0), s
     assert abs(s['speedup_total_cpu'] - 600.0 / 35.0) < 1e-12, s
@@ -41,7 +41,7 @@ def main():
     lines = printed.getvalue().splitlines()
     small = next(line for line in lines if line.startswith('| SmallEmpty |'))
     large = next(line for line in lines if line.startswith('| LargeColumns |'))
-    assert '| 10.00 / 200.0 ms |' in small and '| 17.1x | 20.0x | yes |' in small, small
+    assert '| 3 | 290 / 300 | 10.00 / 200.0 ms |' in small and '| 17.1x | 20.0x | yes |' in small, small
     assert "no: --reuse kept the authors' records" in large, large
 
     theirs = {'collision_rate': 0.50, 'cubes_per_100_steps': 1.00, 'cubes_per_100_steps_se': 0.20}
