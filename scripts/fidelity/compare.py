@@ -258,8 +258,8 @@ def main():
         ours_path = out / f'our_cases_{room}.jsonl'
         run_to_file([args.probe, 'cases', '--cases', str(cases_path), '--straight'], ours_path, False)
         ours = read_records(ours_path)
-        # For the step times, ours plays each layout's actions in sequence as theirs did: a scene
-        # loaded for every case starts a fresh world, every cube awake, that an episode never has.
+        # For the step times, ours plays each layout's actions in sequence, as theirs did (their run
+        # never loads a scene; ours would build a new world for every case).
         free_run_path = out / f'our_cases_free_run_{room}.jsonl'
         run_to_file([args.probe, 'cases', '--cases', str(cases_path), '--straight', '--free-run'], free_run_path, False)
         speeds[room] = (speed_summary(authors, read_records(free_run_path)), authors_ran)
