@@ -235,9 +235,11 @@ def place_scene(p, env, start):
 
 def run_replay(args, out, yaml, p, environment, observer):
     """Plays each case of a `cases` file again in their own environment, from the recorded scene's
-    poses alone, as our side does: what the poses do not carry (warm-started contact impulses, the
-    robot's residual velocity, the constraint's last target) starts afresh. The difference from their
-    own run is the floor of the trajectory test."""
+    poses alone (x, y and heading), as our side does: heights, tilts and velocities are dropped and
+    the constraint is re-aimed at the pose. One world serves a layout's cases in order, so the
+    contact points of the step before, a few micrometres off at most, keep their warm-started
+    impulses. The difference from their own run is the floor of the trajectory test: how far a
+    state that small apart can land."""
     cases = [json.loads(line) for line in open(args.cases) if line.strip()]
     overrides = {'use_shortest_path_movement': False} if args.straight else {}
     env, layout = None, None

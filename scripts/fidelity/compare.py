@@ -175,8 +175,8 @@ def difference_z(key, ours, theirs):
 def print_floor(floors):
     print('\n### The floor of the test: their environment replaying its own cases from the scenes\n')
     print('Their environment plays each case again from the recorded poses alone (authors_env.py replay), as '
-          'ours does: warm-started contact impulses, residual velocities and the constraint\'s last target '
-          'start afresh. Actions with no cube contact in their run.\n')
+          'ours does: x, y and heading, without heights, tilts or velocities. Actions with no cube contact in '
+          'their run.\n')
     print('| room | their replay against their run: end pose / physics steps within tolerance | '
           'median / p90 position error | ours against their replay: end pose / physics steps within tolerance | '
           'median / p90 position error | end pose outside tolerance, against their run: ours / their replay / both |')
