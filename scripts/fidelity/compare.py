@@ -110,6 +110,29 @@ def cases_outside(rows):
     return {i for i, row in enumerate(rows) if row['no_cube_contact'] and not pose_within(row)}
 
 
+TURN_PER_PHYSICS_STEP_RAD = math.radians(3)  # their robot's turn in one physics step
+WALL_START_M = 0.09  # the robot's centre this near a wall line (its bounding radius is 6.4 cm)
+
+
+def miss_kinds(rows, authors):
+    """The no-contact actions outside tolerance, by kind: a turn that stopped one physics step apart
+    (the heading off by one step's 3 degrees, the position within tolerance), a start at a wall
+    (the robot's centre within WALL_START_M of a wall line), or another."""
+    kinds = {'one_step_turn': 0, 'wall_start': 0, 'other': 0}
+    for i in cases_outside(rows):
+        row, scene = rows[i], authors[i]['scene']
+        x, y, _ = scene['robot']
+        wall_gap_m = min(scene['room_length_m'] / 2 - abs(x), scene['room_width_m'] / 2 - abs(y))
+        one_step = abs(row['heading_error_rad'] - TURN_PER_PHYSICS_STEP_RAD) < math.radians(0.5)
+        if one_step and row['position_error_m'] <= POSE_TOLERANCE_M:
+            kinds['one_step_turn'] += 1
+        elif wall_gap_m < WALL_START_M:
+            kinds['wall_start'] += 1
+        else:
+            kinds['other'] += 1
+    return kinds
+
+
 def trajectory_summary(rows):
     free = [r for r in rows if r['no_cube_contact']]
 
@@ -181,13 +204,21 @@ def print_floor(floors):
           'median / p90 position error | ours against their replay: end pose / physics steps within tolerance | '
           'median / p90 position error | end pose outside tolerance, against their run: ours / their replay / both |')
     print('| --- | --- | --- | --- | --- | --- |')
-    for room, (replay, ours, (ours_outside, replay_outside, both)) in floors.items():
+    for room, (replay, ours, (ours_outside, replay_outside, both), _) in floors.items():
         cells = []
         for s in (replay, ours):
             cells.append(f"{100 * s['pose_within']:.1f}% / {100 * s['steps_within']:.1f}%")
             cells.append(f"{s['median_position_error_mm_free']:.2f} / {s['p90_position_error_mm_free']:.2f} mm")
         cells.append(f'{ours_outside} / {replay_outside} / {both}')
         print(f'| {room} | ' + ' | '.join(cells) + ' |', flush=True)
+    print(f'\nThe actions outside tolerance by kind, ours / their replay (against their run): a turn stopped one '
+          f'physics step ({math.degrees(TURN_PER_PHYSICS_STEP_RAD):g} degrees) apart; a start with the robot\'s '
+          f'centre within {100 * WALL_START_M:g} cm of a wall line; another.\n')
+    print('| room | one-step turn | start at a wall | other |')
+    print('| --- | --- | --- | --- |')
+    for room, (_, _, _, (mine, theirs)) in floors.items():
+        print(f'| {room} | ' + ' | '.join(f'{mine[k]} / {theirs[k]}' for k in ('one_step_turn', 'wall_start', 'other'))
+              + ' |')
 
 
 def print_speed(speeds):
@@ -271,7 +302,8 @@ def main():
         floors[room] = (trajectory_summary(replay_rows),
                         trajectory_summary(compare_trajectories(authors, ours, reference=replay)),
                         (len(cases_outside(our_rows)), len(cases_outside(replay_rows)),
-                         len(cases_outside(our_rows) & cases_outside(replay_rows))))
+                         len(cases_outside(our_rows) & cases_outside(replay_rows))),
+                        (miss_kinds(our_rows, authors), miss_kinds(replay_rows, authors)))
         s = trajectory_summary(our_rows)
         print(f"| {room} | {s['actions']} ({s['no_cube_contact']}) | {100 * s['pose_within']:.1f}% | "
               f"{100 * s['steps_within']:.1f}% | {s['median_position_error_mm_free']:.2f} / "

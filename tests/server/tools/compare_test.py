@@ -7,6 +7,7 @@ an event rate's difference in standard errors; trajectories against a reference 
   compare_test.py"""
 import contextlib
 import io
+import math
 import sys
 from pathlib import Path
 
@@ -71,6 +72,20 @@ def main():
     assert compare.cases_outside(compare.compare_trajectories(run, mine)) == set()
     assert compare.cases_outside(compare.compare_trajectories(run, far)) == {0}
     assert compare.cases_outside(compare.compare_trajectories([trajectory(0.0, 100, 0.5)], far)) == set()
+
+    # Kinds of miss: 3 degrees off with the position within tolerance is a one-step turn; a start 8 cm
+    # from a wall line is a wall start; a start in the middle of the room is another.
+    def scene_case(x_m, heading_rad, scene_x_m):
+        record = trajectory(x_m, 100)
+        record.update(robot_after=[x_m, 0.0, heading_rad],
+                      scene={'room_length_m': 1.0, 'room_width_m': 0.5, 'robot': [scene_x_m, 0.0, 0.0]})
+        return record
+    runs = [scene_case(0.0, 0.0, 0.0), scene_case(0.0, 0.0, 0.42), scene_case(0.0, 0.0, 0.0)]
+    runs = [dict(r, index=i) for i, r in enumerate(runs)]
+    replays = [dict(scene_case(0.001, math.radians(3.1), 0.0), index=0),
+               dict(scene_case(0.004, 0.0, 0.42), index=1), dict(scene_case(0.004, 0.0, 0.0), index=2)]
+    kinds = compare.miss_kinds(compare.compare_trajectories(runs, replays), runs)
+    assert kinds == {'one_step_turn': 1, 'wall_start': 1, 'other': 1}, kinds
     print('compare test passed')
 
 
