@@ -43,8 +43,9 @@ def per_action_se_by_episode(records, field):
     without an 'episode' field count as one episode each."""
     episodes = {}
     for i, r in enumerate(records):
-        actions, total = episodes.get(r.get('episode', ('action', i)), (0, 0.0))
-        episodes[r.get('episode', ('action', i))] = (actions + 1, total + float(r[field]))
+        key = r.get('episode', ('action', i))
+        actions, total = episodes.get(key, (0, 0.0))
+        episodes[key] = (actions + 1, total + float(r[field]))
     n = len(records)
     m = len(episodes)
     if m < 2:
