@@ -321,7 +321,9 @@ const CameraImage& Camera::Render(const Pose2& robot, const std::vector<CubeRend
     for (int col = 0; col < kCameraWidth_px; ++col) {
       const std::size_t index = static_cast<std::size_t>(row) * kCameraWidth_px + col;
       image_.points[index] = Vec3f{source[col * 4 + 0], source[col * 4 + 1], source[col * 4 + 2]};
-      image_.classes[index] = static_cast<ObjectClass>(static_cast<int>(std::lround(source[col * 4 + 3])));
+      // The class is a small non-negative integer written as a float: adding a half and truncating
+      // rounds it as lround does, without a libm call per pixel (1% of a step in perf).
+      image_.classes[index] = static_cast<ObjectClass>(static_cast<int>(source[col * 4 + 3] + 0.5f));
     }
   }
   return image_;

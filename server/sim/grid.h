@@ -69,9 +69,8 @@ class MapGeometry {
 
   // The pixel containing `position`, clamped to the map.
   Pixel PositionToPixel(Vec2 position) const {
-    const int row = static_cast<int>(std::floor(rows_ / 2.0 - position.y_m * kPixelsPerMeter));
-    const int col = static_cast<int>(std::floor(cols_ / 2.0 + position.x_m * kPixelsPerMeter));
-    return {std::clamp(row, 0, rows_ - 1), std::clamp(col, 0, cols_ - 1)};
+    return {ClampedFloor(rows_ / 2.0 - position.y_m * kPixelsPerMeter, rows_ - 1),
+            ClampedFloor(cols_ / 2.0 + position.x_m * kPixelsPerMeter, cols_ - 1)};
   }
   // The pixel's corner position (the convention of the authors' code).
   Vec2 PixelToPosition(Pixel pixel) const {
@@ -82,6 +81,12 @@ class MapGeometry {
   }
 
   static int RoundUpToEven(double value) { return static_cast<int>(2.0 * std::ceil(value / 2.0)); }
+  // clamp(floor(value), 0, last) for finite values, 0 for NaN. Clamped before it is truncated,
+  // where truncation is floor: the camera maps 40,000 points a view through it, and the floor of
+  // baseline x86-64 (no roundsd) is a five-instruction sequence.
+  static int ClampedFloor(double value, int last) {
+    return static_cast<int>(std::min(static_cast<double>(last), std::max(0.0, value)));
+  }
 
  private:
   int rows_ = 0;

@@ -1,5 +1,6 @@
 #include "server/sim/overhead_map.h"
 
+#include <array>
 #include <limits>
 
 namespace sam::sim {
@@ -20,22 +21,28 @@ void OverheadMap::Clear() {
 }
 
 void OverheadMap::Integrate(const CameraImage& image, std::vector<Pixel>& newly_occupied) {
+  // The overhead value of each class, as stored: class / kMaxClass.
+  std::array<float, 256> class_value{};
+  for (int c = 0; c < 256; ++c) class_value[c] = static_cast<float>(c / kMaxClass);
+
   touched_.clear();
+  const std::size_t cols = static_cast<std::size_t>(geometry_.cols());
   const std::size_t num_points = image.points.size();
   for (std::size_t k = 0; k < num_points; ++k) {
     const ObjectClass object_class = image.classes[k];
     if (object_class == ObjectClass::kNone) continue;
     const Vec3f& point = image.points[k];
     const Pixel pixel = geometry_.PositionToPixel({point.x, point.y});
-    const std::size_t index = static_cast<std::size_t>(pixel.row) * geometry_.cols() + pixel.col;
+    const std::size_t index = static_cast<std::size_t>(pixel.row) * cols + pixel.col;
     if (object_class == ObjectClass::kObstacle && occupancy_[index] == 0) {
       occupancy_[index] = 1;
       newly_occupied.push_back(pixel);
     }
-    if (view_top_z_[index] == kUnseen) touched_.push_back(static_cast<std::uint32_t>(index));
-    if (point.z > view_top_z_[index]) {
-      view_top_z_[index] = point.z;
-      overhead_[index] = static_cast<float>(static_cast<int>(object_class) / kMaxClass);
+    float& top_z = view_top_z_[index];
+    if (top_z == kUnseen) touched_.push_back(static_cast<std::uint32_t>(index));
+    if (point.z > top_z) {
+      top_z = point.z;
+      overhead_[index] = class_value[static_cast<unsigned char>(object_class)];
     }
   }
   for (std::uint32_t index : touched_) view_top_z_[index] = kUnseen;
