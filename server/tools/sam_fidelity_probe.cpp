@@ -59,6 +59,7 @@ Json StepRecord(Environment& env, int action) {
       displacement_m += sam::sim::Distance(before.cubes[c].pose.position(), pose.position());
   }
   const sam::sim::StepInfo& info = result.info;
+  const sam::sim::StepTimings& timings = env.last_timings();
   return Json{{"action", action},
               {"collision", info.collision},
               {"distance_m", info.distance_m},
@@ -70,6 +71,11 @@ Json StepRecord(Environment& env, int action) {
               {"done", info.done},
               {"step_ms", wall_ms},
               {"step_cpu_ms", cpu_ms},
+              {"phase_ms",
+               {{"physics", timings.physics_ms},
+                {"render", timings.render_ms},
+                {"mapping", timings.mapping_ms},
+                {"paths", timings.paths_ms}}},
               {"robot_after", {after.robot.x_m, after.robot.y_m, after.robot.heading_rad}},
               {"cubes_after", cubes_after}};
 }

@@ -39,6 +39,11 @@ grep -q "steps" "$out/bad5.txt"
 for key in action collision distance_m physics_steps cube_displacement_m nonmovement robot_after step_cpu_ms; do
   [ "$(grep -c "\"$key\":" "$out/probe.txt")" -eq 3 ]
 done
+# Each step's wall time by phase, physics never zero: an action takes physics steps.
+number='[0-9][0-9.e+-]*'
+[ "$(grep -c "\"phase_ms\":{\"mapping\":$number,\"paths\":$number,\"physics\":$number,\"render\":$number}" \
+  "$out/probe.txt")" -eq 3 ]
+if grep -q '"physics":0[,}]' "$out/probe.txt"; then echo "a step without physics time"; exit 1; fi
 [ "$(exit_code "$probe" cases --cases "$out/no-such-cases.jsonl" 2> "$out/bad6.txt")" -eq 2 ]
 grep -q "no-such-cases.jsonl" "$out/bad6.txt"
 printf '{"env": "SmallEmpty"}\n' > "$out/cases.jsonl"
