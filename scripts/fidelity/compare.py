@@ -11,9 +11,12 @@ for every room, the authors' side through authors_env.py and ours through sam_fi
 1. Trajectories: the authors' environment plays --actions uniformly random actions in each of
    --layouts layouts (straight-line movement, so that the plan does not depend on what the robot
    has mapped); before every action their scene (obstacles, robot and cube poses) is recorded,
-   and ours plays the same action from exactly that scene. Per action: the difference of the
-   robot's end pose and of the physics steps taken. Their environment then replays its own cases
-   from the recorded poses alone, as ours does (authors_env.py replay): the floor of the test. Then
+   and ours plays the same action from exactly that scene: one world a layout, a case after the
+   first moving its bodies to the case's poses (sam_fidelity_probe cases --keep-world), so that
+   the contact points of the action before carry over as in their run. Per action: the
+   difference of the robot's end pose and of the physics steps taken. Their environment then
+   replays its own cases from the recorded poses alone in the same way (authors_env.py replay):
+   the floor of the test. Ours is also run with a new world for every case, for comparison. Then
    the step times of both sides on the same actions played in sequence from each layout's first
    scene (ours with --free-run; marked where --reuse kept the authors' file, so that their times
    are not from this run).
@@ -198,25 +201,32 @@ def difference_z(key, ours, theirs):
 def print_floor(floors):
     print('\n### The floor of the test: their environment replaying its own cases from the scenes\n')
     print('Their environment plays each case again from the recorded poses alone (authors_env.py replay), as '
-          'ours does: x, y and heading, without heights, tilts or velocities. Actions with no cube contact in '
-          'their run.\n')
+          'ours does: x, y and heading, without heights, tilts or velocities, one world a layout. Actions with '
+          'no cube contact in their run. The last column is ours with a new world for every case (no contact '
+          'points carried over from the action before).\n')
     print('| room | their replay against their run: end pose / physics steps within tolerance | '
           'median / p90 position error | ours against their replay: end pose / physics steps within tolerance | '
-          'median / p90 position error | end pose outside tolerance, against their run: ours / their replay / both |')
-    print('| --- | --- | --- | --- | --- | --- |')
-    for room, (replay, ours, (ours_outside, replay_outside, both), _) in floors.items():
+          'median / p90 position error | end pose outside tolerance, against their run: ours / their replay / both | '
+          'ours, a new world each case, against their run: end pose / physics steps within tolerance (outside) |')
+    print('| --- | --- | --- | --- | --- | --- | --- |')
+    for room, floor in floors.items():
+        ours_outside, replay_outside, both, new_world_outside = floor['outside']
         cells = []
-        for s in (replay, ours):
+        for s in (floor['replay'], floor['ours_against_replay']):
             cells.append(f"{100 * s['pose_within']:.1f}% / {100 * s['steps_within']:.1f}%")
             cells.append(f"{s['median_position_error_mm_free']:.2f} / {s['p90_position_error_mm_free']:.2f} mm")
         cells.append(f'{ours_outside} / {replay_outside} / {both}')
+        new_world = floor['new_world']
+        cells.append(f"{100 * new_world['pose_within']:.1f}% / {100 * new_world['steps_within']:.1f}% "
+                     f"({new_world_outside})")
         print(f'| {room} | ' + ' | '.join(cells) + ' |', flush=True)
     print(f'\nThe actions outside tolerance by kind, ours / their replay (against their run): a turn stopped one '
           f'physics step ({math.degrees(TURN_PER_PHYSICS_STEP_RAD):g} degrees) apart; a start with the robot\'s '
           f'centre within {100 * WALL_START_M:g} cm of a wall line; another.\n')
     print('| room | one-step turn | start at a wall | other |')
     print('| --- | --- | --- | --- |')
-    for room, (_, _, _, (mine, theirs)) in floors.items():
+    for room, floor in floors.items():
+        mine, theirs = floor['kinds']
         print(f'| {room} | ' + ' | '.join(f'{mine[k]} / {theirs[k]}' for k in ('one_step_turn', 'wall_start', 'other'))
               + ' |')
 
@@ -266,7 +276,8 @@ def main():
     authors_env = [sys.executable, str(HERE / 'authors_env.py'), '--anchor', args.anchor]
 
     print('## Trajectories: the same scene and action on both sides\n')
-    print(f'{args.layouts} layouts x {args.actions} random actions per room, straight-line movement. '
+    print(f'{args.layouts} layouts x {args.actions} random actions per room, straight-line movement. Ours plays '
+          f'each case from its scene\'s poses in one world a layout (sam_fidelity_probe cases --keep-world). '
           f'"No cube contact": the action moved no cube in the authors\' run. Tolerances: '
           f'{1000 * POSE_TOLERANCE_M:g} mm and {math.degrees(HEADING_TOLERANCE_RAD):g} degree, physics steps within '
           f'{100 * PHYSICS_STEPS_TOLERANCE:g}%.\n')
@@ -285,10 +296,16 @@ def main():
         with open(cases_path, 'w') as f:
             for record in authors:
                 f.write(json.dumps({'env': room, 'layout': record['layout'], 'index': record['index'],
-                                    'action': record['action'], 'scene': our_scene(record['scene'])}) + '\n')
-        ours_path = out / f'our_cases_{room}.jsonl'
-        run_to_file([args.probe, 'cases', '--cases', str(cases_path), '--straight'], ours_path, False)
+                                    'action': record['action'], 'scene': our_scene(record['scene']),
+                                    'cube_ids': [int(cube[0]) for cube in record['scene']['cubes']]}) + '\n')
+        # Ours plays a layout's cases in one world, as their replay does; and, for the floor table,
+        # again with a new world for every case.
+        ours_path = out / f'our_cases_kept_world_{room}.jsonl'
+        run_to_file([args.probe, 'cases', '--cases', str(cases_path), '--straight', '--keep-world'], ours_path, False)
         ours = read_records(ours_path)
+        new_world_path = out / f'our_cases_{room}.jsonl'
+        run_to_file([args.probe, 'cases', '--cases', str(cases_path), '--straight'], new_world_path, False)
+        new_world_rows = compare_trajectories(authors, read_records(new_world_path))
         # For the step times, ours plays each layout's actions in sequence, as theirs did (their run
         # never loads a scene; ours would build a new world for every case).
         free_run_path = out / f'our_cases_free_run_{room}.jsonl'
@@ -299,11 +316,14 @@ def main():
                     replay_path, args.reuse)
         replay = read_records(replay_path)
         replay_rows, our_rows = compare_trajectories(authors, replay), compare_trajectories(authors, ours)
-        floors[room] = (trajectory_summary(replay_rows),
-                        trajectory_summary(compare_trajectories(authors, ours, reference=replay)),
-                        (len(cases_outside(our_rows)), len(cases_outside(replay_rows)),
-                         len(cases_outside(our_rows) & cases_outside(replay_rows))),
-                        (miss_kinds(our_rows, authors), miss_kinds(replay_rows, authors)))
+        floors[room] = {
+            'replay': trajectory_summary(replay_rows),
+            'ours_against_replay': trajectory_summary(compare_trajectories(authors, ours, reference=replay)),
+            'new_world': trajectory_summary(new_world_rows),
+            'outside': (len(cases_outside(our_rows)), len(cases_outside(replay_rows)),
+                        len(cases_outside(our_rows) & cases_outside(replay_rows)), len(cases_outside(new_world_rows))),
+            'kinds': (miss_kinds(our_rows, authors), miss_kinds(replay_rows, authors)),
+        }
         s = trajectory_summary(our_rows)
         print(f"| {room} | {s['actions']} ({s['no_cube_contact']}) | {100 * s['pose_within']:.1f}% | "
               f"{100 * s['steps_within']:.1f}% | {s['median_position_error_mm_free']:.2f} / "

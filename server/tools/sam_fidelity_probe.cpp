@@ -2,12 +2,14 @@
 // one JSON line per action with the fields of scripts/fidelity/fidelity_records.py.
 //   sam_fidelity_probe random --env SmallEmpty --n 3000 --seed 0 [--episode-actions K] [--set key=value] > steps.jsonl
 //       uniformly random actions with the room's paper config (an episode that ends is reset)
-//   sam_fidelity_probe cases --cases cases.jsonl [--straight] [--set key=value] > results.jsonl
+//   sam_fidelity_probe cases --cases cases.jsonl [--straight] [--free-run | --keep-world] [--set key=value] >
+//   results.jsonl
 //       each input line {"env", "scene" (explicit_scene.h's JSON), "action", ...} is played from
 //       exactly that scene; the input's other fields are passed through
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -119,10 +121,61 @@ int RunRandom(const std::string& env_name, int n, std::uint64_t seed, int episod
   return sam::cli::kExitSuccess;
 }
 
-int RunCases(const std::string& cases_path, bool straight, const KeyValues& overrides, bool free_run) {
+// How a case's scene is set up before its action.
+enum class SceneSetup {
+  kLoadEveryCase,  // a new world from every case's scene
+  kFreeRun,        // only each layout's first scene; its later actions follow on from our own play
+  kKeepWorld,      // one world a layout: later cases move its bodies to their scene's poses
+};
+
+// A case's cube ids ("cube_ids": the authors' index of each cube of its scene, in order).
+std::vector<int> CubeIdsOf(const Json& input, const std::string& where) {
+  const std::size_t num_cubes = input["scene"].contains("cubes") ? input["scene"]["cubes"].size() : 0;
+  if (!input.contains("cube_ids") || !input["cube_ids"].is_array() || input["cube_ids"].size() != num_cubes) {
+    throw std::invalid_argument(where + ": --keep-world needs \"cube_ids\", one integer per cube of the scene (" +
+                                std::to_string(num_cubes) + ")");
+  }
+  std::vector<int> ids;
+  for (const Json& id : input["cube_ids"]) {
+    if (!id.is_number_integer()) throw std::invalid_argument(where + ": \"cube_ids\" holds a non-integer " + id.dump());
+    if (std::find(ids.begin(), ids.end(), id.get<int>()) != ids.end()) {
+      throw std::invalid_argument(where + ": \"cube_ids\" names cube " + id.dump() + " twice");
+    }
+    ids.push_back(id.get<int>());
+  }
+  return ids;
+}
+
+// The bodies of a loaded world put at a later scene's poses, as the authors' replay places them
+// (authors_env.py place_scene): the robot and the drive's aim at its pose, at rest; every cube of
+// the scene at its pose, resting on the floor; every other cube removed. The contact points of the
+// step before stay, with their warm-started impulses. `loaded_ids` are the cube ids of the scene
+// the world was loaded from, in our cube order. False when the scene has a cube the world lacks.
+bool PlaceScene(Environment& env, const sam::sim::ExplicitScene& scene, const std::vector<int>& ids,
+                const std::vector<int>& loaded_ids) {
+  std::map<int, sam::sim::Pose2> pose_of_id;
+  for (std::size_t k = 0; k < ids.size(); ++k) pose_of_id[ids[k]] = scene.cubes[k];
+  for (int id : ids) {
+    if (std::find(loaded_ids.begin(), loaded_ids.end(), id) == loaded_ids.end()) return false;
+  }
+  env.SetRobotPose(scene.robot);
+  for (std::size_t index = 0; index < loaded_ids.size(); ++index) {
+    const auto pose = pose_of_id.find(loaded_ids[index]);
+    if (pose != pose_of_id.end()) {
+      env.SetCubePose(static_cast<int>(index), pose->second);
+    } else {
+      env.RemoveCube(static_cast<int>(index));
+    }
+  }
+  return true;
+}
+
+int RunCases(const std::string& cases_path, bool straight, const KeyValues& overrides, SceneSetup setup) {
   std::ifstream cases(cases_path);
   if (!cases) throw std::invalid_argument("cannot read --cases " + cases_path);
   std::map<std::string, std::unique_ptr<Environment>> envs;
+  std::map<std::string, Json> loaded_layout;                // env -> the "layout" its world was loaded for
+  std::map<std::string, std::vector<int>> loaded_cube_ids;  // env -> that scene's cube ids
   std::string line;
   int line_number = 0;
   while (std::getline(cases, line)) {
@@ -142,11 +195,21 @@ int RunCases(const std::string& cases_path, bool straight, const KeyValues& over
     const std::string env_name = input["env"].get<std::string>();
     auto& env = envs[env_name];
     if (!env) env = std::make_unique<Environment>(ProbeConfig(env_name, straight, overrides));
-    // Free-running, only the first case of each layout sets the scene; the rest follow on from
-    // wherever our own simulation has got to.
     const bool first_of_layout = !input.contains("index") || input["index"] == 0;
-    if (!free_run || first_of_layout || !env->episode_active()) {
-      env->ResetToScene(sam::sim::ParseExplicitScene(input["scene"].dump()));
+    const Json layout = input.contains("layout") ? input["layout"] : Json();
+    const bool same_layout = !first_of_layout && loaded_layout.contains(env_name) && loaded_layout[env_name] == layout;
+    const sam::sim::ExplicitScene scene = sam::sim::ParseExplicitScene(input["scene"].dump());
+    const std::vector<int> cube_ids = setup == SceneSetup::kKeepWorld ? CubeIdsOf(input, where) : std::vector<int>{};
+    bool ready = false;
+    if (setup == SceneSetup::kFreeRun) {
+      ready = same_layout && env->episode_active();
+    } else if (setup == SceneSetup::kKeepWorld && same_layout && env->episode_active()) {
+      ready = PlaceScene(*env, scene, cube_ids, loaded_cube_ids[env_name]);
+    }
+    if (!ready) {
+      env->ResetToScene(scene);
+      loaded_layout[env_name] = layout;
+      loaded_cube_ids[env_name] = cube_ids;
     }
     const int action = input["action"].get<int>();
     if (action < 0 || action >= env->spec().num_actions) {
@@ -187,7 +250,14 @@ int main(int argc, char** argv) {
   cases->add_option("--cases", cases_path, "JSON lines with env, scene and action")->required();
   cases->add_flag("--straight", straight, "straight-line movement (no shortest paths), as the cases were recorded");
   bool free_run = false;
-  cases->add_flag("--free-run", free_run, "set only each layout's first scene, then play its actions in sequence");
+  auto* free_run_flag =
+      cases->add_flag("--free-run", free_run, "set only each layout's first scene, then play its actions in sequence");
+  bool keep_world = false;
+  cases
+      ->add_flag("--keep-world", keep_world,
+                 "one world a layout, as the authors' replay: a later case moves its bodies to the case's poses "
+                 "(needs \"cube_ids\") instead of loading a new world")
+      ->excludes(free_run_flag);
   KeyValues overrides;
   for (CLI::App* command : {random, cases}) {
     command->add_option("--set", overrides, "key=value change to the preset (repeatable)");
@@ -195,7 +265,10 @@ int main(int argc, char** argv) {
   if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   try {
     return random->parsed() ? RunRandom(env_name, n, seed, episode_actions, ProbeConfig(env_name, straight, overrides))
-                            : RunCases(cases_path, straight, overrides, free_run);
+                            : RunCases(cases_path, straight, overrides,
+                                       free_run     ? SceneSetup::kFreeRun
+                                       : keep_world ? SceneSetup::kKeepWorld
+                                                    : SceneSetup::kLoadEveryCase);
   } catch (const std::exception& error) {
     std::cerr << "sam_fidelity_probe: " << error.what() << "\n";
     return sam::cli::ExitCodeFor(error);

@@ -3,7 +3,8 @@
 environment built, so the whole script is not run here): the speed-up on the same cases is the
 ratio of the CPU totals, matched case by case; the table says whether both sides were timed in the
 same run; issue #8's test of a figure (within 10%; cubes per 100 steps within two standard errors);
-an event rate's difference in standard errors; trajectories against a reference such as their replay.
+an event rate's difference in standard errors; trajectories against a reference such as their replay;
+the floor table.
   compare_test.py"""
 import contextlib
 import io
@@ -86,6 +87,21 @@ def main():
                dict(scene_case(0.004, 0.0, 0.42), index=1), dict(scene_case(0.004, 0.0, 0.0), index=2)]
     kinds = compare.miss_kinds(compare.compare_trajectories(runs, replays), runs)
     assert kinds == {'one_step_turn': 1, 'wall_start': 1, 'other': 1}, kinds
+
+    # The floor table: their replay, ours against it, the misses of each, and ours with a new world
+    # for every case in the last column.
+    def summary(pose_within, steps_within, median_mm=0.01, p90_mm=0.5):
+        return {'pose_within': pose_within, 'steps_within': steps_within, 'median_position_error_mm_free': median_mm,
+                'p90_position_error_mm_free': p90_mm}
+    floor = {'replay': summary(0.929, 0.951), 'ours_against_replay': summary(0.951, 0.967, 0.02, 0.34),
+             'new_world': summary(0.94, 0.956), 'outside': (11, 13, 9, 12), 'kinds': (kinds, kinds)}
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        compare.print_floor({'SmallEmpty': floor})
+    rows = [line for line in printed.getvalue().splitlines() if line.startswith('| SmallEmpty |')]
+    assert rows[0] == ('| SmallEmpty | 92.9% / 95.1% | 0.01 / 0.50 mm | 95.1% / 96.7% | 0.02 / 0.34 mm | 11 / 13 / 9 | '
+                       '94.0% / 95.6% (12) |'), rows[0]
+    assert rows[1] == '| SmallEmpty | 1 / 1 | 1 / 1 | 1 / 1 |', rows[1]
     print('compare test passed')
 
 

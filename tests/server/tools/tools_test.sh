@@ -52,6 +52,32 @@ grep -q "cases.jsonl:1 needs" "$out/bad7.txt"
 printf 'not json\n' > "$out/cases.jsonl"
 [ "$(exit_code "$probe" cases --cases "$out/cases.jsonl" 2> "$out/bad8.txt")" -eq 2 ]
 grep -q "cases.jsonl:1 is not JSON" "$out/bad8.txt"
+# --keep-world: one world a layout; a later case moves the bodies to its scene's poses and removes
+# the cubes its scene lacks (by "cube_ids"); a cube the world lacks loads a new world instead.
+room='"room_length_m":1.0,"room_width_m":0.5,"obstacles":[]'
+cube() { printf '{"x_m":%s,"y_m":%s,"heading_rad":0}' "$1" "$2"; }
+robot='"robot":{"x_m":-0.3,"y_m":0,"heading_rad":0}'
+{
+  printf '{"env":"SmallEmpty","layout":0,"index":0,"action":2352,"cube_ids":[0,1],"scene":{%s,%s,"cubes":[%s,%s]}}\n' \
+    "$room" "$robot" "$(cube 0.3 0.15)" "$(cube 0.3 -0.15)"
+  printf '{"env":"SmallEmpty","layout":0,"index":1,"action":2352,"cube_ids":[1],"scene":{%s,%s,"cubes":[%s]}}\n' \
+    "$room" "$robot" "$(cube 0.3 -0.15)"
+  printf '{"env":"SmallEmpty","layout":0,"index":2,"action":2352,"cube_ids":[1,7],"scene":{%s,%s,"cubes":[%s,%s]}}\n' \
+    "$room" "$robot" "$(cube 0.3 -0.15)" "$(cube 0.2 0.15)"
+} > "$out/kept.jsonl"
+"$probe" cases --cases "$out/kept.jsonl" --straight --keep-world > "$out/kept_out.jsonl"
+[ "$(wc -l < "$out/kept_out.jsonl")" -eq 3 ]
+sed -n 1p "$out/kept_out.jsonl" | grep -q '"cubes_after":\[\[0,[^]]*\],\[1,'
+sed -n 2p "$out/kept_out.jsonl" | grep -q '"cubes_after":\[\[1,[^]]*\]\]'
+sed -n 3p "$out/kept_out.jsonl" | grep -q '"cubes_after":\[\[0,[^]]*\],\[1,'
+grep -v '"cube_ids":\[1\]' "$out/kept.jsonl" | sed 's/"cube_ids":\[[0-9,]*\],//' > "$out/no_ids.jsonl"
+[ "$(exit_code "$probe" cases --cases "$out/no_ids.jsonl" --keep-world 2> "$out/bad11.txt")" -eq 2 ]
+grep -q 'no_ids.jsonl:1: --keep-world needs "cube_ids", one integer per cube of the scene (2)' "$out/bad11.txt"
+sed 's/"cube_ids":\[0,1\]/"cube_ids":[1,1]/' "$out/kept.jsonl" > "$out/twice.jsonl"
+[ "$(exit_code "$probe" cases --cases "$out/twice.jsonl" --keep-world 2> "$out/bad13.txt")" -eq 2 ]
+grep -q 'twice.jsonl:1: "cube_ids" names cube 1 twice' "$out/bad13.txt"
+[ "$(exit_code "$probe" cases --cases "$out/kept.jsonl" --keep-world --free-run 2> "$out/bad12.txt")" -eq 2 ]
+grep -q "excludes" "$out/bad12.txt"
 # --set changes the preset: the same seed with the starts kept clear of obstacles is another run.
 "$probe" random --env SmallColumns --n 3 --seed 2 --set spawn_clear_of_obstacles=true > "$out/probe_clear.txt"
 [ "$(wc -l < "$out/probe_clear.txt")" -eq 3 ]
