@@ -27,3 +27,9 @@ target_include_directories(sam_sim PUBLIC ${SAM_SOURCE_ROOT})
 target_link_libraries(sam_sim PRIVATE PkgConfig::BULLET_FLOAT64 nlohmann_json::nlohmann_json OpenGL::EGL OpenGL::OpenGL
                       PUBLIC sam_sim_config Threads::Threads)
 set_target_properties(sam_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The solver's row loops (a row's dot products and impulse updates over 6 + dofs entries) vectorize
+# at -O3 and not at the build's -O2, whose cost model refuses loops that need a check of their trip
+# count or of aliasing; the dot products' sums keep their order (in-order reductions), so the bits
+# are the same (every golden hash holds). 7-8% less CPU for the same recorded actions
+# (docs/BENCHMARKS.md, compare_builds.py).
+set_source_files_properties(multibody_row_solver.cpp PROPERTIES COMPILE_OPTIONS "-O3")
