@@ -3,7 +3,7 @@
 
   /usr/bin/python3 scripts/fidelity/compare_builds.py --before OLD/sam_fidelity_probe \\
       --after NEW/sam_fidelity_probe --cases fidelity-out/our_cases_input_SmallEmpty.jsonl \\
-      [--straight] [--chunk 50] [--repeats 2] [--core 1]
+      [--straight] [--free-run] [--chunk 50] [--repeats 2] [--core 1]
 
 Why not two sam_bench_env runs: a change that rounds differently draws different episodes, and
 the median step of a run moves with them by more than most speed-ups; and this VM has slow spells
@@ -11,7 +11,11 @@ of a minute or two. Here both builds replay the same cases (a scene and an actio
 compare.py writes them: our_cases_input_<room>.jsonl, recorded with --straight), split into chunks
 that run alternately on the two builds, chunk by chunk, so that a slow spell meets both. The
 figure is the ratio of the thread CPU time (step_cpu_ms) of the two runs of each chunk: its median
-and quartiles over all chunks and repeats. The physics steps of both sides are printed too: if they
+and quartiles over all chunks and repeats. With --free-run each chunk loads only its first scene of
+a layout and plays on from there (sam_fidelity_probe cases --free-run), as an episode does, with
+resting cubes asleep; a replay of every case starts each with its cubes awake (docs/SIMULATION.md),
+which weighs their contacts more. Free-running is the same work only for builds that compute the
+same bits. The physics steps of both sides are printed too: if they
 differ by more than a percent, the builds did not do the same work.
 """
 
@@ -25,8 +29,9 @@ import tempfile
 from pathlib import Path
 
 
-def run_chunk(probe, chunk_path, straight, core):
+def run_chunk(probe, chunk_path, straight, free_run, core):
     command = [str(probe), 'cases', '--cases', str(chunk_path)] + (['--straight'] if straight else [])
+    command += ['--free-run'] if free_run else []
     if core is not None:
         command = ['taskset', '-c', str(core)] + command
     environment = dict(os.environ, LP_NUM_THREADS='1')
@@ -43,6 +48,8 @@ def main():
     parser.add_argument('--after', required=True, type=Path, help='sam_fidelity_probe of the build measured')
     parser.add_argument('--cases', required=True, type=Path, help='JSON lines with env, scene and action')
     parser.add_argument('--straight', action='store_true', help="straight-line movement (compare.py's cases)")
+    parser.add_argument('--free-run', action='store_true',
+                        help="play on from each chunk's first scene of a layout instead of loading every case's")
     parser.add_argument('--chunk', type=int, default=50, help='cases per chunk (default 50)')
     parser.add_argument('--repeats', type=int, default=2, help='runs of every chunk on each build (default 2)')
     parser.add_argument('--core', type=int, help='pin both builds to this core (taskset)')
@@ -68,7 +75,8 @@ def main():
             for path in chunks:
                 cpu = {}
                 for side in ('before', 'after'):
-                    cpu_ms, physics_steps, cases = run_chunk(getattr(args, side), path, args.straight, args.core)
+                    cpu_ms, physics_steps, cases = run_chunk(getattr(args, side), path, args.straight, args.free_run,
+                                                             args.core)
                     cpu[side] = cpu_ms
                     totals[side][0] += cpu_ms
                     totals[side][1] += physics_steps

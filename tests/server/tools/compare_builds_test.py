@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """scripts/fidelity/compare_builds.py with the same probe as both builds, on cases made here
 (SmallEmpty's walls, a robot and three cubes, random actions): the two sides do the same work, the
-ratio is printed for every chunk pair, and a probe that is not there is refused by name.
+ratio is printed for every chunk pair, free-running is other work than loading every case, and a probe that is not there is refused by name.
   compare_builds_test.py PROBE"""
 import json
 import random
@@ -42,6 +42,12 @@ def main():
         assert len(steps) == 2 and steps[0] == steps[1] and int(steps[0]) > 0, steps
         assert re.search(r'median \d+\.\d{3} \(quartiles \d+\.\d{3}-\d+\.\d{3}, 2 chunk pairs\)', out), out
         assert 'warning' not in out, out
+        # Free-running, the cases after a chunk's first play on from our own end poses: other work.
+        free = subprocess.run(['/usr/bin/python3', str(SCRIPT), '--before', probe, '--after', probe,
+                               '--cases', str(cases), '--straight', '--free-run', '--chunk', '3', '--repeats', '1'],
+                              check=True, capture_output=True, text=True).stdout
+        free_steps = re.findall(r'(\d+) physics steps in 6 cases', free)
+        assert len(free_steps) == 2 and free_steps[0] == free_steps[1] and free_steps[0] != steps[0], (free_steps, steps)
 
         missing = subprocess.run(['/usr/bin/python3', str(SCRIPT), '--before', str(Path(folder) / 'no_probe'),
                                   '--after', probe, '--cases', str(cases)], capture_output=True, text=True)
