@@ -10,6 +10,7 @@ add_executable(sam_server_sim_tests
   environment_golden_test.cpp
   environment_test.cpp
   explicit_scene_test.cpp
+  grid_test.cpp
   layout_test.cpp
   local_crop_test.cpp
   multibody_row_solver_test.cpp
