@@ -2,7 +2,7 @@
 """Our simulation against the authors', side by side on this machine (issue #8).
 
   /usr/bin/python3 scripts/fidelity/compare.py --anchor ~/sam-anchor [--rooms SmallEmpty,...]
-      [--n 3000] [--seeds 1] [--layouts 20] [--actions 30] [--out fidelity-out] [--reuse]
+      [--n 3000] [--seeds 1] [--layouts 20] [--actions 30] [--our-timing-runs 3] [--out fidelity-out] [--reuse]
 
 --anchor is a folder where ../shared/anchor/build.sh built the authors' environment (their
 environment.py, unmodified, with pybullet from the bullet3 sources). Two comparisons, each run
@@ -24,7 +24,10 @@ for every room, the authors' side through authors_env.py and ours through sam_fi
    layouts and ours are drawn independently), for each of --seeds seeds; the table of
    fidelity_records.summarize() over the pooled records of each side, and with several seeds the
    spread of each figure between seeds (a rare event's rate moves by more than 10% between them),
-   and each event rate's difference in standard errors of the difference.
+   and each event rate's difference in standard errors of the difference. Ours is run
+   --our-timing-runs times a room and seed, once before the authors' run and the rest after it;
+   the records must come out the same every time, and our step times are the median of the runs'
+   medians, so that one of the machine's slow spells during our 20 s does not decide the ratio.
 
 Prints Markdown (the tables that go into docs/SIMULATION.md) and writes every record under --out.
 --reuse keeps record files that already exist there (the authors' side is slow: ~0.1 s a step).
@@ -174,6 +177,19 @@ def speed_summary(authors, ours):
     }
 
 
+TIME_FIELDS = ('step_ms', 'step_cpu_ms', 'phase_ms')
+
+
+def without_times(record):
+    return {key: value for key, value in record.items() if key not in TIME_FIELDS}
+
+
+def median_over_runs(runs, field):
+    """The median over runs (each the records of the same actions) of each run's median of `field`:
+    a slow spell of the machine during one run does not decide it."""
+    return statistics.median(fidelity_records.percentile([r[field] for r in run], 50) for run in runs)
+
+
 def ratio_ok(ours, theirs):
     return theirs != 0 and abs(ours - theirs) <= STATISTIC_TOLERANCE * abs(theirs)
 
@@ -263,12 +279,18 @@ def main():
     parser.add_argument('--probe', default=str(HERE.parent.parent / 'build' / 'server' / 'tools' / 'sam_fidelity_probe'))
     parser.add_argument('--out', default='fidelity-out')
     parser.add_argument('--reuse', action='store_true')
+    parser.add_argument('--our-timing-runs', type=int, default=3,
+                        help="statistics: run ours this many times a room and seed (one before the authors' run, "
+                             "the rest after; the records must come out the same) and take its step times as the "
+                             "median of the runs' medians (default 3)")
     parser.add_argument('--skip-statistics', action='store_true')
     args = parser.parse_args()
     rooms = args.rooms.split(',')
     unknown = [room for room in rooms if room not in ROOMS]
     if unknown:
         parser.error(f'--rooms: {unknown} unknown; the rooms are {ROOMS}')
+    if args.our_timing_runs < 1:
+        parser.error(f'--our-timing-runs {args.our_timing_runs}: at least 1')
     if not Path(args.probe).exists():
         parser.error(f'--probe {args.probe} does not exist; build it (ninja -C build sam_fidelity_probe)')
     out = Path(args.out)
@@ -340,22 +362,38 @@ def main():
     summaries = {}
     reused = []  # the authors' record files kept from an earlier run
     per_seed = {}  # room -> (our summaries, their summaries), one per seed
+    our_timings = {}  # room -> our median CPU step of each timing run
     for room in rooms:
         pooled_ours, pooled_theirs = [], []
+        timing_runs = [[] for _ in range(args.our_timing_runs)]  # run -> its records over the seeds
         per_seed[room] = ([], [])
         for seed in seeds:
+            our_command = [args.probe, 'random', '--env', room, '--n', str(args.n), '--seed', str(seed)]
+            our_paths = [out / f'our_random_{room}_seed{seed}.jsonl'] + [
+                out / f'our_random_{room}_seed{seed}_timing{k}.jsonl' for k in range(2, args.our_timing_runs + 1)]
+            # Ours is timed around theirs: once before their run, the other times after it.
+            run_to_file(our_command, our_paths[0], False)
             authors_path = out / f'authors_random_{room}_seed{seed}.jsonl'
             if not run_to_file(authors_env + ['random', '--env', room, '--n', str(args.n), '--seed', str(seed)],
                                authors_path, args.reuse):
                 reused.append(authors_path.name)
-            ours_path = out / f'our_random_{room}_seed{seed}.jsonl'
-            run_to_file([args.probe, 'random', '--env', room, '--n', str(args.n), '--seed', str(seed)], ours_path, False)
-            ours, theirs = read_records(ours_path), read_records(authors_path)
+            for path in our_paths[1:]:
+                run_to_file(our_command, path, False)
+            ours, theirs = read_records(our_paths[0]), read_records(authors_path)
+            for k, path in enumerate(our_paths):
+                run = ours if k == 0 else read_records(path)
+                if [without_times(r) for r in run] != [without_times(r) for r in ours]:
+                    raise SystemExit(f'{path} differs from {our_paths[0]} in more than its times: '
+                                     f'our simulation is not deterministic from a seed')
+                timing_runs[k] += run
             pooled_ours += ours
             pooled_theirs += theirs
             per_seed[room][0].append(fidelity_records.summarize(ours))
             per_seed[room][1].append(fidelity_records.summarize(theirs))
         summaries[room] = (fidelity_records.summarize(pooled_ours), fidelity_records.summarize(pooled_theirs))
+        for field in ('step_ms', 'step_cpu_ms'):
+            summaries[room][0][f'median_{field}'] = median_over_runs(timing_runs, field)
+        our_timings[room] = [fidelity_records.percentile([r['step_cpu_ms'] for r in run], 50) for run in timing_runs]
     rows = [
         ('collision rate', 'collision_rate', '{:.3f}'),
         ('distance per step without collision (m)', 'distance_per_free_step_m', '{:.3f}'),
@@ -385,6 +423,11 @@ def main():
     speedups = ' | '.join(f"{summaries[r][1]['median_step_cpu_ms'] / summaries[r][0]['median_step_cpu_ms']:.0f}x"
                           for r in rooms)
     print(f'| speed-up of the median step (CPU) | {speedups} |')
+    if args.our_timing_runs > 1:
+        per_run = '; '.join(f"{room} {', '.join(f'{t:.2f}' for t in our_timings[room])}" for room in rooms)
+        print(f'\nOur step times are the median of {args.our_timing_runs} runs of the same actions (one before the '
+              f'authors\' run of each room and seed, the others after it; the records of every run were the same). '
+              f'Our median CPU step in each run, ms: {per_run}.')
     if reused:
         print(f'\nThe authors\' step times above are not from this run: --reuse kept {", ".join(reused)}. '
               'The same-run speed-up is the table of step times on the same action sequences.')

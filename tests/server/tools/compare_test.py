@@ -102,6 +102,16 @@ def main():
     assert rows[0] == ('| SmallEmpty | 92.9% / 95.1% | 0.01 / 0.50 mm | 95.1% / 96.7% | 0.02 / 0.34 mm | 11 / 13 / 9 | '
                        '94.0% / 95.6% (12) |'), rows[0]
     assert rows[1] == '| SmallEmpty | 1 / 1 | 1 / 1 | 1 / 1 |', rows[1]
+    # Our step times over several runs of the same actions: the median of each run's median, so that
+    # one slow run does not decide it; records compared without their times.
+    def timed(cpu_ms):
+        return {'action': 7, 'physics_steps': 100, 'step_ms': cpu_ms + 1.0, 'step_cpu_ms': cpu_ms,
+                'phase_ms': {'physics': cpu_ms}}
+    runs = [[timed(4.0), timed(5.0), timed(6.0)], [timed(9.0), timed(10.0), timed(11.0)], [timed(5.5), timed(6.5)]]
+    assert compare.median_over_runs(runs, 'step_cpu_ms') == 6.0, compare.median_over_runs(runs, 'step_cpu_ms')
+    assert compare.median_over_runs(runs, 'step_ms') == 7.0
+    assert compare.without_times(timed(4.0)) == compare.without_times(timed(9.0)) == {'action': 7, 'physics_steps': 100}
+    assert compare.without_times(timed(4.0)) != compare.without_times(dict(timed(4.0), physics_steps=101))
     print('compare test passed')
 
 
