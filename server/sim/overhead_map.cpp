@@ -22,8 +22,11 @@ void OverheadMap::Clear() {
 
 void OverheadMap::Integrate(const CameraImage& image, std::vector<Pixel>& newly_occupied) {
   // The overhead value of each class, as stored: class / kMaxClass.
-  std::array<float, 256> class_value{};
-  for (int c = 0; c < 256; ++c) class_value[c] = static_cast<float>(c / kMaxClass);
+  static const std::array<float, 256> class_value = [] {
+    std::array<float, 256> values{};
+    for (int c = 0; c < 256; ++c) values[c] = static_cast<float>(c / kMaxClass);
+    return values;
+  }();
 
   touched_.clear();
   const std::size_t cols = static_cast<std::size_t>(geometry_.cols());
