@@ -5,6 +5,7 @@ bullet3 sources: see ../shared/anchor or docs/SIMULATION.md) and writes one JSON
   authors_env.py --anchor DIR random --env SmallEmpty --n 3000 --seed 0 [--episode-actions K] > steps.jsonl
   authors_env.py --anchor DIR cases --env SmallEmpty --layouts 20 --actions 30 --seed 0 > cases.jsonl
   authors_env.py --anchor DIR replay --cases cases.jsonl --seed 0 --straight > replay.jsonl
+  --paced (random and cases): actions only as stdin grants them, for interleave.py's turns
 
 `random`: uniformly random actions with the paper's config of the room; a record per action
 (fidelity_records.py names the fields). `cases`: for each layout, the scene after their reset and
@@ -29,6 +30,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 import fidelity_records  # noqa: E402
+import interleave  # noqa: E402
 
 CUBE_HALF_WIDTH_M = 0.022  # their environment.py's CUBE_WIDTH / 2
 ENVS = {'SmallEmpty': 'small_empty', 'SmallColumns': 'small_columns', 'LargeColumns': 'large_columns',
@@ -176,7 +178,10 @@ def run_random(args, out, yaml, p, environment, observer):
     rng = np.random.RandomState(args.seed)
     env.reset()
     episode, in_episode = 0, 0
+    pacer = interleave.PacedSide(args.paced, out)
     for _ in range(args.n):
+        if not pacer.grant():
+            return
         record = step_record(p, env, observer, int(rng.randint(env.get_action_space())))
         record.update({'env': args.env, 'episode': episode})
         fidelity_records.check_step_record(record)
@@ -193,11 +198,15 @@ def run_cases(args, out, yaml, p, environment, observer):
     overrides = {}
     if args.straight:
         overrides['use_shortest_path_movement'] = False
+    pacer = interleave.PacedSide(args.paced, out)
     for layout in range(args.layouts):
         env = make_env(environment, yaml, args.anchor, args.env, args.seed + layout, **overrides)
         observer.env = env
         env.reset()
         for index in range(args.actions):
+            if not pacer.grant():
+                env.close()
+                return
             start = scene(p, env)
             record = step_record(p, env, observer, int(rng.randint(env.get_action_space())))
             record.update({'env': args.env, 'layout': layout, 'index': index, 'scene': start,
@@ -278,6 +287,10 @@ def main():
     cases_parser.add_argument('--actions', type=int, default=30)
     cases_parser.add_argument('--seed', type=int, default=0)
     cases_parser.add_argument('--straight', action='store_true', help='straight-line movement (no shortest paths)')
+    for mode_parser in (random_parser, cases_parser):
+        mode_parser.add_argument('--paced', action='store_true',
+                                 help='play actions only as stdin grants them (interleave.py: a count a line; '
+                                      'an empty line out says waiting)')
     replay_parser = sub.add_parser('replay')
     replay_parser.add_argument('--cases', required=True, help="a file the `cases` mode wrote")
     replay_parser.add_argument('--seed', type=int, default=0, help='the --seed the cases were made with')

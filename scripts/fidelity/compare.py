@@ -2,7 +2,8 @@
 """Our simulation against the authors', side by side on this machine (issue #8).
 
   /usr/bin/python3 scripts/fidelity/compare.py --anchor ~/sam-anchor [--rooms SmallEmpty,...]
-      [--n 3000] [--seeds 1] [--layouts 20] [--actions 30] [--our-timing-runs 3] [--out fidelity-out] [--reuse]
+      [--n 3000] [--seeds 1] [--layouts 20] [--actions 30] [--turn-actions 20] [--core N] [--out fidelity-out]
+      [--reuse]
 
 --anchor is a folder where ../shared/anchor/build.sh built the authors' environment (their
 environment.py, unmodified, with pybullet from the bullet3 sources). Two comparisons, each run
@@ -18,16 +19,19 @@ for every room, the authors' side through authors_env.py and ours through sam_fi
    replays its own cases from the recorded poses alone in the same way (authors_env.py replay):
    the floor of the test. Ours is also run with a new world for every case, for comparison. Then
    the step times of both sides on the same actions played in sequence from each layout's first
-   scene (ours with --free-run; marked where --reuse kept the authors' file, so that their times
-   are not from this run).
+   scene (ours with --free-run, theirs recording its cases again, which must come out the same),
+   the two sides in turns (below; marked where --reuse kept the authors' timed file, so that
+   their times are not from this run).
 2. Statistics: --n uniformly random actions with each room's paper config on each side (their
    layouts and ours are drawn independently), for each of --seeds seeds; the table of
    fidelity_records.summarize() over the pooled records of each side, and with several seeds the
    spread of each figure between seeds (a rare event's rate moves by more than 10% between them),
-   and each event rate's difference in standard errors of the difference. Ours is run
-   --our-timing-runs times a room and seed, once before the authors' run and the rest after it;
-   the records must come out the same every time, and our step times are the median of the runs'
-   medians, so that one of the machine's slow spells during our 20 s does not decide the ratio.
+   and each event rate's difference in standard errors of the difference. Ours is run a second
+   time alone, and its records must come out the same (determinism from a seed).
+
+Both sides are timed in turns of --turn-actions actions (interleave.py: each run waits, blocked on
+a read, while the other plays), so that a slow spell of the machine meets both alike; --core pins
+both to one core. The CPU time of a step is its process's, on both sides.
 
 Prints Markdown (the tables that go into docs/SIMULATION.md) and writes every record under --out.
 --reuse keeps record files that already exist there (the authors' side is slow: ~0.1 s a step).
@@ -45,6 +49,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 import fidelity_records  # noqa: E402
+import interleave  # noqa: E402
 
 ROOMS = ['SmallEmpty', 'SmallColumns', 'LargeColumns', 'LargeDivider']
 # Done-when thresholds of issue #8.
@@ -71,6 +76,30 @@ def run_to_file(command, path, reuse):
 def read_records(path):
     with open(path) as f:
         return [json.loads(line) for line in f if line.strip()]
+
+
+def pinned(command, core):
+    return (['taskset', '-c', str(core)] if core is not None else []) + [str(c) for c in command]
+
+
+def run_in_turns(sides, turn_actions, core):
+    """Runs each (name, command, path) of `sides` paced (--paced), in turns of turn_actions actions
+    (interleave.py), and writes each one's records to its path. Returns the schedule."""
+    runs = [interleave.PacedRun(name, pinned(list(command) + ['--paced'], core)) for name, command, _ in sides]
+    schedule = interleave.interleave(runs, turn_actions)
+    for run, (_, _, path) in zip(runs, sides):
+        tmp = path.with_suffix('.partial')
+        with open(tmp, 'w') as f:
+            f.writelines(json.dumps(record) + '\n' for record in run.records)
+        os.replace(tmp, path)
+    return schedule
+
+
+def require_same_records(path, reference_path, who):
+    """Stops the harness where two runs of the same actions differ in more than their times."""
+    if [without_times(r) for r in read_records(path)] != [without_times(r) for r in read_records(reference_path)]:
+        raise SystemExit(f'{path} differs from {reference_path} in more than its times: {who} simulation is not '
+                         f'deterministic from a seed')
 
 
 def our_scene(authors_scene):
@@ -184,12 +213,6 @@ def without_times(record):
     return {key: value for key, value in record.items() if key not in TIME_FIELDS}
 
 
-def median_over_runs(runs, field):
-    """The median over runs (each the records of the same actions) of each run's median of `field`:
-    a slow spell of the machine during one run does not decide it."""
-    return statistics.median(fidelity_records.percentile([r[field] for r in run], 50) for run in runs)
-
-
 def ratio_ok(ours, theirs):
     return theirs != 0 and abs(ours - theirs) <= STATISTIC_TOLERANCE * abs(theirs)
 
@@ -251,19 +274,19 @@ def print_speed(speeds):
     print('\n## Step time on the same action sequences, side by side\n')
     print('Each side played the actions of the trajectory cases in sequence, from each layout\'s first scene, '
           'straight-line movement (no shortest paths, unlike the statistics below): the same work but for where '
-          'the runs drift apart (the physics steps of each). CPU time of the step (process CPU for the authors\' '
-          'Python, thread CPU for ours).\n')
+          'the runs drift apart (the physics steps of each). The two sides played in turns (interleave.py); the CPU '
+          'time of a step is its process\'s on both sides.\n')
     print('| room | actions | physics steps, ours / authors\' | median step, CPU: ours / authors\' | '
           'median step, wall: ours / authors\' | speed-up, total CPU | speed-up, median CPU | '
-          'both sides timed in this run |')
-    print('| --- | --- | --- | --- | --- | --- | --- | --- |')
+          'speed-up, median wall | both sides timed in turns in this run |')
+    print('| --- | --- | --- | --- | --- | --- | --- | --- | --- |')
     for room, (s, authors_ran) in speeds.items():
         same_run = 'yes' if authors_ran else "no: --reuse kept the authors' records"
         (mine_cpu, their_cpu), (mine_wall, their_wall) = s['median_step_cpu_ms'], s['median_step_ms']
         print(f"| {room} | {s['cases']} | {s['physics_steps'][0]} / {s['physics_steps'][1]} | "
               f"{mine_cpu:.2f} / {their_cpu:.1f} ms | "
               f"{mine_wall:.2f} / {their_wall:.1f} ms | {s['speedup_total_cpu']:.1f}x | "
-              f"{s['speedup_median_cpu']:.1f}x | {same_run} |", flush=True)
+              f"{s['speedup_median_cpu']:.1f}x | {their_wall / mine_wall:.1f}x | {same_run} |", flush=True)
 
 
 def main():
@@ -279,18 +302,19 @@ def main():
     parser.add_argument('--probe', default=str(HERE.parent.parent / 'build' / 'server' / 'tools' / 'sam_fidelity_probe'))
     parser.add_argument('--out', default='fidelity-out')
     parser.add_argument('--reuse', action='store_true')
-    parser.add_argument('--our-timing-runs', type=int, default=3,
-                        help="statistics: run ours this many times a room and seed (one before the authors' run, "
-                             "the rest after; the records must come out the same) and take its step times as the "
-                             "median of the runs' medians (default 3)")
+    parser.add_argument('--turn-actions', type=int, default=20,
+                        help='actions each side plays in a turn while the other waits (default 20)')
+    parser.add_argument('--core', type=int, help='pin both sides to this core (taskset)')
     parser.add_argument('--skip-statistics', action='store_true')
     args = parser.parse_args()
     rooms = args.rooms.split(',')
     unknown = [room for room in rooms if room not in ROOMS]
     if unknown:
         parser.error(f'--rooms: {unknown} unknown; the rooms are {ROOMS}')
-    if args.our_timing_runs < 1:
-        parser.error(f'--our-timing-runs {args.our_timing_runs}: at least 1')
+    if args.turn_actions < 1:
+        parser.error(f'--turn-actions {args.turn_actions}: at least 1')
+    if args.core is not None and not 0 <= args.core < os.cpu_count():
+        parser.error(f'--core {args.core}: this machine has cores 0-{os.cpu_count() - 1}')
     if not Path(args.probe).exists():
         parser.error(f'--probe {args.probe} does not exist; build it (ninja -C build sam_fidelity_probe)')
     out = Path(args.out)
@@ -310,9 +334,9 @@ def main():
     floors = {}  # room -> (their replay against their run, ours against their replay)
     for room in rooms:
         authors_path = out / f'authors_cases_{room}.jsonl'
-        authors_ran = run_to_file(authors_env + ['cases', '--env', room, '--layouts', str(args.layouts),
-                                                 '--actions', str(args.actions), '--seed', str(args.seed), '--straight'],
-                                  authors_path, args.reuse)
+        authors_cases = authors_env + ['cases', '--env', room, '--layouts', str(args.layouts), '--actions',
+                                       str(args.actions), '--seed', str(args.seed), '--straight']
+        run_to_file(authors_cases, authors_path, args.reuse)
         authors = read_records(authors_path)
         cases_path = out / f'our_cases_input_{room}.jsonl'
         with open(cases_path, 'w') as f:
@@ -329,10 +353,19 @@ def main():
         run_to_file([args.probe, 'cases', '--cases', str(cases_path), '--straight'], new_world_path, False)
         new_world_rows = compare_trajectories(authors, read_records(new_world_path))
         # For the step times, ours plays each layout's actions in sequence, as theirs did (their run
-        # never loads a scene; ours would build a new world for every case).
+        # never loads a scene; ours would build a new world for every case), in turns with theirs
+        # recording the same cases again.
         free_run_path = out / f'our_cases_free_run_{room}.jsonl'
-        run_to_file([args.probe, 'cases', '--cases', str(cases_path), '--straight', '--free-run'], free_run_path, False)
-        speeds[room] = (speed_summary(authors, read_records(free_run_path)), authors_ran)
+        our_free_run = [args.probe, 'cases', '--cases', str(cases_path), '--straight', '--free-run']
+        timed_path = out / f'authors_cases_timed_{room}.jsonl'
+        same_run = not (args.reuse and timed_path.exists() and timed_path.stat().st_size > 0)
+        if same_run:
+            run_in_turns([('ours', our_free_run, free_run_path), ('authors', authors_cases, timed_path)],
+                         args.turn_actions, args.core)
+            require_same_records(timed_path, authors_path, "the authors'")
+        else:
+            run_to_file(pinned(our_free_run, args.core), free_run_path, False)
+        speeds[room] = (speed_summary(read_records(timed_path), read_records(free_run_path)), same_run)
         replay_path = out / f'authors_replay_{room}.jsonl'
         run_to_file(authors_env + ['replay', '--cases', str(authors_path), '--seed', str(args.seed), '--straight'],
                     replay_path, args.reuse)
@@ -362,38 +395,29 @@ def main():
     summaries = {}
     reused = []  # the authors' record files kept from an earlier run
     per_seed = {}  # room -> (our summaries, their summaries), one per seed
-    our_timings = {}  # room -> our median CPU step of each timing run
     for room in rooms:
         pooled_ours, pooled_theirs = [], []
-        timing_runs = [[] for _ in range(args.our_timing_runs)]  # run -> its records over the seeds
         per_seed[room] = ([], [])
         for seed in seeds:
             our_command = [args.probe, 'random', '--env', room, '--n', str(args.n), '--seed', str(seed)]
-            our_paths = [out / f'our_random_{room}_seed{seed}.jsonl'] + [
-                out / f'our_random_{room}_seed{seed}_timing{k}.jsonl' for k in range(2, args.our_timing_runs + 1)]
-            # Ours is timed around theirs: once before their run, the other times after it.
-            run_to_file(our_command, our_paths[0], False)
+            our_path = out / f'our_random_{room}_seed{seed}.jsonl'
             authors_path = out / f'authors_random_{room}_seed{seed}.jsonl'
-            if not run_to_file(authors_env + ['random', '--env', room, '--n', str(args.n), '--seed', str(seed)],
-                               authors_path, args.reuse):
+            authors_command = authors_env + ['random', '--env', room, '--n', str(args.n), '--seed', str(seed)]
+            if args.reuse and authors_path.exists() and authors_path.stat().st_size > 0:
                 reused.append(authors_path.name)
-            for path in our_paths[1:]:
-                run_to_file(our_command, path, False)
-            ours, theirs = read_records(our_paths[0]), read_records(authors_path)
-            for k, path in enumerate(our_paths):
-                run = ours if k == 0 else read_records(path)
-                if [without_times(r) for r in run] != [without_times(r) for r in ours]:
-                    raise SystemExit(f'{path} differs from {our_paths[0]} in more than its times: '
-                                     f'our simulation is not deterministic from a seed')
-                timing_runs[k] += run
+                run_to_file(pinned(our_command, args.core), our_path, False)
+            else:
+                run_in_turns([('ours', our_command, our_path), ('authors', authors_command, authors_path)],
+                             args.turn_actions, args.core)
+            again_path = out / f'our_random_{room}_seed{seed}_again.jsonl'
+            run_to_file(pinned(our_command, args.core), again_path, False)
+            require_same_records(again_path, our_path, 'our')
+            ours, theirs = read_records(our_path), read_records(authors_path)
             pooled_ours += ours
             pooled_theirs += theirs
             per_seed[room][0].append(fidelity_records.summarize(ours))
             per_seed[room][1].append(fidelity_records.summarize(theirs))
         summaries[room] = (fidelity_records.summarize(pooled_ours), fidelity_records.summarize(pooled_theirs))
-        for field in ('step_ms', 'step_cpu_ms'):
-            summaries[room][0][f'median_{field}'] = median_over_runs(timing_runs, field)
-        our_timings[room] = [fidelity_records.percentile([r['step_cpu_ms'] for r in run], 50) for run in timing_runs]
     rows = [
         ('collision rate', 'collision_rate', '{:.3f}'),
         ('distance per step without collision (m)', 'distance_per_free_step_m', '{:.3f}'),
@@ -420,14 +444,12 @@ def main():
                 failures.append(f'{room} {label}')
             cells.append(cell)
         print(f'| {label} | ' + ' | '.join(cells) + ' |')
-    speedups = ' | '.join(f"{summaries[r][1]['median_step_cpu_ms'] / summaries[r][0]['median_step_cpu_ms']:.0f}x"
-                          for r in rooms)
-    print(f'| speed-up of the median step (CPU) | {speedups} |')
-    if args.our_timing_runs > 1:
-        per_run = '; '.join(f"{room} {', '.join(f'{t:.2f}' for t in our_timings[room])}" for room in rooms)
-        print(f'\nOur step times are the median of {args.our_timing_runs} runs of the same actions (one before the '
-              f'authors\' run of each room and seed, the others after it; the records of every run were the same). '
-              f'Our median CPU step in each run, ms: {per_run}.')
+    for label, field in (('CPU', 'median_step_cpu_ms'), ('wall', 'median_step_ms')):
+        speedups = ' | '.join(f'{summaries[r][1][field] / summaries[r][0][field]:.1f}x' for r in rooms)
+        print(f'| speed-up of the median step ({label}) | {speedups} |')
+    print(f'\nBoth sides played in turns of {args.turn_actions} actions (interleave.py), '
+          + (f'pinned to core {args.core}' if args.core is not None else 'not pinned')
+          + '; ours was run again alone and its records came out the same.')
     if reused:
         print(f'\nThe authors\' step times above are not from this run: --reuse kept {", ".join(reused)}. '
               'The same-run speed-up is the table of step times on the same action sequences.')

@@ -10,7 +10,7 @@ the median step of a run moves with them by more than most speed-ups; and this V
 of a minute or two. Here both builds replay the same cases (a scene and an action each, as
 compare.py writes them: our_cases_input_<room>.jsonl, recorded with --straight), split into chunks
 that run alternately on the two builds, chunk by chunk, so that a slow spell meets both. The
-figure is the ratio of the thread CPU time (step_cpu_ms) of the two runs of each chunk: its median
+figure is the ratio of the process CPU time (step_cpu_ms) of the two runs of each chunk: its median
 and quartiles over all chunks and repeats. With --free-run each chunk loads only its first scene of
 a layout and plays on from there (sam_fidelity_probe cases --free-run), as an episode does, with
 resting cubes asleep; a replay of every case starts each with its cubes awake (docs/SIMULATION.md),

@@ -6,10 +6,15 @@
 //   results.jsonl
 //       each input line {"env", "scene" (explicit_scene.h's JSON), "action", ...} is played from
 //       exactly that scene; the input's other fields are passed through
+//   --paced (either mode): actions only as stdin grants them, for scripts/fidelity/interleave.py,
+//       which alternates us with the authors' environment so that both meet the machine's same
+//       spells: an empty line on stdout says "waiting" (after the set-up, and when a grant is used
+//       up); each line of stdin grants that many actions; the end of stdin ends the run
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -35,21 +40,23 @@ namespace {
 using Json = nlohmann::json;
 using sam::sim::Environment;
 
-double ThreadCpuMs() {
+// The CPU of every thread of the process, as the authors' side measures with time.process_time: the
+// camera's llvmpipe rasterizes on threads of its own.
+double ProcessCpuMs() {
   timespec now{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
   return now.tv_sec * 1e3 + now.tv_nsec / 1e6;
 }
 
 // Steps once and describes the step as fidelity_records.py's STEP_FIELDS.
 Json StepRecord(Environment& env, int action) {
   const sam::sim::SceneSnapshot before = env.Scene();
-  const double cpu_start_ms = ThreadCpuMs();
+  const double cpu_start_ms = ProcessCpuMs();
   const auto wall_start = std::chrono::steady_clock::now();
   const sam::sim::StepResult& result = env.Step(action);
   const double wall_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count();
-  const double cpu_ms = ThreadCpuMs() - cpu_start_ms;
+  const double cpu_ms = ProcessCpuMs() - cpu_start_ms;
   const sam::sim::SceneSnapshot after = env.Scene();
   double displacement_m = 0.0;
   Json cubes_after = Json::array();
@@ -82,6 +89,40 @@ Json StepRecord(Environment& env, int action) {
               {"cubes_after", cubes_after}};
 }
 
+// The run's side of scripts/fidelity/interleave.py's protocol (the file header says it).
+class StdinPacer {
+ public:
+  explicit StdinPacer(bool paced) : paced_(paced) {}
+
+  // Called before each action: true to play it, false when stdin has ended (no more grants).
+  bool Grant() {
+    if (!paced_) return true;
+    if (granted_ == 0) {
+      std::cout << '\n' << std::flush;
+      std::string line;
+      if (!std::getline(std::cin, line)) return false;
+      granted_ = ParseGrant(line);
+    }
+    --granted_;
+    return true;
+  }
+
+ private:
+  static long ParseGrant(const std::string& line) {
+    long count = 0;
+    const char* end = line.data() + line.size();
+    const auto [rest, error] = std::from_chars(line.data(), end, count);
+    if (error != std::errc() || rest != end || count < 1) {
+      throw std::invalid_argument("--paced: stdin line '" + line +
+                                  "' is not a grant; each line is a count of actions, 1 or more");
+    }
+    return count;
+  }
+
+  bool paced_;
+  long granted_ = 0;
+};
+
 using KeyValues = std::vector<std::string>;
 
 // The preset with --straight and each --set key=value applied, in order.
@@ -101,13 +142,13 @@ sam::sim::EnvConfig ProbeConfig(const std::string& env_name, bool straight, cons
 
 // episode_actions > 0 resets after that many actions as well as when an episode ends.
 int RunRandom(const std::string& env_name, int n, std::uint64_t seed, int episode_actions,
-              const sam::sim::EnvConfig& config) {
+              const sam::sim::EnvConfig& config, StdinPacer& pacer) {
   Environment env(config);
   std::mt19937_64 random(seed);
   std::uniform_int_distribution<int> random_action(0, env.spec().num_actions - 1);
   env.Reset(seed);
   int episode = 0, in_episode = 0;
-  for (int s = 0; s < n; ++s) {
+  for (int s = 0; s < n && pacer.Grant(); ++s) {
     Json record = StepRecord(env, random_action(random));
     record["env"] = env_name;
     record["episode"] = episode;
@@ -170,7 +211,8 @@ bool PlaceScene(Environment& env, const sam::sim::ExplicitScene& scene, const st
   return true;
 }
 
-int RunCases(const std::string& cases_path, bool straight, const KeyValues& overrides, SceneSetup setup) {
+int RunCases(const std::string& cases_path, bool straight, const KeyValues& overrides, SceneSetup setup,
+             StdinPacer& pacer) {
   std::ifstream cases(cases_path);
   if (!cases) throw std::invalid_argument("cannot read --cases " + cases_path);
   std::map<std::string, std::unique_ptr<Environment>> envs;
@@ -181,6 +223,7 @@ int RunCases(const std::string& cases_path, bool straight, const KeyValues& over
   while (std::getline(cases, line)) {
     ++line_number;
     if (line.empty()) continue;
+    if (!pacer.Grant()) break;
     const std::string where = cases_path + ":" + std::to_string(line_number);
     Json input;
     try {
@@ -259,16 +302,23 @@ int main(int argc, char** argv) {
                  "(needs \"cube_ids\") instead of loading a new world")
       ->excludes(free_run_flag);
   KeyValues overrides;
+  bool paced = false;
   for (CLI::App* command : {random, cases}) {
     command->add_option("--set", overrides, "key=value change to the preset (repeatable)");
+    command->add_flag("--paced", paced,
+                      "play actions only as stdin grants them (a count a line; an empty line out says waiting), "
+                      "for scripts/fidelity/interleave.py");
   }
   if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   try {
-    return random->parsed() ? RunRandom(env_name, n, seed, episode_actions, ProbeConfig(env_name, straight, overrides))
-                            : RunCases(cases_path, straight, overrides,
-                                       free_run     ? SceneSetup::kFreeRun
-                                       : keep_world ? SceneSetup::kKeepWorld
-                                                    : SceneSetup::kLoadEveryCase);
+    StdinPacer pacer(paced);
+    return random->parsed()
+               ? RunRandom(env_name, n, seed, episode_actions, ProbeConfig(env_name, straight, overrides), pacer)
+               : RunCases(cases_path, straight, overrides,
+                          free_run     ? SceneSetup::kFreeRun
+                          : keep_world ? SceneSetup::kKeepWorld
+                                       : SceneSetup::kLoadEveryCase,
+                          pacer);
   } catch (const std::exception& error) {
     std::cerr << "sam_fidelity_probe: " << error.what() << "\n";
     return sam::cli::ExitCodeFor(error);

@@ -13,3 +13,8 @@ add_test(NAME sim.compare_builds
 
 # The side-by-side harness's arithmetic (scripts/fidelity/compare.py) on made-up records.
 add_test(NAME sim.compare COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_test.py)
+
+# Two simulations timed in turns (scripts/fidelity/interleave.py), on real paced runs of our probe.
+add_test(NAME sim.interleave
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/interleave_test.py $<TARGET_FILE:sam_fidelity_probe>)
+set_tests_properties(sim.interleave PROPERTIES TIMEOUT 120)

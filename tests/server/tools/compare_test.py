@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """scripts/fidelity/compare.py's own arithmetic, on made-up records (the authors' side needs their
 environment built, so the whole script is not run here): the speed-up on the same cases is the
-ratio of the CPU totals, matched case by case; the table says whether both sides were timed in the
-same run; issue #8's test of a figure (within 10%; cubes per 100 steps within two standard errors);
+ratio of the CPU totals, matched case by case, and of the median steps; the table says whether
+both sides were timed in turns in the same run; issue #8's test of a figure (within 10%; cubes per 100 steps within two standard errors);
 an event rate's difference in standard errors; trajectories against a reference such as their replay;
 the floor table.
   compare_test.py"""
@@ -43,7 +43,7 @@ def main():
     lines = printed.getvalue().splitlines()
     small = next(line for line in lines if line.startswith('| SmallEmpty |'))
     large = next(line for line in lines if line.startswith('| LargeColumns |'))
-    assert '| 3 | 290 / 300 | 10.00 / 200.0 ms |' in small and '| 17.1x | 20.0x | yes |' in small, small
+    assert '| 3 | 290 / 300 | 10.00 / 200.0 ms |' in small and '| 17.1x | 20.0x | 18.6x | yes |' in small, small
     assert "no: --reuse kept the authors' records" in large, large
 
     theirs = {'collision_rate': 0.50, 'cubes_per_100_steps': 1.00, 'cubes_per_100_steps_se': 0.20}
@@ -102,14 +102,10 @@ def main():
     assert rows[0] == ('| SmallEmpty | 92.9% / 95.1% | 0.01 / 0.50 mm | 95.1% / 96.7% | 0.02 / 0.34 mm | 11 / 13 / 9 | '
                        '94.0% / 95.6% (12) |'), rows[0]
     assert rows[1] == '| SmallEmpty | 1 / 1 | 1 / 1 | 1 / 1 |', rows[1]
-    # Our step times over several runs of the same actions: the median of each run's median, so that
-    # one slow run does not decide it; records compared without their times.
+    # Two runs of the same actions are compared without their times (the determinism checks).
     def timed(cpu_ms):
         return {'action': 7, 'physics_steps': 100, 'step_ms': cpu_ms + 1.0, 'step_cpu_ms': cpu_ms,
                 'phase_ms': {'physics': cpu_ms}}
-    runs = [[timed(4.0), timed(5.0), timed(6.0)], [timed(9.0), timed(10.0), timed(11.0)], [timed(5.5), timed(6.5)]]
-    assert compare.median_over_runs(runs, 'step_cpu_ms') == 6.0, compare.median_over_runs(runs, 'step_cpu_ms')
-    assert compare.median_over_runs(runs, 'step_ms') == 7.0
     assert compare.without_times(timed(4.0)) == compare.without_times(timed(9.0)) == {'action': 7, 'physics_steps': 100}
     assert compare.without_times(timed(4.0)) != compare.without_times(dict(timed(4.0), physics_steps=101))
     print('compare test passed')
