@@ -213,6 +213,24 @@ def without_times(record):
     return {key: value for key, value in record.items() if key not in TIME_FIELDS}
 
 
+SPEED_BLOCK_ACTIONS = 500
+
+
+def block_speedups(ours, theirs, block=SPEED_BLOCK_ACTIONS):
+    """The ratio of the median CPU steps, theirs over ours, in each block of `block` actions of two
+    runs played in turns: the k-th blocks of both sides ran in the same minutes, so the spread of
+    these ratios is what the machine's spells do to a same-run figure. A last, shorter block counts
+    if it has at least half as many actions."""
+    ratios = []
+    for start in range(0, min(len(ours), len(theirs)), block):
+        mine, their = ours[start:start + block], theirs[start:start + block]
+        if min(len(mine), len(their)) * 2 < block:
+            break
+        ratios.append(fidelity_records.percentile([r['step_cpu_ms'] for r in their], 50) /
+                      fidelity_records.percentile([r['step_cpu_ms'] for r in mine], 50))
+    return ratios
+
+
 def ratio_ok(ours, theirs):
     return theirs != 0 and abs(ours - theirs) <= STATISTIC_TOLERANCE * abs(theirs)
 
@@ -395,9 +413,11 @@ def main():
     summaries = {}
     reused = []  # the authors' record files kept from an earlier run
     per_seed = {}  # room -> (our summaries, their summaries), one per seed
+    blocks = {}  # room -> block_speedups over the seeds run in turns
     for room in rooms:
         pooled_ours, pooled_theirs = [], []
         per_seed[room] = ([], [])
+        blocks[room] = []
         for seed in seeds:
             our_command = [args.probe, 'random', '--env', room, '--n', str(args.n), '--seed', str(seed)]
             our_path = out / f'our_random_{room}_seed{seed}.jsonl'
@@ -413,6 +433,8 @@ def main():
             run_to_file(pinned(our_command, args.core), again_path, False)
             require_same_records(again_path, our_path, 'our')
             ours, theirs = read_records(our_path), read_records(authors_path)
+            if authors_path.name not in reused:
+                blocks[room] += block_speedups(ours, theirs)
             pooled_ours += ours
             pooled_theirs += theirs
             per_seed[room][0].append(fidelity_records.summarize(ours))
@@ -447,6 +469,10 @@ def main():
     for label, field in (('CPU', 'median_step_cpu_ms'), ('wall', 'median_step_ms')):
         speedups = ' | '.join(f'{summaries[r][1][field] / summaries[r][0][field]:.1f}x' for r in rooms)
         print(f'| speed-up of the median step ({label}) | {speedups} |')
+    cells = [f'{min(blocks[r]):.1f}-{max(blocks[r]):.1f}x ({len(blocks[r])})' if blocks[r] else 'not in turns'
+             for r in rooms]
+    print(f'| speed-up of the median CPU step in each block of {SPEED_BLOCK_ACTIONS} actions played at the same '
+          f'time: lowest-highest (blocks) | ' + ' | '.join(cells) + ' |')
     print(f'\nBoth sides played in turns of {args.turn_actions} actions (interleave.py), '
           + (f'pinned to core {args.core}' if args.core is not None else 'not pinned')
           + '; ours was run again alone and its records came out the same.')

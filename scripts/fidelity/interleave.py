@@ -100,7 +100,9 @@ def interleave(runs, chunk):
                     schedule.append((run.name, len(run.play(chunk))))
     finally:
         for run in runs:
-            if run.process.poll() is None and not run.finished:
+            if not run.finished:  # an error in another run: this one is not waited for
                 run.process.kill()
                 run.process.wait()
+            run.process.stdin.close()
+            run.stderr.close()
     return schedule

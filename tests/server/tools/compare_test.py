@@ -102,6 +102,13 @@ def main():
     assert rows[0] == ('| SmallEmpty | 92.9% / 95.1% | 0.01 / 0.50 mm | 95.1% / 96.7% | 0.02 / 0.34 mm | 11 / 13 / 9 | '
                        '94.0% / 95.6% (12) |'), rows[0]
     assert rows[1] == '| SmallEmpty | 1 / 1 | 1 / 1 | 1 / 1 |', rows[1]
+    # The speed-up block by block: theirs over ours, medians of each block; a last block under half
+    # the size is left out.
+    def steps(*cpu_ms):
+        return [{'step_cpu_ms': c} for c in cpu_ms]
+    ratios = compare.block_speedups(steps(1, 2, 3, 4, 10, 10, 1), steps(20, 40, 60, 100, 150, 150, 99), block=3)
+    assert ratios == [20.0, 15.0], ratios
+    assert compare.block_speedups(steps(1, 2, 3, 4, 6), steps(20, 40, 60, 100, 150), block=3) == [20.0, 25.0]
     # Two runs of the same actions are compared without their times (the determinism checks).
     def timed(cpu_ms):
         return {'action': 7, 'physics_steps': 100, 'step_ms': cpu_ms + 1.0, 'step_cpu_ms': cpu_ms,
