@@ -214,6 +214,9 @@ btScalar MultiBodyRowSolver::solveSingleIteration(int iteration, btCollisionObje
       const btScalar normal_impulse = normal_impulse_of(first);
       if (only_while_pressing && normal_impulse <= 0) continue;
       if (first.m_frictionIndex != second.m_frictionIndex) continue;
+      // A contact that does not press and whose friction holds no impulse: the cone of radius
+      // zero would leave both rows at zero and move nothing (a fifth of the pairs in a room).
+      if (normal_impulse == 0 && first.m_appliedImpulse == 0 && second.m_appliedImpulse == 0) continue;
       set_limits(first, normal_impulse);
       set_limits(second, normal_impulse);
       const btScalar residual = ResolveFrictionPair(first, second);
