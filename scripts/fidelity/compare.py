@@ -99,7 +99,7 @@ def require_same_records(path, reference_path, who):
     """Stops the harness where two runs of the same actions differ in more than their times."""
     if [without_times(r) for r in read_records(path)] != [without_times(r) for r in read_records(reference_path)]:
         raise SystemExit(f'{path} differs from {reference_path} in more than its times: {who} simulation is not '
-                         f'deterministic from a seed')
+                         f'deterministic from a seed, or --reuse kept a file recorded with other arguments')
 
 
 def our_scene(authors_scene):
