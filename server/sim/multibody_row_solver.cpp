@@ -20,6 +20,16 @@ inline void AddScaled(btScalar* target, const btScalar* direction, btScalar scal
 
 inline int DofsOf(const btMultiBody* body) { return body->getNumDofs() + 6; }
 
+// A body without mass and dofs: a fixed base (pybullet's createMultiBody with mass 0, as the floor,
+// walls and columns are made). Bullet's unit response of such a body is zero, so its velocity
+// change is +0 and an impulse adds zeros: leaving both out gives the same bits, at about half the
+// cost of a floor contact's rows. (hasFixedBase is out of line in Bullet; the mass is not.)
+inline bool Immovable(const btMultiBody* body) {
+  const bool immovable = body->getNumDofs() == 0 && body->getBaseMass() == 0;
+  btAssert(!immovable || body->hasFixedBase());
+  return immovable;
+}
+
 // A row's impulse sum clamped to [lower, upper], as Bullet clamps it; `delta` becomes the change
 // actually applied.
 inline void ClampTo(const btMultiBodySolverConstraint& row, btScalar sum, btScalar lower, btScalar upper,
@@ -64,6 +74,7 @@ inline MultiBodyRowSolver::RowSide MultiBodyRowSolver::SideB(const btMultiBodySo
 
 [[gnu::always_inline]] inline btScalar MultiBodyRowSolver::VelocityChange(const RowSide& side) {
   if (side.multibody != nullptr) {
+    if (Immovable(side.multibody)) return 0;
     return Dot(&m_data.m_jacobians[side.jacobian_index], &m_data.m_deltaVelocities[side.velocity_index],
                DofsOf(side.multibody));
   }
@@ -77,6 +88,7 @@ inline MultiBodyRowSolver::RowSide MultiBodyRowSolver::SideB(const btMultiBodySo
 
 [[gnu::always_inline]] inline void MultiBodyRowSolver::ApplyImpulse(const RowSide& side, btScalar impulse) {
   if (side.multibody != nullptr) {
+    if (Immovable(side.multibody)) return;
     const btScalar* unit_response = &m_data.m_deltaVelocitiesUnitImpulse[side.jacobian_index];
     AddScaled(&m_data.m_deltaVelocities[side.velocity_index], unit_response, impulse, DofsOf(side.multibody));
     // Bullet is built with DIRECTLY_UPDATE_VELOCITY_DURING_SOLVER_ITERATIONS: the multibody's own
