@@ -8,6 +8,9 @@
 //   cone friction) by sum / magnitude where Bullet takes sin and cos of atan2 of the same sums:
 //   the same projection, rounded differently (1e-16 relative), without three libm calls per row
 //   pair and iteration (8-10% of a SmallEmpty step in perf). That is what the world uses.
+// - Work whose result is known leaves the same bits: a friction pair that neither presses nor
+//   holds impulse is skipped, and so is a row's end at a fixed base (floor, walls, columns), whose
+//   velocity change is +0 and which an impulse does not move (9120f07, c7e5546: 8% less CPU).
 // Only the iterations change; Bullet sets the rows up, warm-starts and writes back as before.
 #pragma once
 
