@@ -9,15 +9,18 @@ add_library(sam_sim
   actions.cpp
   camera.cpp
   configuration_space.cpp
+  drive_constraint.cpp
   egl_context.cpp
   environment.cpp
   explicit_scene.cpp
   layout.cpp
   local_crop.cpp
+  multibody_contact_rows.cpp
+  multibody_row_solver.cpp
   overhead_map.cpp
   path_simplification.cpp
-  multibody_row_solver.cpp
   rewards.cpp
+  rigid_multibody_response.cpp
   step_bookkeeping.cpp
   shortest_path_field.cpp
   state.cpp

@@ -11,10 +11,19 @@
 // - Work whose result is known leaves the same bits: a friction pair that neither presses nor
 //   holds impulse is skipped, and so is a row's end at a fixed base (floor, walls, columns), whose
 //   velocity change is +0 and which an impulse does not move (9120f07, c7e5546: 8% less CPU).
-// Only the iterations change; Bullet sets the rows up, warm-starts and writes back as before.
+// - The contact rows are set up as Bullet sets them up (convertMultiBodyContact), in the same order
+//   and arithmetic, for manifolds between multibodies whose joints are all fixed (every body of a
+//   room) and the solver settings a room uses; their Jacobians and unit responses come from
+//   RigidMultiBodyResponse, which computes each body's inverse inertia once instead of for every
+//   row. Any other manifold, and the joint and drive rows, Bullet sets up itself.
+// Bullet warm-starts and writes back as before.
 #pragma once
 
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+
+#include <deque>
+
+#include "server/sim/rigid_multibody_response.h"
 
 namespace sam::sim {
 
@@ -24,9 +33,21 @@ class MultiBodyRowSolver final : public btMultiBodyConstraintSolver {
     kQuotients,            // sum / magnitude: what the world uses
     kBulletsTrigonometry,  // sin and cos of atan2, as Bullet: Bullet's solver bit for bit (tests)
   };
-  explicit MultiBodyRowSolver(ConeClip cone_clip = ConeClip::kQuotients) : cone_clip_(cone_clip) {}
+  enum class ContactSetup {
+    kRigidMultiBodies,  // RigidMultiBodyResponse where it covers a manifold: what the world uses
+    kBullets,           // convertMultiBodyContact for every manifold (tests)
+  };
+  explicit MultiBodyRowSolver(ConeClip cone_clip = ConeClip::kQuotients,
+                              ContactSetup contact_setup = ContactSetup::kRigidMultiBodies)
+      : cone_clip_(cone_clip), contact_setup_(contact_setup) {}
+
+  // Manifolds set up by each path since construction (tests and benchmarks).
+  long long rigid_manifolds_set_up() const { return rigid_manifolds_set_up_; }
+  long long bullet_manifolds_set_up() const { return bullet_manifolds_set_up_; }
 
  protected:
+  void convertContacts(btPersistentManifold** manifolds, int num_manifolds, const btContactSolverInfo& info) override;
+
   btScalar solveSingleIteration(int iteration, btCollisionObject** bodies, int num_bodies,
                                 btPersistentManifold** manifolds, int num_manifolds, btTypedConstraint** constraints,
                                 int num_constraints, const btContactSolverInfo& info, btIDebugDraw* debug) override;
@@ -47,7 +68,27 @@ class MultiBodyRowSolver final : public btMultiBodyConstraintSolver {
   btScalar ResolveFrictionPair(const btMultiBodySolverConstraint& first, const btMultiBodySolverConstraint& second);
   static void MarkVelocitiesChanged(const btMultiBodySolverConstraint& row);
 
+  // Contact setup (multibody_contact_rows.cpp).
+  struct ManifoldEnds;
+  // The response of `body` for this island's setup (made when first asked); null if not covered.
+  const RigidMultiBodyResponse* ResponseOf(const btMultiBody& body);
+  bool CoversManifold(const btPersistentManifold& manifold, const btContactSolverInfo& info);
+  void ConvertRigidContact(btPersistentManifold& manifold, const btContactSolverInfo& info);
+  btMultiBodySolverConstraint& NewContactRow(btMultiBodyConstraintArray& rows, const ManifoldEnds& ends,
+                                             btManifoldPoint& point);
+  void SetUpContactRow(btMultiBodySolverConstraint& row, const ManifoldEnds& ends, const btVector3& normal,
+                       btManifoldPoint& point, const btContactSolverInfo& info, btScalar& relaxation, bool is_friction);
+  // One end of a contact row: its velocity index, Jacobian and unit response, laid out as Bullet
+  // lays them out in m_data.
+  void SetUpRowEnd(btMultiBody& body, const RigidMultiBodyResponse& response, const btVector3& point,
+                   const btVector3& normal, int& velocity_index, int& jacobian_index);
+
   ConeClip cone_clip_;
+  ContactSetup contact_setup_;
+  // The bodies of the island being set up, in the order first met (a deque: rows keep references).
+  std::deque<RigidMultiBodyResponse> responses_;
+  long long rigid_manifolds_set_up_ = 0;
+  long long bullet_manifolds_set_up_ = 0;
 };
 
 }  // namespace sam::sim

@@ -3,7 +3,6 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
-#include <BulletDynamics/Featherstone/btMultiBodyFixedConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <btBulletDynamicsCommon.h>
 
@@ -14,6 +13,7 @@
 #include <string>
 
 #include "server/sim/constants.h"
+#include "server/sim/drive_constraint.h"
 #include "server/sim/environment.h"
 #include "server/sim/multibody_row_solver.h"
 
@@ -141,7 +141,7 @@ struct World::Bodies {
   std::vector<btMultiBody*> cubes;
   std::vector<bool> cube_removed;
   btMultiBody* robot = nullptr;
-  std::unique_ptr<btMultiBodyFixedConstraint> drive;
+  std::unique_ptr<DriveConstraint> drive;
 
   Bodies() { broadphase.setVelocityPrediction(0); }
 
@@ -339,9 +339,8 @@ World::World(const RoomLayout& layout) : bodies_(std::make_unique<Bodies>()) {
   // The drive: a fixed constraint from the robot's base to the world.
   btMatrix3x3 identity_basis;
   identity_basis.setIdentity();
-  b.drive =
-      std::make_unique<btMultiBodyFixedConstraint>(b.robot, -1, static_cast<btRigidBody*>(nullptr), btVector3(0, 0, 0),
-                                                   btVector3(0, 0, 0), identity_basis, identity_basis);
+  b.drive = std::make_unique<DriveConstraint>(b.robot, -1, btVector3(0, 0, 0), btVector3(0, 0, 0), identity_basis,
+                                              identity_basis);
   b.world.addMultiBodyConstraint(b.drive.get());
   b.AimDrive(start, 0, kRobotDriveForce_N);
 }

@@ -7,6 +7,7 @@ add_executable(sam_server_sim_tests
   config_table_test.cpp
   config_test.cpp
   configuration_space_test.cpp
+  drive_constraint_test.cpp
   environment_golden_test.cpp
   environment_test.cpp
   explicit_scene_test.cpp
@@ -17,6 +18,7 @@ add_executable(sam_server_sim_tests
   overhead_map_test.cpp
   path_simplification_test.cpp
   rewards_test.cpp
+  rigid_multibody_response_test.cpp
   shortest_path_field_test.cpp
   state_test.cpp
   step_bookkeeping_test.cpp

@@ -11,13 +11,22 @@
 #include <memory>
 #include <vector>
 
+#include "tests/server/sim/bullet_test_scene.h"
+
 namespace sam::sim {
 namespace {
 
-constexpr double kTimeStep_s = 1.0 / 240;
-constexpr double kGravity_mps2 = 9.8;
+constexpr double kTimeStep_s = kTestTimeStep_s;
+constexpr double kGravity_mps2 = kTestGravity_mps2;
 constexpr double kCubeHalfWidth_m = 0.022;
 constexpr double kCubeMass_kg = 0.01;
+const btVector3 kCubeHalfExtents_m(kCubeHalfWidth_m, kCubeHalfWidth_m, kCubeHalfWidth_m);
+
+btMatrix3x3 Identity() {
+  btMatrix3x3 identity;
+  identity.setIdentity();
+  return identity;
+}
 
 // A floor (friction 1), a cube sliding freely (friction 0.5) and a cube dragged across the floor
 // by a force-limited fixed constraint re-aimed 5 mm ahead every step, as the robot is driven:
@@ -26,82 +35,126 @@ template <typename Solver>
 class SlidingCubes {
  public:
   template <typename... SolverArgs>
-  explicit SlidingCubes(double initial_speed_mps, SolverArgs... solver_args) : solver_(solver_args...) {
-    world_.setGravity(btVector3(0, 0, -kGravity_mps2));
-    world_.getSolverInfo().m_numIterations = 50;
-    world_.getSolverInfo().m_leastSquaresResidualThreshold = 1e-7;
-    AddBody(new btBoxShape(btVector3(2, 2, 0.5)), 0, btVector3(0, 0, -0.5), 1.0);
-    free_cube_ = AddBody(new btBoxShape(btVector3(kCubeHalfWidth_m, kCubeHalfWidth_m, kCubeHalfWidth_m)), kCubeMass_kg,
-                         btVector3(0, 0, kCubeHalfWidth_m), 0.5);
+  explicit SlidingCubes(double initial_speed_mps, SolverArgs... solver_args) : scene_(solver_args...) {
+    scene_.AddFloor();
+    free_cube_ = scene_.AddBox(kCubeHalfExtents_m, kCubeMass_kg, btVector3(0, 0, kCubeHalfWidth_m), 0.5);
     free_cube_->setBaseVel(btVector3(initial_speed_mps, 0.3 * initial_speed_mps, 0));
     free_cube_->setBaseOmega(btVector3(0, 0, 2));
-    dragged_cube_ = AddBody(new btBoxShape(btVector3(kCubeHalfWidth_m, kCubeHalfWidth_m, kCubeHalfWidth_m)),
-                            kCubeMass_kg, btVector3(0, 0.5, kCubeHalfWidth_m), 0.5);
-    btMatrix3x3 identity;
-    identity.setIdentity();
+    dragged_cube_ = scene_.AddBox(kCubeHalfExtents_m, kCubeMass_kg, btVector3(0, 0.5, kCubeHalfWidth_m), 0.5);
     drag_ = std::make_unique<btMultiBodyFixedConstraint>(dragged_cube_, -1, static_cast<btRigidBody*>(nullptr),
                                                          btVector3(0, 0, 0), btVector3(0, 0.5, kCubeHalfWidth_m),
-                                                         identity, identity);
+                                                         Identity(), Identity());
     drag_->setMaxAppliedImpulse(0.2 * kTimeStep_s);
-    world_.addMultiBodyConstraint(drag_.get());
-  }
-
-  ~SlidingCubes() {
-    world_.removeMultiBodyConstraint(drag_.get());
-    for (auto& collider : colliders_) world_.removeCollisionObject(collider.get());
-    for (auto& body : bodies_) world_.removeMultiBody(body.get());
+    scene_.AddConstraint(drag_.get());
   }
 
   void Step() {
     const btVector3 dragged = dragged_cube_->getBasePos();
     drag_->setPivotInB(btVector3(dragged.x() + 0.005, dragged.y(), kCubeHalfWidth_m));
-    world_.stepSimulation(kTimeStep_s, 0);
+    scene_.Step();
   }
 
   const btMultiBody& free_cube() const { return *free_cube_; }
   const btMultiBody& dragged_cube() const { return *dragged_cube_; }
+  Solver& solver() { return scene_.solver(); }
 
  private:
-  btMultiBody* AddBody(btCollisionShape* shape, double mass_kg, const btVector3& position, double friction) {
-    shapes_.emplace_back(shape);
-    btVector3 inertia(0, 0, 0);
-    if (mass_kg > 0) shape->calculateLocalInertia(mass_kg, inertia);
-    auto body = std::make_unique<btMultiBody>(0, mass_kg, inertia, mass_kg == 0, false);
-    btTransform transform;
-    transform.setIdentity();
-    transform.setOrigin(position);
-    body->setBaseWorldTransform(transform);
-    auto collider = std::make_unique<btMultiBodyLinkCollider>(body.get(), -1);
-    collider->setCollisionShape(shape);
-    collider->setWorldTransform(transform);
-    collider->setFriction(friction);
-    if (mass_kg == 0) {
-      collider->setCollisionFlags(collider->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
-      world_.addCollisionObject(collider.get(), btBroadphaseProxy::StaticFilter,
-                                btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
-    } else {
-      world_.addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
-    }
-    body->setBaseCollider(collider.get());
-    body->finalizeMultiDof();
-    world_.addMultiBody(body.get());
-    colliders_.push_back(std::move(collider));
-    bodies_.push_back(std::move(body));
-    return bodies_.back().get();
-  }
-
-  btDefaultCollisionConfiguration configuration_;
-  btCollisionDispatcher dispatcher_{&configuration_};
-  btDbvtBroadphase broadphase_;
-  Solver solver_;
-  btMultiBodyDynamicsWorld world_{&dispatcher_, &broadphase_, &solver_, &configuration_};
-  std::vector<std::unique_ptr<btCollisionShape>> shapes_;
-  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
-  std::vector<std::unique_ptr<btMultiBody>> bodies_;
+  std::unique_ptr<btMultiBodyFixedConstraint> drag_;
+  BulletTestScene<Solver> scene_;
   btMultiBody* free_cube_ = nullptr;
   btMultiBody* dragged_cube_ = nullptr;
-  std::unique_ptr<btMultiBodyFixedConstraint> drag_;
 };
+
+// A two-part body like the robot (a base and a heavier link on a fixed joint, offset and turned,
+// so that its spatial inertia is not diagonal) driven into a row of cubes by a force-limited fixed
+// constraint re-aimed ahead every step, as the robot is driven.
+template <typename Solver>
+class PushedCubes {
+ public:
+  template <typename... SolverArgs>
+  explicit PushedCubes(double cube_rolling_friction, SolverArgs... solver_args) : scene_(solver_args...) {
+    scene_.AddFloor();
+    pusher_ =
+        scene_.AddTwoPartBody(btVector3(0.05, 0.04, 0.02), 0.1, btVector3(0, 0, 0.0205), btVector3(0.01, 0.04, 0.015),
+                              0.05, btVector3(0.055, 0, 0.005), btQuaternion(btVector3(0, 0, 1), 0.3), 0.5);
+    for (int i = 0; i < 3; ++i) {
+      btMultiBody* cube = scene_.AddBox(kCubeHalfExtents_m, kCubeMass_kg,
+                                        btVector3(0.12 + 0.05 * i, 0.03 * (i - 1), kCubeHalfWidth_m), 0.5);
+      cube->getBaseCollider()->setRollingFriction(cube_rolling_friction);
+      cubes_.push_back(cube);
+    }
+    drive_ =
+        std::make_unique<btMultiBodyFixedConstraint>(pusher_, -1, static_cast<btRigidBody*>(nullptr),
+                                                     btVector3(0, 0, 0), pusher_->getBasePos(), Identity(), Identity());
+    drive_->setMaxAppliedImpulse(10 * kTimeStep_s);
+    scene_.AddConstraint(drive_.get());
+  }
+
+  void Step() {
+    const btVector3 position = pusher_->getBasePos();
+    drive_->setPivotInB(btVector3(position.x() + 0.005, position.y(), position.z()));
+    scene_.Step();
+  }
+
+  const btMultiBody& pusher() const { return *pusher_; }
+  const std::vector<btMultiBody*>& cubes() const { return cubes_; }
+  Solver& solver() { return scene_.solver(); }
+
+ private:
+  std::unique_ptr<btMultiBodyFixedConstraint> drive_;
+  BulletTestScene<Solver> scene_;
+  btMultiBody* pusher_ = nullptr;
+  std::vector<btMultiBody*> cubes_;
+};
+
+// Ours, with Bullet's trigonometry and our contact setup, pushing as Bullet's solver pushes:
+// asserts the same bits on every step and returns ours at the end.
+std::unique_ptr<PushedCubes<MultiBodyRowSolver>> PushAsBullet(double cube_rolling_friction) {
+  PushedCubes<btMultiBodyConstraintSolver> bullet(cube_rolling_friction);
+  auto ours = std::make_unique<PushedCubes<MultiBodyRowSolver>>(cube_rolling_friction,
+                                                                MultiBodyRowSolver::ConeClip::kBulletsTrigonometry,
+                                                                MultiBodyRowSolver::ContactSetup::kRigidMultiBodies);
+  auto same = [](const btMultiBody& a, const btMultiBody& b) {
+    return a.getBasePos() == b.getBasePos() && a.getBaseVel() == b.getBaseVel() &&
+           a.getBaseOmega() == b.getBaseOmega() && a.getWorldToBaseRot() == b.getWorldToBaseRot();
+  };
+  for (int step = 0; step < 240; ++step) {
+    bullet.Step();
+    ours->Step();
+    EXPECT_TRUE(same(ours->pusher(), bullet.pusher())) << "the pusher, step " << step;
+    for (size_t i = 0; i < ours->cubes().size(); ++i) {
+      EXPECT_TRUE(same(*ours->cubes()[i], *bullet.cubes()[i])) << "cube " << i << ", step " << step;
+    }
+    if (::testing::Test::HasFailure()) break;
+  }
+  // The pusher did push the cubes.
+  EXPECT_GT(ours->pusher().getBasePos().x(), 0.1);
+  EXPECT_GT(ours->cubes()[0]->getBasePos().x(), 0.15);
+  return ours;
+}
+
+TEST(MultiBodyRowSolver, ItsContactSetupIsBulletsBitForBitForABodyWithAFixedLink) {
+  const auto ours = PushAsBullet(0.0);
+  // Every manifold went through our setup.
+  EXPECT_GT(ours->solver().rigid_manifolds_set_up(), 240);
+  EXPECT_EQ(ours->solver().bullet_manifolds_set_up(), 0);
+}
+
+TEST(MultiBodyRowSolver, AManifoldItDoesNotCoverIsSetUpByBullet) {
+  // Rolling friction adds torsional rows, which only Bullet's setup makes: the cubes' manifolds
+  // go to Bullet, the pusher's with the floor to ours, and the bits are Bullet's throughout.
+  const auto ours = PushAsBullet(0.001);
+  EXPECT_GT(ours->solver().rigid_manifolds_set_up(), 240);
+  EXPECT_GT(ours->solver().bullet_manifolds_set_up(), 240);
+}
+
+TEST(MultiBodyRowSolver, WithBulletsContactSetupEveryManifoldGoesToBullet) {
+  PushedCubes<MultiBodyRowSolver> ours(0.0, MultiBodyRowSolver::ConeClip::kBulletsTrigonometry,
+                                       MultiBodyRowSolver::ContactSetup::kBullets);
+  for (int step = 0; step < 10; ++step) ours.Step();
+  EXPECT_EQ(ours.solver().rigid_manifolds_set_up(), 0);
+  EXPECT_GT(ours.solver().bullet_manifolds_set_up(), 10);
+}
 
 TEST(MultiBodyRowSolver, TheWorldUsesTwoFrictionDirectionsWithTheImplicitCone) {
   // The rows this solver rewrites are the ones Bullet's default solver mode asks for.

@@ -1,0 +1,244 @@
+// MultiBodyRowSolver's contact setup: Bullet 3.24's convertMultiBodyContact,
+// setupMultiBodyContactConstraint and addMultiBodyFrictionConstraint for a manifold between two
+// multibodies that RigidMultiBodyResponse covers, the same rows in the same order with the same
+// arithmetic, under the solver settings a room uses (no articulated warm-starting, no cached
+// friction directions, no rolling, spinning or anisotropic friction). Anything else goes to Bullet.
+#include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include "server/sim/multibody_row_solver.h"
+
+namespace sam::sim {
+namespace {
+
+constexpr int kSettingsNotCovered = SOLVER_USE_ARTICULATED_WARMSTARTING | SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
+
+const btVector3& FrameOrigin(const btMultiBody& body, int link) {
+  return link < 0 ? body.getBasePos() : body.getLink(link).m_cachedWorldTransform.getOrigin();
+}
+
+}  // namespace
+
+struct MultiBodyRowSolver::ManifoldEnds {
+  btMultiBody* body_a;
+  int link_a;
+  const RigidMultiBodyResponse* response_a;
+  btMultiBody* body_b;
+  int link_b;
+  const RigidMultiBodyResponse* response_b;
+};
+
+const RigidMultiBodyResponse* MultiBodyRowSolver::ResponseOf(const btMultiBody& body) {
+  for (const RigidMultiBodyResponse& response : responses_) {
+    if (&response.body() == &body) return &response;
+  }
+  if (!RigidMultiBodyResponse::Covers(body)) return nullptr;
+  return &responses_.emplace_back(body);
+}
+
+bool MultiBodyRowSolver::CoversManifold(const btPersistentManifold& manifold, const btContactSolverInfo& info) {
+  if ((info.m_solverMode & kSettingsNotCovered) != 0) return false;
+  const btMultiBodyLinkCollider* collider_a = btMultiBodyLinkCollider::upcast(manifold.getBody0());
+  const btMultiBodyLinkCollider* collider_b = btMultiBodyLinkCollider::upcast(manifold.getBody1());
+  if (collider_a == nullptr || collider_b == nullptr) return false;
+  if (collider_a->hasAnisotropicFriction() || collider_b->hasAnisotropicFriction()) return false;
+  if (ResponseOf(*collider_a->m_multiBody) == nullptr || ResponseOf(*collider_b->m_multiBody) == nullptr) return false;
+  for (int j = 0; j < manifold.getNumContacts(); ++j) {
+    const btManifoldPoint& point = manifold.getContactPoint(j);
+    if (point.m_combinedSpinningFriction > 0 || point.m_combinedRollingFriction > 0) return false;
+  }
+  return true;
+}
+
+void MultiBodyRowSolver::convertContacts(btPersistentManifold** manifolds, int num_manifolds,
+                                         const btContactSolverInfo& info) {
+  if (contact_setup_ == ContactSetup::kBullets) {
+    bullet_manifolds_set_up_ += num_manifolds;
+    btMultiBodyConstraintSolver::convertContacts(manifolds, num_manifolds, info);
+    return;
+  }
+  responses_.clear();
+  for (int i = 0; i < num_manifolds; ++i) {
+    btPersistentManifold* manifold = manifolds[i];
+    if (btMultiBodyLinkCollider::upcast(manifold->getBody0()) == nullptr &&
+        btMultiBodyLinkCollider::upcast(manifold->getBody1()) == nullptr) {
+      ++bullet_manifolds_set_up_;
+      convertContact(manifold, info);
+    } else if (CoversManifold(*manifold, info)) {
+      ++rigid_manifolds_set_up_;
+      ConvertRigidContact(*manifold, info);
+    } else {
+      ++bullet_manifolds_set_up_;
+      convertMultiBodyContact(manifold, info);
+    }
+  }
+  // The joint and drive rows, and their warm start, after the contacts, as Bullet does.
+  btMultiBodyConstraintSolver::convertContacts(nullptr, 0, info);
+}
+
+void MultiBodyRowSolver::ConvertRigidContact(btPersistentManifold& manifold, const btContactSolverInfo& info) {
+  const btMultiBodyLinkCollider* collider_a = btMultiBodyLinkCollider::upcast(manifold.getBody0());
+  const btMultiBodyLinkCollider* collider_b = btMultiBodyLinkCollider::upcast(manifold.getBody1());
+  const ManifoldEnds ends{collider_a->m_multiBody, collider_a->m_link, ResponseOf(*collider_a->m_multiBody),
+                          collider_b->m_multiBody, collider_b->m_link, ResponseOf(*collider_b->m_multiBody)};
+  const bool two_directions = (info.m_solverMode & SOLVER_USE_2_FRICTION_DIRECTIONS) != 0;
+  for (int j = 0; j < manifold.getNumContacts(); ++j) {
+    btManifoldPoint& point = manifold.getContactPoint(j);
+    if (point.getDistance() > manifold.getContactProcessingThreshold()) {
+      // Bullet forgets the warm start of a point it does not solve.
+      point.m_appliedImpulse = 0;
+      point.m_prevRHS = 0;
+      continue;
+    }
+    btScalar relaxation = 0;
+    const int normal_row = m_multiBodyNormalContactConstraints.size();
+    btMultiBodySolverConstraint& row = NewContactRow(m_multiBodyNormalContactConstraints, ends, point);
+    SetUpContactRow(row, ends, point.m_normalWorldOnB, point, info, relaxation, /*is_friction=*/false);
+    row.m_frictionIndex = m_multiBodyFrictionContactConstraints.size();
+
+    btPlaneSpace1(point.m_normalWorldOnB, point.m_lateralFrictionDir1, point.m_lateralFrictionDir2);
+    point.m_lateralFrictionDir1.normalize();
+    point.m_lateralFrictionDir2.normalize();
+    const btVector3* directions[2] = {&point.m_lateralFrictionDir1, &point.m_lateralFrictionDir2};
+    for (int d = 0; d < (two_directions ? 2 : 1); ++d) {
+      btMultiBodySolverConstraint& friction = NewContactRow(m_multiBodyFrictionContactConstraints, ends, point);
+      friction.m_frictionIndex = normal_row;
+      SetUpContactRow(friction, ends, *directions[d], point, info, relaxation, /*is_friction=*/true);
+    }
+    if (two_directions && (info.m_solverMode & SOLVER_DISABLE_VELOCITY_DEPENDENT_FRICTION_DIRECTION) != 0) {
+      point.m_contactPointFlags |= BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
+    }
+  }
+}
+
+btMultiBodySolverConstraint& MultiBodyRowSolver::NewContactRow(btMultiBodyConstraintArray& rows,
+                                                               const ManifoldEnds& ends, btManifoldPoint& point) {
+  btMultiBodySolverConstraint& row = rows.expandNonInitializing();
+  row.m_orgConstraint = nullptr;
+  row.m_orgDofIndex = -1;
+  row.m_solverBodyIdA = -1;
+  row.m_solverBodyIdB = -1;
+  row.m_multiBodyA = ends.body_a;
+  row.m_linkA = ends.link_a;
+  row.m_multiBodyB = ends.body_b;
+  row.m_linkB = ends.link_b;
+  row.m_originalContactPoint = &point;
+  return row;
+}
+
+void MultiBodyRowSolver::SetUpRowEnd(btMultiBody& body, const RigidMultiBodyResponse& response,
+                                     const btVector3& point, const btVector3& normal, int& velocity_index,
+                                     int& jacobian_index) {
+  const int num_coordinates = body.getNumDofs() + 6;
+  velocity_index = body.getCompanionId();
+  if (velocity_index < 0) {
+    velocity_index = m_data.m_deltaVelocities.size();
+    body.setCompanionId(velocity_index);
+    m_data.m_deltaVelocities.resize(m_data.m_deltaVelocities.size() + num_coordinates);
+  }
+  jacobian_index = m_data.m_jacobians.size();
+  m_data.m_jacobians.resize(m_data.m_jacobians.size() + num_coordinates);
+  m_data.m_deltaVelocitiesUnitImpulse.resize(m_data.m_deltaVelocitiesUnitImpulse.size() + num_coordinates);
+  btScalar* jacobian = &m_data.m_jacobians[jacobian_index];
+  response.FillJacobian(point, btVector3(0, 0, 0), normal, jacobian);
+  response.UnitResponse(jacobian, &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index]);
+}
+
+void MultiBodyRowSolver::SetUpContactRow(btMultiBodySolverConstraint& row, const ManifoldEnds& ends,
+                                         const btVector3& normal, btManifoldPoint& point,
+                                         const btContactSolverInfo& info, btScalar& relaxation, bool is_friction) {
+  relaxation = info.m_sor;
+  const btScalar inverse_time_step = btScalar(1) / info.m_timeStep;
+
+  // The row's softness: cfm = 1 / (dt kp + kd), erp = dt kp / (dt kp + kd).
+  btScalar cfm = 0;
+  btScalar erp = 0;
+  if (is_friction) {
+    cfm = info.m_frictionCFM;
+    erp = info.m_frictionERP;
+  } else {
+    cfm = info.m_globalCfm;
+    erp = info.m_erp2;
+    if ((point.m_contactPointFlags & (BT_CONTACT_FLAG_HAS_CONTACT_CFM | BT_CONTACT_FLAG_HAS_CONTACT_ERP)) != 0) {
+      if ((point.m_contactPointFlags & BT_CONTACT_FLAG_HAS_CONTACT_CFM) != 0) cfm = point.m_contactCFM;
+      if ((point.m_contactPointFlags & BT_CONTACT_FLAG_HAS_CONTACT_ERP) != 0) erp = point.m_contactERP;
+    } else if ((point.m_contactPointFlags & BT_CONTACT_FLAG_CONTACT_STIFFNESS_DAMPING) != 0) {
+      btScalar denominator = info.m_timeStep * point.m_combinedContactStiffness1 + point.m_combinedContactDamping1;
+      if (denominator < SIMD_EPSILON) denominator = SIMD_EPSILON;
+      cfm = btScalar(1) / denominator;
+      erp = (info.m_timeStep * point.m_combinedContactStiffness1) / denominator;
+    }
+  }
+  cfm *= inverse_time_step;
+
+  btMultiBody& body_a = *ends.body_a;
+  btMultiBody& body_b = *ends.body_b;
+  const btVector3 lever_a = point.getPositionWorldOnA() - FrameOrigin(body_a, row.m_linkA);
+  SetUpRowEnd(body_a, *ends.response_a, point.getPositionWorldOnA(), normal, row.m_deltaVelAindex, row.m_jacAindex);
+  row.m_relpos1CrossNormal = lever_a.cross(normal);
+  row.m_contactNormal1 = normal;
+  const btVector3 lever_b = point.getPositionWorldOnB() - FrameOrigin(body_b, row.m_linkB);
+  SetUpRowEnd(body_b, *ends.response_b, point.getPositionWorldOnB(), -normal, row.m_deltaVelBindex, row.m_jacBindex);
+  row.m_relpos2CrossNormal = -lever_b.cross(normal);
+  row.m_contactNormal2 = -normal;
+
+  const int coordinates_a = body_a.getNumDofs() + 6;
+  const int coordinates_b = body_b.getNumDofs() + 6;
+  const btScalar* jacobian_a = &m_data.m_jacobians[row.m_jacAindex];
+  const btScalar* jacobian_b = &m_data.m_jacobians[row.m_jacBindex];
+  const btScalar* response_a = &m_data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
+  const btScalar* response_b = &m_data.m_deltaVelocitiesUnitImpulse[row.m_jacBindex];
+  btScalar denominator_a = 0;
+  for (int i = 0; i < coordinates_a; ++i) denominator_a += jacobian_a[i] * response_a[i];
+  btScalar denominator_b = 0;
+  for (int i = 0; i < coordinates_b; ++i) denominator_b += jacobian_b[i] * response_b[i];
+  const btScalar denominator = denominator_a + denominator_b + cfm;
+  // A singular (redundant) row is switched off.
+  row.m_jacDiagABInv = denominator > SIMD_EPSILON ? relaxation / denominator : btScalar(0);
+
+  btScalar distance = 0;
+  if (!is_friction) {
+    distance = point.getDistance() + info.m_linearSlop;
+  } else if ((point.m_contactPointFlags & BT_CONTACT_FLAG_FRICTION_ANCHOR) != 0) {
+    distance = (point.getPositionWorldOnA() - point.getPositionWorldOnB()).dot(normal);
+  }
+
+  btScalar relative_velocity = 0;
+  const btScalar* velocity_a = body_a.getVelocityVector();
+  for (int i = 0; i < coordinates_a; ++i) relative_velocity += velocity_a[i] * jacobian_a[i];
+  const btScalar* velocity_b = body_b.getVelocityVector();
+  for (int i = 0; i < coordinates_b; ++i) relative_velocity += velocity_b[i] * jacobian_b[i];
+  row.m_friction = point.m_combinedFriction;
+  btScalar restitution = 0;
+  if (!is_friction) {
+    restitution =
+        restitutionCurve(relative_velocity, point.m_combinedRestitution, info.m_restitutionVelocityThreshold);
+    if (restitution <= btScalar(0)) restitution = 0;
+  }
+
+  btScalar positional_error = 0;
+  btScalar velocity_error = restitution - relative_velocity;
+  if (!is_friction && distance > 0) {
+    // Not yet touching: the row only keeps the gap from closing within the step.
+    velocity_error -= distance / info.m_timeStep;
+  } else {
+    positional_error = -distance * erp / info.m_timeStep;
+  }
+  const btScalar penetration_impulse = positional_error * row.m_jacDiagABInv;
+  const btScalar velocity_impulse = velocity_error * row.m_jacDiagABInv;
+  row.m_rhs = penetration_impulse + velocity_impulse;
+  row.m_rhsPenetration = 0;
+  if (is_friction) {
+    row.m_lowerLimit = -row.m_friction;
+    row.m_upperLimit = row.m_friction;
+  } else {
+    row.m_lowerLimit = 0;
+    row.m_upperLimit = 1e10f;
+  }
+  row.m_cfm = cfm * row.m_jacDiagABInv;
+  // Without articulated warm-starting every multibody row starts from zero.
+  row.m_appliedImpulse = 0;
+  row.m_appliedPushImpulse = 0;
+}
+
+}  // namespace sam::sim
