@@ -28,7 +28,7 @@ struct MultiBodyRowSolver::ManifoldEnds {
   const RigidMultiBodyResponse* response_b;
 };
 
-const RigidMultiBodyResponse* MultiBodyRowSolver::ResponseOf(const btMultiBody& body) {
+const RigidMultiBodyResponse* MultiBodyRowSolver::ResponseOf(btMultiBody& body) {
   for (const RigidMultiBodyResponse& response : responses_) {
     if (&response.body() == &body) return &response;
   }
@@ -126,24 +126,6 @@ btMultiBodySolverConstraint& MultiBodyRowSolver::NewContactRow(btMultiBodyConstr
   return row;
 }
 
-void MultiBodyRowSolver::SetUpRowEnd(btMultiBody& body, const RigidMultiBodyResponse& response,
-                                     const btVector3& point, const btVector3& normal, int& velocity_index,
-                                     int& jacobian_index) {
-  const int num_coordinates = body.getNumDofs() + 6;
-  velocity_index = body.getCompanionId();
-  if (velocity_index < 0) {
-    velocity_index = m_data.m_deltaVelocities.size();
-    body.setCompanionId(velocity_index);
-    m_data.m_deltaVelocities.resize(m_data.m_deltaVelocities.size() + num_coordinates);
-  }
-  jacobian_index = m_data.m_jacobians.size();
-  m_data.m_jacobians.resize(m_data.m_jacobians.size() + num_coordinates);
-  m_data.m_deltaVelocitiesUnitImpulse.resize(m_data.m_deltaVelocitiesUnitImpulse.size() + num_coordinates);
-  btScalar* jacobian = &m_data.m_jacobians[jacobian_index];
-  response.FillJacobian(point, btVector3(0, 0, 0), normal, jacobian);
-  response.UnitResponse(jacobian, &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index]);
-}
-
 void MultiBodyRowSolver::SetUpContactRow(btMultiBodySolverConstraint& row, const ManifoldEnds& ends,
                                          const btVector3& normal, btManifoldPoint& point,
                                          const btContactSolverInfo& info, btScalar& relaxation, bool is_friction) {
@@ -174,11 +156,13 @@ void MultiBodyRowSolver::SetUpContactRow(btMultiBodySolverConstraint& row, const
   btMultiBody& body_a = *ends.body_a;
   btMultiBody& body_b = *ends.body_b;
   const btVector3 lever_a = point.getPositionWorldOnA() - FrameOrigin(body_a, row.m_linkA);
-  SetUpRowEnd(body_a, *ends.response_a, point.getPositionWorldOnA(), normal, row.m_deltaVelAindex, row.m_jacAindex);
+  ends.response_a->AddRowEnd(m_data, point.getPositionWorldOnA(), btVector3(0, 0, 0), normal, row.m_deltaVelAindex,
+                             row.m_jacAindex);
   row.m_relpos1CrossNormal = lever_a.cross(normal);
   row.m_contactNormal1 = normal;
   const btVector3 lever_b = point.getPositionWorldOnB() - FrameOrigin(body_b, row.m_linkB);
-  SetUpRowEnd(body_b, *ends.response_b, point.getPositionWorldOnB(), -normal, row.m_deltaVelBindex, row.m_jacBindex);
+  ends.response_b->AddRowEnd(m_data, point.getPositionWorldOnB(), btVector3(0, 0, 0), -normal, row.m_deltaVelBindex,
+                             row.m_jacBindex);
   row.m_relpos2CrossNormal = -lever_b.cross(normal);
   row.m_contactNormal2 = -normal;
 
@@ -211,8 +195,7 @@ void MultiBodyRowSolver::SetUpContactRow(btMultiBodySolverConstraint& row, const
   row.m_friction = point.m_combinedFriction;
   btScalar restitution = 0;
   if (!is_friction) {
-    restitution =
-        restitutionCurve(relative_velocity, point.m_combinedRestitution, info.m_restitutionVelocityThreshold);
+    restitution = restitutionCurve(relative_velocity, point.m_combinedRestitution, info.m_restitutionVelocityThreshold);
     if (restitution <= btScalar(0)) restitution = 0;
   }
 

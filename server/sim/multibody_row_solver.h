@@ -71,17 +71,13 @@ class MultiBodyRowSolver final : public btMultiBodyConstraintSolver {
   // Contact setup (multibody_contact_rows.cpp).
   struct ManifoldEnds;
   // The response of `body` for this island's setup (made when first asked); null if not covered.
-  const RigidMultiBodyResponse* ResponseOf(const btMultiBody& body);
+  const RigidMultiBodyResponse* ResponseOf(btMultiBody& body);
   bool CoversManifold(const btPersistentManifold& manifold, const btContactSolverInfo& info);
   void ConvertRigidContact(btPersistentManifold& manifold, const btContactSolverInfo& info);
   btMultiBodySolverConstraint& NewContactRow(btMultiBodyConstraintArray& rows, const ManifoldEnds& ends,
                                              btManifoldPoint& point);
   void SetUpContactRow(btMultiBodySolverConstraint& row, const ManifoldEnds& ends, const btVector3& normal,
                        btManifoldPoint& point, const btContactSolverInfo& info, btScalar& relaxation, bool is_friction);
-  // One end of a contact row: its velocity index, Jacobian and unit response, laid out as Bullet
-  // lays them out in m_data.
-  void SetUpRowEnd(btMultiBody& body, const RigidMultiBodyResponse& response, const btVector3& point,
-                   const btVector3& normal, int& velocity_index, int& jacobian_index);
 
   ConeClip cone_clip_;
   ContactSetup contact_setup_;

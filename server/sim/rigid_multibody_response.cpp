@@ -24,7 +24,7 @@ bool RigidMultiBodyResponse::Covers(const btMultiBody& body) {
   return body.getNumLinks() == 0 || !body.getCanSleep();
 }
 
-RigidMultiBodyResponse::RigidMultiBodyResponse(const btMultiBody& body)
+RigidMultiBodyResponse::RigidMultiBodyResponse(btMultiBody& body)
     : body_(&body), moves_(!body.isBaseStaticOrKinematic()), has_links_(body.getNumLinks() > 0) {
   btAssert(Covers(body));
   // forwardKinematics caches this rotation at the start of every step.
@@ -125,9 +125,9 @@ void RigidMultiBodyResponse::UnitResponse(const btScalar jacobian[6], btScalar r
   if (moves_) {
     btSpatialTransformationMatrix from_world;
     from_world.m_rotMat = base_from_world_;
-    from_world.transformRotationOnly(
-        btSpatialForceVector(-jacobian[0], -jacobian[1], -jacobian[2], -jacobian[3], -jacobian[4], -jacobian[5]),
-        base_force);
+    from_world.transformRotationOnly(btSpatialForceVector(-jacobian[0], -jacobian[1], -jacobian[2], -jacobian[3],
+                                                          -jacobian[4], -jacobian[5]),
+                                     base_force);
   }
   for (const btSpatialForceVector& term : link_force_terms_) base_force += term;
 
@@ -145,6 +145,24 @@ void RigidMultiBodyResponse::UnitResponse(const btScalar jacobian[6], btScalar r
   response[3] = linear[0];
   response[4] = linear[1];
   response[5] = linear[2];
+}
+
+void RigidMultiBodyResponse::AddRowEnd(btMultiBodyJacobianData& data, const btVector3& point,
+                                       const btVector3& normal_angular, const btVector3& normal_linear,
+                                       int& velocity_index, int& jacobian_index) const {
+  const int num_coordinates = body_->getNumDofs() + 6;
+  velocity_index = body_->getCompanionId();
+  if (velocity_index < 0) {
+    velocity_index = data.m_deltaVelocities.size();
+    body_->setCompanionId(velocity_index);
+    data.m_deltaVelocities.resize(data.m_deltaVelocities.size() + num_coordinates);
+  }
+  jacobian_index = data.m_jacobians.size();
+  data.m_jacobians.resize(data.m_jacobians.size() + num_coordinates);
+  data.m_deltaVelocitiesUnitImpulse.resize(data.m_deltaVelocitiesUnitImpulse.size() + num_coordinates);
+  btScalar* jacobian = &data.m_jacobians[jacobian_index];
+  FillJacobian(point, normal_angular, normal_linear, jacobian);
+  UnitResponse(jacobian, &data.m_deltaVelocitiesUnitImpulse[jacobian_index]);
 }
 
 }  // namespace sam::sim

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
 #include <LinearMath/btSpatialAlgebra.h>
 
 #include <vector>
@@ -23,9 +24,9 @@ class RigidMultiBodyResponse {
 
   // Reads `body`'s pose, mass and inertia: make one after Bullet's forward kinematics of the step
   // (the start of stepSimulation's solve), as the solver's row setup does. Asserts Covers(body).
-  explicit RigidMultiBodyResponse(const btMultiBody& body);
+  explicit RigidMultiBodyResponse(btMultiBody& body);
 
-  const btMultiBody& body() const { return *body_; }
+  btMultiBody& body() const { return *body_; }
 
   // fillConstraintJacobianMultiDof: the row's 6 entries (angular, then linear) for a velocity
   // constrained along `normal_linear` at `point` and about `normal_angular` (world frame).
@@ -36,11 +37,17 @@ class RigidMultiBodyResponse {
   // impulse along the row `jacobian` makes.
   void UnitResponse(const btScalar jacobian[6], btScalar response[6]) const;
 
+  // One end of a solver row, laid out in `data` as Bullet's row setup lays it out: the body's
+  // velocity block (at its first row), then the row's Jacobian and unit response. Returns their
+  // indices, the row's m_deltaVel?index and m_jac?index.
+  void AddRowEnd(btMultiBodyJacobianData& data, const btVector3& point, const btVector3& normal_angular,
+                 const btVector3& normal_linear, int& velocity_index, int& jacobian_index) const;
+
  private:
   // solveImatrix: result = I^-1 * force, with Bullet's shortcut for a body without links.
   void SolveInertia(const btSpatialForceVector& force, btSpatialMotionVector& result) const;
 
-  const btMultiBody* body_;
+  btMultiBody* body_;
   bool moves_;  // not static or kinematic: an impulse changes its velocity
   bool has_links_;
   btMatrix3x3 base_from_world_;

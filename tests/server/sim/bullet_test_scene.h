@@ -48,9 +48,8 @@ class BulletTestScene {
   // A box base with a second box on a fixed joint, at `link_offset_m` from the base's centre and
   // turned by `link_rotation` (the link's frame from the base's).
   btMultiBody* AddTwoPartBody(const btVector3& half_extents_m, double mass_kg, const btVector3& position,
-                              const btVector3& link_half_extents_m, double link_mass_kg,
-                              const btVector3& link_offset_m, const btQuaternion& link_rotation, double friction,
-                              bool can_sleep = false) {
+                              const btVector3& link_half_extents_m, double link_mass_kg, const btVector3& link_offset_m,
+                              const btQuaternion& link_rotation, double friction, bool can_sleep = false) {
     btCollisionShape* shape = Shape(half_extents_m);
     btCollisionShape* link_shape = Shape(link_half_extents_m);
     btVector3 inertia, link_inertia;

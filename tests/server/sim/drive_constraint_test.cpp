@@ -20,11 +20,11 @@ btMatrix3x3 YawBasis(double yaw_rad) { return btMatrix3x3(btQuaternion(btVector3
 template <typename Drive>
 class DrivenBody {
  public:
-  DrivenBody() {
+  explicit DrivenBody(bool can_sleep = false) {
     scene_.AddFloor();
-    body_ = scene_.AddTwoPartBody(btVector3(0.05, 0.04, 0.02), 0.1, btVector3(0, 0, 0.0205),
-                                  btVector3(0.01, 0.04, 0.015), 0.05, btVector3(0.055, 0, 0.005),
-                                  btQuaternion(btVector3(0, 0, 1), 0.3), 0.5);
+    body_ =
+        scene_.AddTwoPartBody(btVector3(0.05, 0.04, 0.02), 0.1, btVector3(0, 0, 0.0205), btVector3(0.01, 0.04, 0.015),
+                              0.05, btVector3(0.055, 0, 0.005), btQuaternion(btVector3(0, 0, 1), 0.3), 0.5, can_sleep);
     if constexpr (std::is_same_v<Drive, DriveConstraint>) {
       drive_ = std::make_unique<DriveConstraint>(body_, -1, btVector3(0, 0, 0), body_->getBasePos(), YawBasis(0),
                                                  YawBasis(0));
@@ -62,11 +62,12 @@ class DrivenBody {
   btMultiBody* body_ = nullptr;
 };
 
-TEST(DriveConstraint, DrivesAsBulletsFixedConstraintBitForBit) {
-  DrivenBody<btMultiBodyFixedConstraint> bullet;
-  DrivenBody<DriveConstraint> ours;
-  double farthest_m = 0;
-  double most_turned_rad = 0;
+// Drives both for 480 steps, alternating straight stretches and turns, and asserts the same bits
+// on every step; returns how far `ours` got from the start and how far it turned.
+void ExpectBulletsBits(DrivenBody<btMultiBodyFixedConstraint>& bullet, DrivenBody<DriveConstraint>& ours,
+                       double& farthest_m, double& most_turned_rad) {
+  farthest_m = 0;
+  most_turned_rad = 0;
   for (int step = 0; step < 480; ++step) {
     const bool turn = (step / 60) % 2 == 1;
     bullet.Step(turn);
@@ -78,10 +79,28 @@ TEST(DriveConstraint, DrivesAsBulletsFixedConstraintBitForBit) {
     farthest_m = std::max(farthest_m, std::hypot(ours.body().getBasePos().x(), ours.body().getBasePos().y()));
     most_turned_rad = std::max(most_turned_rad, std::abs(ours.Yaw()));
   }
+}
+
+TEST(DriveConstraint, DrivesAsBulletsFixedConstraintBitForBit) {
+  DrivenBody<btMultiBodyFixedConstraint> bullet;
+  DrivenBody<DriveConstraint> ours;
+  double farthest_m = 0;
+  double most_turned_rad = 0;
+  ExpectBulletsBits(bullet, ours, farthest_m, most_turned_rad);
   // And it drove: 1 mm a step in the straight stretches (6 cm in the first) and 3 degrees a step
   // in the turns (half a turn in each), as pybullet's robot is driven.
   EXPECT_GT(farthest_m, 0.055);
   EXPECT_GT(most_turned_rad, 3.0);
+}
+
+TEST(DriveConstraint, ABodyRigidMultiBodyResponseDoesNotCoverGetsBulletsRows) {
+  // A body with a link that may sleep: Bullet's fillMultiBodyConstraint sets its rows up.
+  DrivenBody<btMultiBodyFixedConstraint> bullet(/*can_sleep=*/true);
+  DrivenBody<DriveConstraint> ours(/*can_sleep=*/true);
+  double farthest_m = 0;
+  double most_turned_rad = 0;
+  ExpectBulletsBits(bullet, ours, farthest_m, most_turned_rad);
+  EXPECT_GT(farthest_m, 0.055);
 }
 
 }  // namespace

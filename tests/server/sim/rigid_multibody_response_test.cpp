@@ -34,7 +34,7 @@ class TumbledBodies : public ::testing::Test {
   }
 
   // Bullet's and ours for random rows at random points about `body`'s `link` (-1: its base).
-  void ExpectBulletsBits(const btMultiBody& body, int link) {
+  void ExpectBulletsBits(btMultiBody& body, int link) {
     const RigidMultiBodyResponse response(body);
     std::mt19937_64 random(7);
     std::uniform_real_distribution<double> coordinate(-0.1, 0.1);
@@ -130,11 +130,13 @@ TEST(RigidMultiBodyResponse, CoversBodiesWithoutDofsOnly) {
   const btVector3 half(0.05, 0.05, 0.05);
   EXPECT_TRUE(RigidMultiBodyResponse::Covers(*scene.AddBox(half, 0, btVector3(0, 0, 0), 1)));
   EXPECT_TRUE(RigidMultiBodyResponse::Covers(*scene.AddBox(half, 1, btVector3(1, 0, 0), 1)));
-  EXPECT_TRUE(RigidMultiBodyResponse::Covers(*scene.AddTwoPartBody(
-      half, 1, btVector3(2, 0, 0), half, 1, btVector3(0.1, 0, 0), btQuaternion::getIdentity(), 1)));
+  EXPECT_TRUE(
+      RigidMultiBodyResponse::Covers(*scene.AddTwoPartBody(half, 1, btVector3(2, 0, 0), half, 1, btVector3(0.1, 0, 0),
+                                                           btQuaternion::getIdentity(), 1)));
   // A body with links that may sleep: Bullet would solve it with whatever inertia it last computed.
-  EXPECT_FALSE(RigidMultiBodyResponse::Covers(*scene.AddTwoPartBody(
-      half, 1, btVector3(3, 0, 0), half, 1, btVector3(0.1, 0, 0), btQuaternion::getIdentity(), 1, true)));
+  EXPECT_FALSE(
+      RigidMultiBodyResponse::Covers(*scene.AddTwoPartBody(half, 1, btVector3(3, 0, 0), half, 1, btVector3(0.1, 0, 0),
+                                                           btQuaternion::getIdentity(), 1, true)));
   // A joint that moves.
   btMultiBody hinged(1, 1, btVector3(1, 1, 1), false, false);
   hinged.setupRevolute(0, 1, btVector3(1, 1, 1), -1, btQuaternion::getIdentity(), btVector3(0, 0, 1),
