@@ -15,7 +15,8 @@
 //   and arithmetic, for manifolds between multibodies whose joints are all fixed (every body of a
 //   room) and the solver settings a room uses; their Jacobians and unit responses come from
 //   RigidMultiBodyResponse, which computes each body's inverse inertia once instead of for every
-//   row. Any other manifold, and the joint and drive rows, Bullet sets up itself.
+//   row. Bullet sets up any other manifold itself; the joint and drive rows are each constraint's
+//   own (createConstraintRows; the robot's drive is a DriveConstraint).
 // Bullet warm-starts and writes back as before.
 #pragma once
 
