@@ -92,8 +92,8 @@ inline MultiBodyRowSolver::RowSide MultiBodyRowSolver::SideB(const btMultiBodySo
     const btScalar* unit_response = &m_data.m_deltaVelocitiesUnitImpulse[side.jacobian_index];
     AddScaled(&m_data.m_deltaVelocities[side.velocity_index], unit_response, impulse, DofsOf(side.multibody));
     // Bullet is built with DIRECTLY_UPDATE_VELOCITY_DURING_SOLVER_ITERATIONS: the multibody's own
-    // velocity change is kept up to date with the solver's copy.
-    side.multibody->applyDeltaVeeMultiDof2(unit_response, impulse);
+    // velocity change is kept up to date with the solver's copy, here or after the iterations.
+    if (!defer_body_velocity_changes_) side.multibody->applyDeltaVeeMultiDof2(unit_response, impulse);
   } else if (side.solver_body >= 0) {
     btSolverBody& body = m_tmpSolverBodyPool[side.solver_body];
     body.internalApplyImpulse(side.normal * body.internalGetInvMass(), side.angular_component, impulse);
@@ -163,6 +163,58 @@ inline btScalar MultiBodyRowSolver::ResolveFrictionPair(const btMultiBodySolverC
   ApplyImpulse(first, delta_first);
   ApplyImpulse(second, delta_second);
   return delta_first / first.m_jacDiagABInv + delta_second / second.m_jacDiagABInv;
+}
+
+void MultiBodyRowSolver::CollectRowBodies() {
+  row_bodies_.clear();
+  body_collected_.assign(m_data.m_deltaVelocities.size(), 0);
+  auto collect = [this](btMultiBody* body) {
+    if (body == nullptr) return;
+    const int index = body->getCompanionId();
+    btAssert(index >= 0 && index < static_cast<int>(body_collected_.size()));
+    if (body_collected_[index] != 0) return;
+    body_collected_[index] = 1;
+    row_bodies_.push_back(body);
+  };
+  for (const btMultiBodyConstraintArray* rows :
+       {&m_multiBodyNonContactConstraints, &m_multiBodyNormalContactConstraints, &m_multiBodyFrictionContactConstraints,
+        &m_multiBodyTorsionalFrictionContactConstraints, &m_multiBodySpinningFrictionContactConstraints}) {
+    for (int j = 0; j < rows->size(); ++j) {
+      collect((*rows)[j].m_multiBodyA);
+      collect((*rows)[j].m_multiBodyB);
+    }
+  }
+}
+
+btScalar MultiBodyRowSolver::solveGroupCacheFriendlyIterations(btCollisionObject** bodies, int num_bodies,
+                                                               btPersistentManifold** manifolds, int num_manifolds,
+                                                               btTypedConstraint** constraints, int num_constraints,
+                                                               const btContactSolverInfo& info, btIDebugDraw* debug) {
+  // Each multibody's own velocity change and the solver's copy of it get the same terms in the same
+  // order, the solver's from +0 (its block is new this setup). If the body's starts at +0 too (it
+  // is zeroed after every step; only a warm start in the setup would have moved it), the two sums
+  // come out the same bits, and a sum from +0 is never -0, so adding the solver's to the body's
+  // once at the end gives the body's exactly.
+  CollectRowBodies();
+  defer_body_velocity_changes_ = true;
+  for (const btMultiBody* body : row_bodies_) {
+    const btScalar* change = body->getDeltaVelocityVector();
+    for (int i = 0; i < DofsOf(body); ++i) {
+      if (change[i] != 0 || std::signbit(change[i])) defer_body_velocity_changes_ = false;
+    }
+  }
+  const btScalar residual =
+      btSequentialImpulseConstraintSolver::solveGroupCacheFriendlyIterations(bodies, num_bodies, manifolds,
+                                                                             num_manifolds, constraints,
+                                                                             num_constraints, info, debug);
+  if (defer_body_velocity_changes_) {
+    ++deferred_solves_;
+    for (btMultiBody* body : row_bodies_) {
+      body->applyDeltaVeeMultiDof2(&m_data.m_deltaVelocities[body->getCompanionId()], 1);
+    }
+    defer_body_velocity_changes_ = false;
+  }
+  return residual;
 }
 
 btScalar MultiBodyRowSolver::solveSingleIteration(int iteration, btCollisionObject** bodies, int num_bodies,

@@ -11,6 +11,9 @@
 // - Work whose result is known leaves the same bits: a friction pair that neither presses nor
 //   holds impulse is skipped, and so is a row's end at a fixed base (floor, walls, columns), whose
 //   velocity change is +0 and which an impulse does not move (9120f07, c7e5546: 8% less CPU).
+// - A multibody's own velocity change (Bullet keeps it up to date with the solver's copy after
+//   every impulse) is set once from the solver's copy after the last iteration: nothing reads it
+//   in between, and both are the same sums of the same terms from +0.
 // - The contact rows are set up as Bullet sets them up (convertMultiBodyContact), in the same order
 //   and arithmetic, for manifolds between multibodies whose joints are all fixed (every body of a
 //   room) and the solver settings a room uses; their Jacobians and unit responses come from
@@ -23,6 +26,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 
 #include <deque>
+#include <vector>
 
 #include "server/sim/rigid_multibody_response.h"
 
@@ -45,9 +49,16 @@ class MultiBodyRowSolver final : public btMultiBodyConstraintSolver {
   // Manifolds set up by each path since construction (tests and benchmarks).
   long long rigid_manifolds_set_up() const { return rigid_manifolds_set_up_; }
   long long bullet_manifolds_set_up() const { return bullet_manifolds_set_up_; }
+  // Island solves whose bodies' own velocity changes were set after the iterations.
+  long long solves_with_body_velocity_changes_deferred() const { return deferred_solves_; }
 
  protected:
   void convertContacts(btPersistentManifold** manifolds, int num_manifolds, const btContactSolverInfo& info) override;
+
+  btScalar solveGroupCacheFriendlyIterations(btCollisionObject** bodies, int num_bodies,
+                                             btPersistentManifold** manifolds, int num_manifolds,
+                                             btTypedConstraint** constraints, int num_constraints,
+                                             const btContactSolverInfo& info, btIDebugDraw* debug) override;
 
   btScalar solveSingleIteration(int iteration, btCollisionObject** bodies, int num_bodies,
                                 btPersistentManifold** manifolds, int num_manifolds, btTypedConstraint** constraints,
@@ -68,6 +79,8 @@ class MultiBodyRowSolver final : public btMultiBodyConstraintSolver {
   // A contact's two friction rows clamped together to the friction cone.
   btScalar ResolveFrictionPair(const btMultiBodySolverConstraint& first, const btMultiBodySolverConstraint& second);
   static void MarkVelocitiesChanged(const btMultiBodySolverConstraint& row);
+  // The multibodies at the ends of this island's rows, each once.
+  void CollectRowBodies();
 
   // Contact setup (multibody_contact_rows.cpp).
   struct ManifoldEnds;
@@ -82,10 +95,16 @@ class MultiBodyRowSolver final : public btMultiBodyConstraintSolver {
 
   ConeClip cone_clip_;
   ContactSetup contact_setup_;
+  // While set, an impulse changes the solver's copy of a multibody's velocity change only; the
+  // body's own is set from it after the last iteration (solveGroupCacheFriendlyIterations).
+  bool defer_body_velocity_changes_ = false;
+  std::vector<btMultiBody*> row_bodies_;
+  std::vector<char> body_collected_;  // by velocity index
   // The bodies of the island being set up, in the order first met (a deque: rows keep references).
   std::deque<RigidMultiBodyResponse> responses_;
   long long rigid_manifolds_set_up_ = 0;
   long long bullet_manifolds_set_up_ = 0;
+  long long deferred_solves_ = 0;
 };
 
 }  // namespace sam::sim

@@ -72,7 +72,9 @@ template <typename Solver>
 class PushedCubes {
  public:
   template <typename... SolverArgs>
-  explicit PushedCubes(double cube_rolling_friction, SolverArgs... solver_args) : scene_(solver_args...) {
+  explicit PushedCubes(double cube_rolling_friction, int extra_solver_mode, SolverArgs... solver_args)
+      : scene_(solver_args...) {
+    scene_.world().getSolverInfo().m_solverMode |= extra_solver_mode;
     scene_.AddFloor();
     pusher_ =
         scene_.AddTwoPartBody(btVector3(0.05, 0.04, 0.02), 0.1, btVector3(0, 0, 0.0205), btVector3(0.01, 0.04, 0.015),
@@ -109,9 +111,9 @@ class PushedCubes {
 
 // Ours, with Bullet's trigonometry and our contact setup, pushing as Bullet's solver pushes:
 // asserts the same bits on every step and returns ours at the end.
-std::unique_ptr<PushedCubes<MultiBodyRowSolver>> PushAsBullet(double cube_rolling_friction) {
-  PushedCubes<btMultiBodyConstraintSolver> bullet(cube_rolling_friction);
-  auto ours = std::make_unique<PushedCubes<MultiBodyRowSolver>>(cube_rolling_friction,
+std::unique_ptr<PushedCubes<MultiBodyRowSolver>> PushAsBullet(double cube_rolling_friction, int extra_solver_mode = 0) {
+  PushedCubes<btMultiBodyConstraintSolver> bullet(cube_rolling_friction, extra_solver_mode);
+  auto ours = std::make_unique<PushedCubes<MultiBodyRowSolver>>(cube_rolling_friction, extra_solver_mode,
                                                                 MultiBodyRowSolver::ConeClip::kBulletsTrigonometry,
                                                                 MultiBodyRowSolver::ContactSetup::kRigidMultiBodies);
   auto same = [](const btMultiBody& a, const btMultiBody& b) {
@@ -135,9 +137,20 @@ std::unique_ptr<PushedCubes<MultiBodyRowSolver>> PushAsBullet(double cube_rollin
 
 TEST(MultiBodyRowSolver, ItsContactSetupIsBulletsBitForBitForABodyWithAFixedLink) {
   const auto ours = PushAsBullet(0.0);
-  // Every manifold went through our setup.
+  // Every manifold went through our setup, and every solve left the bodies' own velocity changes
+  // to the end of its iterations.
   EXPECT_GT(ours->solver().rigid_manifolds_set_up(), 240);
   EXPECT_EQ(ours->solver().bullet_manifolds_set_up(), 0);
+  EXPECT_EQ(ours->solver().solves_with_body_velocity_changes_deferred(), 240);
+}
+
+TEST(MultiBodyRowSolver, AfterAWarmStartTheBodiesVelocityChangesAreKeptAsBulletKeepsThem) {
+  // Articulated warm-starting applies last step's impulses in the setup, to the bodies' own
+  // velocity changes too: those solves keep them up to date impulse by impulse, as Bullet does.
+  // (The contact setup is then Bullet's as well.)
+  const auto ours = PushAsBullet(0.0, SOLVER_USE_ARTICULATED_WARMSTARTING);
+  EXPECT_EQ(ours->solver().rigid_manifolds_set_up(), 0);
+  EXPECT_LT(ours->solver().solves_with_body_velocity_changes_deferred(), 10);
 }
 
 TEST(MultiBodyRowSolver, AManifoldItDoesNotCoverIsSetUpByBullet) {
@@ -149,7 +162,7 @@ TEST(MultiBodyRowSolver, AManifoldItDoesNotCoverIsSetUpByBullet) {
 }
 
 TEST(MultiBodyRowSolver, WithBulletsContactSetupEveryManifoldGoesToBullet) {
-  PushedCubes<MultiBodyRowSolver> ours(0.0, MultiBodyRowSolver::ConeClip::kBulletsTrigonometry,
+  PushedCubes<MultiBodyRowSolver> ours(0.0, 0, MultiBodyRowSolver::ConeClip::kBulletsTrigonometry,
                                        MultiBodyRowSolver::ContactSetup::kBullets);
   for (int step = 0; step < 10; ++step) ours.Step();
   EXPECT_EQ(ours.solver().rigid_manifolds_set_up(), 0);
