@@ -1,5 +1,6 @@
-// Bullet's btMultiBodyConstraintSolver with its iterations (solveSingleIteration) rewritten for
-// speed, measured on the same scenes (docs/BENCHMARKS.md): 11% less CPU an action in every room.
+// Bullet's btMultiBodyConstraintSolver with its iterations (solveSingleIteration) and its contact
+// rows' setup (convertContacts) rewritten for speed, measured on the same scenes
+// (docs/BENCHMARKS.md): first 11% less CPU an action in every room, then 8%, then 11–12% more.
 // - Row by row in Bullet 3.24's order, with its arithmetic in its order, but compiled here where
 //   the row functions inline: Debian's shared library calls them, and applyDeltaVee, out of line
 //   for every row. With ConeClip::kBulletsTrigonometry that alone is Bullet's solver bit for bit
