@@ -79,9 +79,7 @@ void DriveConstraint::FillRow(btMultiBodySolverConstraint& row, btMultiBodyJacob
   row.m_linkA = m_linkA;
   row.m_linkB = m_linkB;
 
-  const btVector3& frame_origin =
-      m_linkA < 0 ? m_bodyA->getBasePos() : m_bodyA->getLink(m_linkA).m_cachedWorldTransform.getOrigin();
-  const btVector3 lever_a = pivot_in_world - frame_origin;
+  const btVector3 lever_a = pivot_in_world - body.LinkOrigin(m_linkA);
   body.AddRowEnd(data, pivot_in_world, normal_angular, normal_linear, row.m_deltaVelAindex, row.m_jacAindex);
   row.m_relpos1CrossNormal = angular ? normal_angular : lever_a.cross(normal_linear);
   row.m_contactNormal1 = normal_linear;
@@ -95,16 +93,12 @@ void DriveConstraint::FillRow(btMultiBodySolverConstraint& row, btMultiBodyJacob
 
   const int coordinates = m_bodyA->getNumDofs() + 6;
   const btScalar* jacobian = &data.m_jacobians[row.m_jacAindex];
-  const btScalar* response = &data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
-  btScalar denominator_a = 0;
-  for (int i = 0; i < coordinates; ++i) denominator_a += jacobian[i] * response[i];
+  const btScalar denominator_a = RowDot(jacobian, &data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex], coordinates);
   const btScalar denominator_b = 0;
   const btScalar denominator = denominator_a + denominator_b;
   row.m_jacDiagABInv = denominator > SIMD_EPSILON ? relaxation / denominator : btScalar(0);
 
-  btScalar relative_velocity = 0;
-  const btScalar* velocity = m_bodyA->getVelocityVector();
-  for (int i = 0; i < coordinates; ++i) relative_velocity += velocity[i] * jacobian[i];
+  const btScalar relative_velocity = RowDot(m_bodyA->getVelocityVector(), jacobian, coordinates);
   row.m_friction = 0;
   row.m_appliedImpulse = 0;
   row.m_appliedPushImpulse = 0;

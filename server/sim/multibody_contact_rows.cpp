@@ -13,19 +13,13 @@ namespace {
 
 constexpr int kSettingsNotCovered = SOLVER_USE_ARTICULATED_WARMSTARTING | SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
 
-const btVector3& FrameOrigin(const btMultiBody& body, int link) {
-  return link < 0 ? body.getBasePos() : body.getLink(link).m_cachedWorldTransform.getOrigin();
-}
-
 }  // namespace
 
 struct MultiBodyRowSolver::ManifoldEnds {
-  btMultiBody* body_a;
+  const RigidMultiBodyResponse* a;
   int link_a;
-  const RigidMultiBodyResponse* response_a;
-  btMultiBody* body_b;
+  const RigidMultiBodyResponse* b;
   int link_b;
-  const RigidMultiBodyResponse* response_b;
 };
 
 const RigidMultiBodyResponse* MultiBodyRowSolver::ResponseOf(btMultiBody& body) {
@@ -79,8 +73,8 @@ void MultiBodyRowSolver::convertContacts(btPersistentManifold** manifolds, int n
 void MultiBodyRowSolver::ConvertRigidContact(btPersistentManifold& manifold, const btContactSolverInfo& info) {
   const btMultiBodyLinkCollider* collider_a = btMultiBodyLinkCollider::upcast(manifold.getBody0());
   const btMultiBodyLinkCollider* collider_b = btMultiBodyLinkCollider::upcast(manifold.getBody1());
-  const ManifoldEnds ends{collider_a->m_multiBody, collider_a->m_link, ResponseOf(*collider_a->m_multiBody),
-                          collider_b->m_multiBody, collider_b->m_link, ResponseOf(*collider_b->m_multiBody)};
+  const ManifoldEnds ends{ResponseOf(*collider_a->m_multiBody), collider_a->m_link,
+                          ResponseOf(*collider_b->m_multiBody), collider_b->m_link};
   const bool two_directions = (info.m_solverMode & SOLVER_USE_2_FRICTION_DIRECTIONS) != 0;
   for (int j = 0; j < manifold.getNumContacts(); ++j) {
     btManifoldPoint& point = manifold.getContactPoint(j);
@@ -118,9 +112,9 @@ btMultiBodySolverConstraint& MultiBodyRowSolver::NewContactRow(btMultiBodyConstr
   row.m_orgDofIndex = -1;
   row.m_solverBodyIdA = -1;
   row.m_solverBodyIdB = -1;
-  row.m_multiBodyA = ends.body_a;
+  row.m_multiBodyA = &ends.a->body();
   row.m_linkA = ends.link_a;
-  row.m_multiBodyB = ends.body_b;
+  row.m_multiBodyB = &ends.b->body();
   row.m_linkB = ends.link_b;
   row.m_originalContactPoint = &point;
   return row;
@@ -153,29 +147,27 @@ void MultiBodyRowSolver::SetUpContactRow(btMultiBodySolverConstraint& row, const
   }
   cfm *= inverse_time_step;
 
-  btMultiBody& body_a = *ends.body_a;
-  btMultiBody& body_b = *ends.body_b;
-  const btVector3 lever_a = point.getPositionWorldOnA() - FrameOrigin(body_a, row.m_linkA);
-  ends.response_a->AddRowEnd(m_data, point.getPositionWorldOnA(), btVector3(0, 0, 0), normal, row.m_deltaVelAindex,
-                             row.m_jacAindex);
+  const btVector3 lever_a = point.getPositionWorldOnA() - ends.a->LinkOrigin(row.m_linkA);
+  ends.a->AddRowEnd(m_data, point.getPositionWorldOnA(), btVector3(0, 0, 0), normal, row.m_deltaVelAindex,
+                    row.m_jacAindex);
   row.m_relpos1CrossNormal = lever_a.cross(normal);
   row.m_contactNormal1 = normal;
-  const btVector3 lever_b = point.getPositionWorldOnB() - FrameOrigin(body_b, row.m_linkB);
-  ends.response_b->AddRowEnd(m_data, point.getPositionWorldOnB(), btVector3(0, 0, 0), -normal, row.m_deltaVelBindex,
-                             row.m_jacBindex);
+  const btVector3 lever_b = point.getPositionWorldOnB() - ends.b->LinkOrigin(row.m_linkB);
+  ends.b->AddRowEnd(m_data, point.getPositionWorldOnB(), btVector3(0, 0, 0), -normal, row.m_deltaVelBindex,
+                    row.m_jacBindex);
   row.m_relpos2CrossNormal = -lever_b.cross(normal);
   row.m_contactNormal2 = -normal;
 
+  const btMultiBody& body_a = ends.a->body();
+  const btMultiBody& body_b = ends.b->body();
   const int coordinates_a = body_a.getNumDofs() + 6;
   const int coordinates_b = body_b.getNumDofs() + 6;
   const btScalar* jacobian_a = &m_data.m_jacobians[row.m_jacAindex];
   const btScalar* jacobian_b = &m_data.m_jacobians[row.m_jacBindex];
-  const btScalar* response_a = &m_data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
-  const btScalar* response_b = &m_data.m_deltaVelocitiesUnitImpulse[row.m_jacBindex];
-  btScalar denominator_a = 0;
-  for (int i = 0; i < coordinates_a; ++i) denominator_a += jacobian_a[i] * response_a[i];
-  btScalar denominator_b = 0;
-  for (int i = 0; i < coordinates_b; ++i) denominator_b += jacobian_b[i] * response_b[i];
+  const btScalar denominator_a =
+      RowDot(jacobian_a, &m_data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex], coordinates_a);
+  const btScalar denominator_b =
+      RowDot(jacobian_b, &m_data.m_deltaVelocitiesUnitImpulse[row.m_jacBindex], coordinates_b);
   const btScalar denominator = denominator_a + denominator_b + cfm;
   // A singular (redundant) row is switched off.
   row.m_jacDiagABInv = denominator > SIMD_EPSILON ? relaxation / denominator : btScalar(0);
@@ -187,9 +179,8 @@ void MultiBodyRowSolver::SetUpContactRow(btMultiBodySolverConstraint& row, const
     distance = (point.getPositionWorldOnA() - point.getPositionWorldOnB()).dot(normal);
   }
 
-  btScalar relative_velocity = 0;
-  const btScalar* velocity_a = body_a.getVelocityVector();
-  for (int i = 0; i < coordinates_a; ++i) relative_velocity += velocity_a[i] * jacobian_a[i];
+  // End B's terms continue end A's sum, as Bullet adds them.
+  btScalar relative_velocity = RowDot(body_a.getVelocityVector(), jacobian_a, coordinates_a);
   const btScalar* velocity_b = body_b.getVelocityVector();
   for (int i = 0; i < coordinates_b; ++i) relative_velocity += velocity_b[i] * jacobian_b[i];
   row.m_friction = point.m_combinedFriction;

@@ -7,13 +7,6 @@
 namespace sam::sim {
 namespace {
 
-// Summed in index order from 0, as Bullet sums it (no reassociation: the same bits).
-inline btScalar Dot(const btScalar* a, const btScalar* b, int n) {
-  btScalar sum = 0;
-  for (int i = 0; i < n; ++i) sum += a[i] * b[i];
-  return sum;
-}
-
 inline void AddScaled(btScalar* target, const btScalar* direction, btScalar scale, int n) {
   for (int i = 0; i < n; ++i) target[i] += direction[i] * scale;
 }
@@ -75,8 +68,8 @@ inline MultiBodyRowSolver::RowSide MultiBodyRowSolver::SideB(const btMultiBodySo
 [[gnu::always_inline]] inline btScalar MultiBodyRowSolver::VelocityChange(const RowSide& side) {
   if (side.multibody != nullptr) {
     if (Immovable(side.multibody)) return 0;
-    return Dot(&m_data.m_jacobians[side.jacobian_index], &m_data.m_deltaVelocities[side.velocity_index],
-               DofsOf(side.multibody));
+    return RowDot(&m_data.m_jacobians[side.jacobian_index], &m_data.m_deltaVelocities[side.velocity_index],
+                  DofsOf(side.multibody));
   }
   if (side.solver_body >= 0) {
     btSolverBody& body = m_tmpSolverBodyPool[side.solver_body];

@@ -16,6 +16,14 @@
 
 namespace sam::sim {
 
+// The sum of a[i] * b[i] over a row's n entries, from +0 in index order, as Bullet sums a row's
+// dot products (no reassociation: the same bits).
+inline btScalar RowDot(const btScalar* a, const btScalar* b, int n) {
+  btScalar sum = 0;
+  for (int i = 0; i < n; ++i) sum += a[i] * b[i];
+  return sum;
+}
+
 class RigidMultiBodyResponse {
  public:
   // Whether this class computes `body`'s rows as Bullet does: no dofs and no kinematic link. A body
@@ -27,6 +35,11 @@ class RigidMultiBodyResponse {
   explicit RigidMultiBodyResponse(btMultiBody& body);
 
   btMultiBody& body() const { return *body_; }
+
+  // The origin of `link`'s frame (-1: the base's) in the world, where Bullet measures a row's lever.
+  const btVector3& LinkOrigin(int link) const {
+    return link < 0 ? body_->getBasePos() : body_->getLink(link).m_cachedWorldTransform.getOrigin();
+  }
 
   // fillConstraintJacobianMultiDof: the row's 6 entries (angular, then linear) for a velocity
   // constrained along `normal_linear` at `point` and about `normal_angular` (world frame).

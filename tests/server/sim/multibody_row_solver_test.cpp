@@ -138,7 +138,7 @@ std::unique_ptr<PushedCubes<MultiBodyRowSolver>> PushAsBullet(double cube_rollin
 TEST(MultiBodyRowSolver, ItsContactSetupIsBulletsBitForBitForABodyWithAFixedLink) {
   const auto ours = PushAsBullet(0.0);
   // Every manifold went through our setup, and every solve left the bodies' own velocity changes
-  // to the end of its iterations.
+  // to the end of its iterations (one solve a step: Bullet batches this scene's islands into one).
   EXPECT_GT(ours->solver().rigid_manifolds_set_up(), 240);
   EXPECT_EQ(ours->solver().bullet_manifolds_set_up(), 0);
   EXPECT_EQ(ours->solver().solves_with_body_velocity_changes_deferred(), 240);
