@@ -18,6 +18,7 @@ protobuf_generate(TARGET sam_vector_proto LANGUAGE grpc APPEND_PATH
   PROTOC_OUT_DIR ${SAM_VECTOR_PROTO_OUT})
 
 add_library(sam_bridge_robots
+  drive_failure_streak.cpp
   ini_file.cpp
   kinematic_plant.cpp
   robot_config.cpp

@@ -28,7 +28,10 @@ const std::map<std::string, Applies>& Keys() {
       {"driver", Applies::kBoth},
       {"name", Applies::kBoth},
       {"sdk_config", Applies::kVector},
+      {"port", Applies::kVector},
+      {"connect_timeout_s", Applies::kVector},
       {"control_grant_timeout_s", Applies::kVector},
+      {"drive_failure_tolerance_s", Applies::kVector},
       {"max_wheel_speed_m_per_s", Applies::kBoth},
       {"max_turn_rate_rad_per_s", Applies::kBoth},
       {"max_wheel_acceleration_m_per_s2", Applies::kBoth},
@@ -140,7 +143,16 @@ RobotConfig ParseRobotConfig(const YAML::Node& robot, const std::filesystem::pat
     const YAML::Node sdk_config = robot["sdk_config"];
     config.sdk_config_path =
         ResolvePath(sdk_config ? ScalarText(sdk_config, "sdk_config") : "~/.anki_vector/sdk_config.ini", base_dir);
+    if (const YAML::Node port = robot["port"]) {
+      const std::string text = ScalarText(port, "port");
+      const std::optional<int> value = sim::ParseIntegerText<int>(text);
+      if (!value || *value < 1 || *value > 65535)
+        throw ConfigError("robot.port must be an integer in [1, 65535], got '" + sim::ExcerptForMessage(text) + "'");
+      config.port = *value;
+    }
+    if (auto v = Number(robot, "connect_timeout_s", 0.0, 600.0, true)) config.connect_timeout_s = *v;
     if (auto v = Number(robot, "control_grant_timeout_s", 0.0, 600.0, true)) config.control_grant_timeout_s = *v;
+    if (auto v = Number(robot, "drive_failure_tolerance_s", 0.0, 10.0, false)) config.drive_failure_tolerance_s = *v;
   } else {
     if (auto v = Number(robot, "command_latency_s", 0.0, 1.0, false)) config.simulated.command_latency_s = *v;
     if (auto v = Number(robot, "wheel_speed_noise_m_per_s", 0.0, 0.1, false))

@@ -24,9 +24,12 @@ struct SimulatedRobotOptions {
 
 struct RobotConfig {
   RobotDriverKind driver = RobotDriverKind::kSimulated;
-  std::string name;                       // the Vector's name ("Vector-A1B2"): its sdk_config entry and TLS name
-  std::filesystem::path sdk_config_path;  // Vector only; absolute
-  double control_grant_timeout_s = 10.0;  // Vector only: how long to wait for behavior control
+  std::string name;                        // the Vector's name ("Vector-A1B2"): its sdk_config entry and TLS name
+  std::filesystem::path sdk_config_path;   // Vector only; absolute
+  int port = 443;                          // Vector only: the robot's gateway port
+  double connect_timeout_s = 10.0;         // Vector only: the connection and the first call (slow after a boot)
+  double control_grant_timeout_s = 10.0;   // Vector only: how long to wait for behavior control
+  double drive_failure_tolerance_s = 1.0;  // Vector only: how long failed wheel commands in a row are skipped
   RobotLimits limits;
   SimulatedRobotOptions simulated;  // simulated only
 };
@@ -34,9 +37,9 @@ struct RobotConfig {
 // Parses the `robot:` mapping. Keys: driver (vector | simulated, required), name (required for
 // vector), sdk_config (vector; default ~/.anki_vector/sdk_config.ini; "~" is $HOME, a relative
 // path is relative to `base_dir`), max_wheel_speed_m_per_s, max_turn_rate_rad_per_s,
-// max_wheel_acceleration_m_per_s2, track_width_m, control_grant_timeout_s (vector),
-// command_latency_s, wheel_speed_noise_m_per_s, seed (simulated). Throws sim::ConfigError naming
-// the key ("robot.max_wheel_speed_m_per_s"), the value and what is allowed.
+// max_wheel_acceleration_m_per_s2, track_width_m, port, connect_timeout_s, control_grant_timeout_s,
+// drive_failure_tolerance_s (vector), command_latency_s, wheel_speed_noise_m_per_s, seed (simulated). Throws
+// sim::ConfigError naming the key ("robot.max_wheel_speed_m_per_s"), the value and what is allowed.
 RobotConfig ParseRobotConfig(const YAML::Node& robot, const std::filesystem::path& base_dir);
 
 }  // namespace sam::bridge

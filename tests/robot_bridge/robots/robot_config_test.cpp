@@ -35,6 +35,26 @@ TEST(RobotConfigTest, VectorWithEveryKey) {
   EXPECT_DOUBLE_EQ(config.control_grant_timeout_s, 3.0);
 }
 
+TEST(RobotConfigTest, VectorConnectionKeysAndTheirDefaults) {
+  const RobotConfig defaults = Parse("{driver: vector, name: V}");
+  EXPECT_EQ(defaults.port, 443);
+  EXPECT_DOUBLE_EQ(defaults.connect_timeout_s, 10.0);
+  EXPECT_DOUBLE_EQ(defaults.drive_failure_tolerance_s, 1.0);
+  const RobotConfig config =
+      Parse("{driver: vector, name: V, port: 8443, connect_timeout_s: 30, drive_failure_tolerance_s: 0}");
+  EXPECT_EQ(config.port, 8443);
+  EXPECT_DOUBLE_EQ(config.connect_timeout_s, 30.0);
+  EXPECT_DOUBLE_EQ(config.drive_failure_tolerance_s, 0.0);
+  EXPECT_EQ(ErrorOf("{driver: vector, name: V, port: 70000}"),
+            "robot.port must be an integer in [1, 65535], got '70000'");
+  EXPECT_EQ(ErrorOf("{driver: vector, name: V, connect_timeout_s: 0}"),
+            "robot.connect_timeout_s must be a number in (0, 600], got '0'");
+  EXPECT_EQ(ErrorOf("{driver: vector, name: V, drive_failure_tolerance_s: 11}"),
+            "robot.drive_failure_tolerance_s must be a number in [0, 10], got '11'");
+  EXPECT_EQ(ErrorOf("{driver: simulated, port: 443}"),
+            "robot.port applies only to driver: vector, this robot's driver is simulated");
+}
+
 TEST(RobotConfigTest, VectorSdkConfigDefaultsToTheSdksOwnFileUnderHome) {
   setenv("HOME", "/home/someone", 1);
   const RobotConfig config = Parse("{driver: vector, name: Vector-A1B2}");

@@ -1,6 +1,7 @@
 #include "robot_bridge/robots/vector_driver.h"
 
 #include <chrono>
+#include <functional>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -30,6 +31,15 @@ VectorEndpoint EndpointFor(const FakeVectorServer& server, const std::string& ce
 
 VectorDriverOptions FastOptions() {
   return {.connect_timeout_s = 2.0, .control_grant_timeout_s = 2.0, .call_timeout_s = 1.0};
+}
+
+// Polls `holds` (the driver hears the robot on its own thread) for up to 5 s.
+bool Eventually(const std::function<bool()>& holds) {
+  for (int i = 0; i < 1000; ++i) {
+    if (holds()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return holds();
 }
 
 std::string ConnectError(const VectorEndpoint& endpoint, const VectorDriverOptions& options) {
@@ -130,7 +140,7 @@ TEST_F(VectorDriverTest, TheTargetNameMustBeTheNameInTheCertificate) {
 }
 
 TEST_F(VectorDriverTest, ControlNotGrantedInTimeIsAnError) {
-  FakeVectorServer server(tls_, kGuid, /*grants_control=*/false);
+  FakeVectorServer server(tls_, kGuid, {.grants_control = false});
   VectorDriverOptions options = FastOptions();
   options.control_grant_timeout_s = 0.3;
   const auto start = std::chrono::steady_clock::now();
@@ -145,8 +155,7 @@ TEST_F(VectorDriverTest, LosingControlIsReportedAndRefusesToDrive) {
   FakeVectorServer server(tls_, kGuid);
   VectorDriver driver(EndpointFor(server, tls_.cert_pem), kLimits, FastOptions());
   server.LoseControl();
-  for (int i = 0; i < 200 && !driver.Fault(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  ASSERT_TRUE(driver.Fault().has_value());
+  ASSERT_TRUE(Eventually([&] { return driver.Fault().has_value(); }));
   EXPECT_NE(driver.Fault()->find("took behavior control back"), std::string::npos) << *driver.Fault();
   try {
     driver.SetWheelSpeeds(0.1, 0.1);
@@ -155,6 +164,115 @@ TEST_F(VectorDriverTest, LosingControlIsReportedAndRefusesToDrive) {
     EXPECT_NE(std::string(error.what()).find("cannot be driven"), std::string::npos) << error.what();
   }
   EXPECT_TRUE(server.record().drives.empty());
+}
+
+// --- The robot as it really behaves -------------------------------------------------------
+
+TEST_F(VectorDriverTest, TheFirstCallAfterABootWaitsForTheTokenRefreshAndConnects) {
+  FakeVectorServer server(tls_, kGuid, {.first_call_delay_s = 1.0});
+  VectorDriverOptions options;  // the defaults: 0.25 s for each wheel command, 10 s to connect
+  VectorDriver driver(EndpointFor(server, tls_.cert_pem), kLimits, options);
+  EXPECT_FALSE(driver.Fault().has_value());
+  EXPECT_TRUE(driver.SetWheelSpeeds(0.05, 0.05));
+  EXPECT_EQ(server.record().drives.size(), 1u);
+}
+
+TEST_F(VectorDriverTest, AFirstCallSlowerThanTheConnectTimeoutSaysWhatTheRobotIsDoing) {
+  FakeVectorServer server(tls_, kGuid, {.first_call_delay_s = 2.0});
+  VectorDriverOptions options = FastOptions();
+  options.connect_timeout_s = 0.3;
+  const std::string error = ConnectError(EndpointFor(server, tls_.cert_pem), options);
+  EXPECT_NE(error.find("did not answer ProtocolVersion within 0.3 s (connect_timeout_s)"), std::string::npos) << error;
+  EXPECT_NE(error.find("refreshes its tokens"), std::string::npos) << error;
+  EXPECT_TRUE(server.record().control_requests.empty());
+}
+
+TEST_F(VectorDriverTest, AWheelCommandAnsweredTooLateIsSkippedNotAFault) {
+  FakeVectorServer server(tls_, kGuid);
+  VectorDriverOptions options;  // 0.25 s for each wheel command
+  VectorDriver driver(EndpointFor(server, tls_.cert_pem), kLimits, options);
+  server.DelayNextDrives(1, 0.6);  // a Wi-Fi latency spike
+  EXPECT_TRUE(driver.SetWheelSpeeds(0.1, 0.1));
+  EXPECT_TRUE(driver.SetWheelSpeeds(0.1, 0.05));
+  EXPECT_FALSE(driver.Fault().has_value());
+  ASSERT_TRUE(server.WaitFor([](const FakeVectorServer::Record& r) { return r.drives.size() == 2; }));
+}
+
+TEST_F(VectorDriverTest, WheelCommandsFailingLongerThanTheToleranceThrowNamingTheCause) {
+  FakeVectorServer server(tls_, kGuid);
+  double now_s = 100.0;
+  VectorDriverOptions options = FastOptions();
+  options.drive_failure_tolerance_s = 1.0;
+  options.now_s = [&now_s] { return now_s; };
+  VectorDriver driver(EndpointFor(server, tls_.cert_pem), kLimits, options);
+
+  server.FailNextDrives(2);
+  EXPECT_TRUE(driver.SetWheelSpeeds(0.1, 0.1));
+  now_s = 100.6;
+  EXPECT_TRUE(driver.SetWheelSpeeds(0.1, 0.1));
+  now_s = 101.5;  // a call that gets through ends the streak
+  EXPECT_TRUE(driver.SetWheelSpeeds(0.1, 0.1));
+  EXPECT_EQ(server.record().drives.size(), 1u);
+
+  server.FailNextDrives(3);
+  now_s = 102.0;
+  EXPECT_TRUE(driver.SetWheelSpeeds(0.1, 0.1));
+  now_s = 102.5;
+  EXPECT_TRUE(driver.SetWheelSpeeds(0.1, 0.1));
+  now_s = 103.25;
+  try {
+    driver.SetWheelSpeeds(0.1, 0.1);
+    ADD_FAILURE() << "wheel commands failing for 1.25 s did not throw";
+  } catch (const RobotError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("DriveWheels has failed for 1.25 s, 3 calls in a row (drive_failure_tolerance_s 1 s)"),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find("gRPC status 14"), std::string::npos) << message;
+  }
+  // The next command starts a new streak, and gets through.
+  EXPECT_TRUE(driver.SetWheelSpeeds(0.1, 0.1));
+  EXPECT_EQ(server.record().drives.size(), 2u);
+}
+
+TEST_F(VectorDriverTest, ControlGivenBackClearsTheFaultAndTheWheelsStartFromRest) {
+  FakeVectorServer server(tls_, kGuid);
+  VectorDriver driver(EndpointFor(server, tls_.cert_pem), kLimits, FastOptions());
+  EXPECT_TRUE(driver.SetWheelSpeeds(0.1, 0.1));
+  server.LoseControl();  // picked up
+  ASSERT_TRUE(Eventually([&] { return driver.Fault().has_value(); }));
+  EXPECT_THROW(driver.SetWheelSpeeds(0.1, 0.1), RobotError);
+
+  server.GrantControlAgain();  // put down: the robot's behavior ends, the SDK's is active again
+  ASSERT_TRUE(Eventually([&] { return !driver.Fault().has_value(); }));
+  EXPECT_TRUE(driver.SetWheelSpeeds(0.12, 0.08));
+  const FakeVectorServer::Record record = server.record();
+  ASSERT_EQ(record.drives.size(), 3u);
+  EXPECT_FLOAT_EQ(record.drives[1].left_wheel_mmps(), 0.0f);
+  EXPECT_FLOAT_EQ(record.drives[1].right_wheel_mmps(), 0.0f);
+  EXPECT_FLOAT_EQ(record.drives[2].left_wheel_mmps(), 120.0f);
+  EXPECT_FLOAT_EQ(record.drives[2].right_wheel_mmps(), 80.0f);
+  EXPECT_TRUE(record.dropped_drives.empty());
+  // Only the first drive after the grant starts from rest.
+  EXPECT_TRUE(driver.SetWheelSpeeds(0.1, 0.1));
+  EXPECT_EQ(server.record().drives.size(), 4u);
+}
+
+TEST_F(VectorDriverTest, KeepAlivePingsOnTheControlStreamAreNoFault) {
+  FakeVectorServer server(tls_, kGuid, {.keep_alive_period_s = 0.005});
+  VectorDriver driver(EndpointFor(server, tls_.cert_pem), kLimits, FastOptions());
+  ASSERT_TRUE(server.WaitFor([](const FakeVectorServer::Record& r) { return r.keep_alives_sent >= 10; }));
+  EXPECT_FALSE(driver.Fault().has_value());
+  EXPECT_TRUE(driver.SetWheelSpeeds(0.1, 0.1));
+}
+
+TEST_F(VectorDriverTest, ClosingReleasesControlAndEndsTheStreamByClosingItsWrites) {
+  FakeVectorServer server(tls_, kGuid);
+  { VectorDriver driver(EndpointFor(server, tls_.cert_pem), kLimits, FastOptions()); }
+  ASSERT_TRUE(server.WaitFor([](const FakeVectorServer::Record& r) { return !r.control_stream_open; }));
+  const FakeVectorServer::Record record = server.record();
+  EXPECT_EQ(record.control_releases, 1);
+  EXPECT_TRUE(record.control_stream_ended_by_client_writes_done);
 }
 
 }  // namespace
