@@ -29,3 +29,10 @@ add_test(NAME server.python_package
   COMMAND /usr/bin/python3 ${SAM_SOURCE_ROOT}/tests/server/python_package_test.py
           --server-binary $<TARGET_FILE:sam_env_server>)
 set_tests_properties(server.python_package PROPERTIES TIMEOUT 120 LABELS server)
+
+# SamVectorEnv (many instances over two real server processes: batched steps, auto-reset,
+# errors, a lost server) and the observation bounds of SamEnv and SamVectorEnv.
+add_test(NAME server.python_vector_env
+  COMMAND /usr/bin/python3 ${SAM_SOURCE_ROOT}/tests/server/python_vector_env_test.py
+          --server-binary $<TARGET_FILE:sam_env_server> --stubs ${SAM_PYTHON_GENERATED_DIR})
+set_tests_properties(server.python_vector_env PROPERTIES TIMEOUT 120 LABELS server)

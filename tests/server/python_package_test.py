@@ -2,7 +2,9 @@
 """CI test of the installable Python client (scripts/python, package sam_client): a fresh
 virtual environment (python3 -m venv --system-site-packages), `pip install --no-build-isolation
 --no-deps scripts/python` (no network: Debian's setuptools and wheel), then, with the venv's
-python, a real sam_env_server stepped through the installed package.
+python, a real sam_env_server stepped through the installed package (SamEnv and SamVectorEnv).
+And a plain venv (no wheel, as a foreign interpreter like pyenv's has) is told which
+interpreter to build with.
 
     /usr/bin/python3 tests/server/python_package_test.py --server-binary build/server/service/sam_env_server
 """
@@ -86,6 +88,16 @@ class InstalledPackageTest(unittest.TestCase):
             env.action_space.seed(7)
             self.assertEqual(first, [int(env.action_space.sample()) for _ in range(5)])
             self.assertTrue(env.observation_space.contains(env.observation_space.sample()))
+            self.assertTrue(np.isfinite(env.observation_space.high).all())
+            np.testing.assert_array_equal(env.observation_space.high[:2, 0, 0], [5 / 8, 1])
+
+    def test_vector_env_through_the_installed_package(self):
+        from sam_client import SamVectorEnv
+        with SamVectorEnv([self.server.address], 2, seed=0) as envs:
+            obs, _ = envs.reset(seed=0)
+            self.assertEqual((obs.shape, envs.env_name), ((2, 4, 96, 96), "LargeColumns"))
+            obs, rewards, terminated, truncated, infos = envs.step(envs.action_space.sample())
+            self.assertEqual(infos["steps"].tolist(), [1, 1])
 
     def test_random_episode_through_the_env(self):
         from sam_client import SamEnv
@@ -144,7 +156,7 @@ class InstalledPackageTest(unittest.TestCase):
 
     @unittest.skipIf(shutil.which("openssl") is None, "needs openssl")
     def test_tls_with_a_root_certificate_file(self):
-        from sam_client import SamEnv
+        from sam_client import SamEnv, SamVectorEnv
         from sam_client.server_process import ServerProcess
         cert, key = (os.path.join(ARGS.workdir, name) for name in ("cert.pem", "key.pem"))
         subprocess.run(["openssl", "req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout", key, "-out", cert,
@@ -154,6 +166,11 @@ class InstalledPackageTest(unittest.TestCase):
                            stderr=subprocess.DEVNULL) as server:
             with SamEnv(server.address, tls_root_certs=cert) as env:  # a path; PEM bytes work too
                 self.assertEqual(env.reset(seed=0)[0].shape, (4, 96, 96))
+            with open(cert, "rb") as f:
+                pem = f.read()
+            with SamVectorEnv([server.address, server.address], 2, tls_root_certs=pem,
+                              tls_server_name="localhost") as envs:
+                self.assertEqual(envs.reset(seed=0)[0].shape, (2, 4, 96, 96))
 
     def test_source_checkout_generates_its_stubs_on_first_use(self):
         # Not installed: `python3 -m sam_client.random_episode` from scripts/python generates the
@@ -186,6 +203,31 @@ class SourceCheckoutWithoutStubsTest(unittest.TestCase):
         self.assertNotEqual(failed.returncode, 0)
         self.assertIn("pip install", failed.stderr)
         self.assertNotIn("Traceback", failed.stderr)
+
+
+class NoWheelInterpreterTest(unittest.TestCase):
+    """An interpreter without `wheel` (a plain venv, as pyenv's python3 gives): the build says
+    which interpreter to use instead of setuptools' "invalid command 'bdist_wheel'"."""
+
+    def test_the_build_names_the_interpreter_to_use(self):
+        workdir = tempfile.mkdtemp(prefix="no_wheel_", dir=ARGS.workdir)
+        try:
+            venv = os.path.join(workdir, "venv")
+            subprocess.run(["/usr/bin/python3", "-m", "venv", venv], check=True)  # pip and setuptools, no wheel
+            python = os.path.join(venv, "bin", "python")
+            can_build_wheels = ("import importlib.util as u; "
+                                "exit(0 if u.find_spec('wheel') or u.find_spec('setuptools.command.bdist_wheel') else 1)")
+            if subprocess.run([python, "-c", can_build_wheels]).returncode == 0:
+                self.skipTest("a plain venv of /usr/bin/python3 builds wheels here")
+            result = subprocess.run([python, "-m", "pip", "install", "--no-build-isolation", "--no-deps", PACKAGE_SOURCE],
+                                    cwd=workdir, env=clean_environment(), stdout=subprocess.PIPE,
+                                    stderr=subprocess.STDOUT, text=True)
+            self.assertNotEqual(result.returncode, 0)
+            self.assertIn(f"sam-client: {python} (setuptools", result.stdout)
+            self.assertIn("/usr/bin/python3 -m venv --system-site-packages .venv", result.stdout)
+            self.assertNotIn("invalid command 'bdist_wheel'", result.stdout)
+        finally:
+            shutil.rmtree(workdir, ignore_errors=True)
 
 
 def main():

@@ -14,12 +14,13 @@ gymnasium.spaces; otherwise sam_client.spaces' stand-ins.
 from __future__ import annotations
 
 import os
-from typing import Any, Dict, Iterable, Optional, Tuple, Union
+from typing import Any, Dict, Iterable, List, Optional, Tuple, Union
 
 import grpc
 import numpy as np
 
 from . import _proto, spaces
+from .observation_bounds import observation_bounds
 
 pb, pb_grpc, STUBS_FROM = _proto.load()
 
@@ -35,7 +36,9 @@ if spaces.HAVE_GYMNASIUM:
     import gymnasium
     _EnvBase = gymnasium.Env
 else:
-    class _EnvBase:  # the part of gymnasium.Env that SamEnv uses
+    class StandInBase:
+        """The part of gymnasium.Env and gymnasium.vector.VectorEnv that SamEnv and SamVectorEnv
+        use where Gymnasium is not installed."""
         metadata: Dict[str, Any] = {"render_modes": []}
         render_mode = None
         spec = None
@@ -54,6 +57,8 @@ else:
         @property
         def unwrapped(self):
             return self
+
+    _EnvBase = StandInBase
 
 
 def observation_to_numpy(observation: "pb.Observation") -> np.ndarray:
@@ -83,6 +88,38 @@ def read_token_file(path: str) -> str:
         return f.read().strip()
 
 
+def read_root_certs(tls_root_certs: Union[bytes, str, os.PathLike, None]) -> Optional[bytes]:
+    """PEM bytes as given, or read from a path; None (plaintext) stays None."""
+    if isinstance(tls_root_certs, (str, os.PathLike)):
+        with open(tls_root_certs, "rb") as f:
+            return f.read()
+    return tls_root_certs
+
+
+def auth_metadata(token: Optional[str]) -> List[Tuple[str, str]]:
+    """The call metadata for a bearer token (None: $SAM_TOKEN, when set)."""
+    if token is None:
+        token = os.environ.get("SAM_TOKEN") or None
+    return [("authorization", f"Bearer {token}")] if token else []
+
+
+def create_env_request(env_name: str = "", overrides: Optional[Iterable[Tuple[str, Any]]] = None,
+                       seed: Optional[int] = None) -> "pb.CreateEnvRequest":
+    request = pb.CreateEnvRequest()
+    request.config.env_name = env_name
+    for key, value in overrides or ():
+        request.config.overrides.add(key=key, value=str(value))
+    if seed is not None:
+        request.seed = int(seed)
+    return request
+
+
+def observation_space(spec: "pb.EnvSpec", config: "pb.EnvConfig"):
+    """A float32 Box of the spec's (C, H, W) with each channel's range (observation_bounds)."""
+    low, high = observation_bounds(tuple(spec.observation_shape), list(spec.channel_names), config)
+    return spaces.Box(low, high, shape=low.shape, dtype=np.float32)
+
+
 class SamEnv(_EnvBase):
     """One environment instance on a sam_env_server.
 
@@ -101,25 +138,14 @@ class SamEnv(_EnvBase):
                  token: Optional[str] = None, timeout_s: float = 30.0,
                  tls_root_certs: Union[bytes, str, os.PathLike, None] = None,
                  tls_server_name: Optional[str] = None):
-        if token is None:
-            token = os.environ.get("SAM_TOKEN") or None
-        if isinstance(tls_root_certs, (str, os.PathLike)):
-            with open(tls_root_certs, "rb") as f:
-                tls_root_certs = f.read()
         self.address = address
         self._closed = True
-        self._channel = make_channel(address, tls_root_certs, tls_server_name)
+        self._channel = make_channel(address, read_root_certs(tls_root_certs), tls_server_name)
         self._stub = pb_grpc.EnvironmentStub(self._channel)
-        self._metadata = [("authorization", f"Bearer {token}")] if token else []
+        self._metadata = auth_metadata(token)
         self._timeout_s = timeout_s
-        request = pb.CreateEnvRequest()
-        request.config.env_name = env_name
-        for key, value in overrides or ():
-            request.config.overrides.add(key=key, value=str(value))
-        if seed is not None:
-            request.seed = seed
         try:
-            response = self._call(self._stub.CreateEnv, request)
+            response = self._call(self._stub.CreateEnv, create_env_request(env_name, overrides, seed))
         except BaseException:
             self._channel.close()
             raise
@@ -132,8 +158,7 @@ class SamEnv(_EnvBase):
         self.channel_names = list(response.spec.channel_names)
         self.action_space_n: int = response.spec.num_actions
         self.action_kind = pb.ActionKind.Name(response.spec.action_kind)
-        # Distance and position channels are scaled but not bounded, hence the infinite bounds.
-        self.observation_space = spaces.Box(-np.inf, np.inf, shape=self.observation_shape, dtype=np.float32)
+        self.observation_space = observation_space(response.spec, response.config)
         self.action_space = spaces.Discrete(self.action_space_n)
 
     def _call(self, method, request):

@@ -29,7 +29,9 @@ class ServerProcess:
         """SIGTERM (a clean shutdown) and its exit status."""
         if self.process.poll() is None:
             self.process.send_signal(signal.SIGTERM)
-        return self.process.wait(timeout=timeout_s)
+        status = self.process.wait(timeout=timeout_s)
+        self.process.stdout.close()
+        return status
 
     def __enter__(self) -> "ServerProcess":
         return self

@@ -1,6 +1,7 @@
-"""Box and Discrete: gymnasium.spaces' own where Gymnasium is installed, else minimal stand-ins
-with the same constructor, attributes (shape, dtype, low, high, n, start), seed(), sample() and
-contains()."""
+"""Box, Discrete and MultiDiscrete: gymnasium.spaces' own where Gymnasium is installed, else
+minimal stand-ins with the same constructor, attributes (shape, dtype, low, high, n, nvec, start),
+seed(), sample() and contains(); batch_space(space, n) as gymnasium.vector.utils.batch_space
+(a Box gains a leading axis of n, a Discrete becomes a MultiDiscrete of n)."""
 from __future__ import annotations
 
 from typing import Any, Optional, Sequence
@@ -9,7 +10,8 @@ import numpy as np
 
 try:
     import gymnasium as _gymnasium
-    from gymnasium.spaces import Box, Discrete  # noqa: F401
+    from gymnasium.spaces import Box, Discrete, MultiDiscrete  # noqa: F401
+    from gymnasium.vector.utils import batch_space  # noqa: F401
     HAVE_GYMNASIUM = True
 except ImportError:
     _gymnasium = None
@@ -88,3 +90,33 @@ except ImportError:
 
         def __repr__(self) -> str:
             return f"Discrete({self.n})" if self.start == 0 else f"Discrete({self.n}, start={self.start})"
+
+
+    class MultiDiscrete(_Space):  # type: ignore[no-redef]
+        """An integer array; element k in start[k], ..., start[k] + nvec[k] - 1."""
+
+        def __init__(self, nvec, dtype=np.int64, seed: Optional[int] = None, start=None):
+            self.nvec = np.asarray(nvec, dtype=dtype)
+            self.start = np.zeros_like(self.nvec) if start is None else np.asarray(start, dtype=dtype)
+            super().__init__(self.nvec.shape, dtype, seed)
+
+        def sample(self) -> np.ndarray:
+            return (self.start + self.np_random.integers(self.nvec)).astype(self.dtype)
+
+        def contains(self, x: Any) -> bool:
+            x = np.asarray(x)
+            return (x.shape == self.shape and np.issubdtype(x.dtype, np.integer)
+                    and bool(np.all(x >= self.start)) and bool(np.all(x < self.start + self.nvec)))
+
+        def __repr__(self) -> str:
+            return f"MultiDiscrete({self.nvec})"
+
+    def batch_space(space, n: int = 1):
+        """n copies of space as one space: Box -> Box with a leading axis of n, Discrete ->
+        MultiDiscrete([space.n] * n)."""
+        if isinstance(space, Box):
+            return Box(np.broadcast_to(space.low, (n, *space.shape)), np.broadcast_to(space.high, (n, *space.shape)),
+                       shape=(n, *space.shape), dtype=space.dtype)
+        if isinstance(space, Discrete):
+            return MultiDiscrete(np.full(n, space.n), dtype=space.dtype, start=np.full(n, space.start))
+        raise TypeError(f"batch_space takes a Box or a Discrete, not {type(space).__name__}")
