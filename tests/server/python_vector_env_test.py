@@ -172,6 +172,15 @@ class VectorEnvOverTwoServersTest(unittest.TestCase):
         envs.close()  # closes the survivor's instances, skips the lost server's
         self.assertEqual(envs_in_use(self.servers[0]), 0)
 
+    @unittest.skipIf(subprocess.run(["/usr/bin/python3", "-c", "import torch"], stderr=subprocess.DEVNULL).returncode,
+                     "the example needs python3-torch")
+    def test_the_pytorch_example_learns_over_both_servers(self):
+        example = os.path.join(REPO, "scripts", "python", "examples", "torch_q_network.py")
+        out = subprocess.run(["/usr/bin/python3", example, "--servers", ",".join(self.addresses), "--num-envs", "2",
+                              "--steps", "4"], check=True, stdout=subprocess.PIPE, text=True,
+                             env=dict(os.environ, SAM_TOKEN=TOKEN), timeout=90).stdout
+        self.assertTrue(out.startswith("4 steps of 2 instances: mean TD loss"), out)
+
 
 class ObservationBoundsTest(unittest.TestCase):
     """Each channel's range from the spec and the resolved config; every observation inside."""
