@@ -28,6 +28,13 @@ struct DqnSettings {
   std::string device = "auto";  // "auto", "cpu", "cuda"
 };
 
+// One tensor of a network, copied to the CPU: float32 values in row-major order.
+struct NamedParameter {
+  std::string name;  // as in the authors' state dicts: "resnet18.layer1.0.conv1.weight"
+  std::vector<std::int64_t> shape;
+  std::vector<float> values;
+};
+
 struct TrainStepStats {
   double loss = 0.0;
   double td_error_mean = 0.0;
@@ -56,6 +63,8 @@ class DqnAgent : public QFunction {
   void Load(const std::string& directory);
   void ExportPolicy(const std::string& path) const;  // TorchScript, see networks.h
 
+  // The online network's parameters in registration order (what the optimizer updates).
+  std::vector<NamedParameter> OnlineParameters() const;
   std::int64_t parameter_count() const;
   std::string device_name() const;
   const DqnSettings& settings() const { return settings_; }
