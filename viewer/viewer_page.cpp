@@ -1,5 +1,6 @@
 // The page sam_viewer serves at /: plain HTML and script, no outside resources. It polls
-// /api/state and reloads the pictures when the state's version changes.
+// /api/state and reloads the pictures when the state's version changes. What matters first is
+// at the top: the scene from above and the Q map with its argmax, then the state channels.
 #include "viewer/viewer_http.h"
 
 namespace sam::viewer {
@@ -19,8 +20,7 @@ const std::string& ViewerPage() {
   figcaption { font-size: 12px; color: #bbb; margin-bottom: 2px; }
   img.channel, #qmap { cursor: crosshair; image-rendering: pixelated; }
   img.picture { border: 1px solid #444; }
-  #scene { max-width: 480px; }
-  #camera { max-width: 480px; }
+  #scene, #camera { max-width: 480px; max-height: 480px; }
   button { font-size: 14px; padding: 3px 10px; }
   input { width: 80px; }
   #error { color: #ff7b7b; min-height: 1.2em; font-size: 14px; }
@@ -50,17 +50,17 @@ const std::string& ViewerPage() {
   <span id="done"></span>
 </div>
 <div id="error"></div>
-<div class="row" id="channels"></div>
-<div class="row">
-  <figure id="qmap-figure" hidden><figcaption>Q map (ring: argmax)</figcaption><img id="qmap" class="picture" alt="Q map"></figure>
+<div class="row" id="overview">
   <figure id="scene-figure" hidden><figcaption>scene from above</figcaption><img id="scene" class="picture" alt="scene"></figure>
-  <figure id="camera-figure" hidden><figcaption>camera view</figcaption><img id="camera" class="picture" alt="camera view"></figure>
+  <figure id="qmap-figure" hidden><figcaption>Q map (ring: argmax)</figcaption><img id="qmap" class="picture" alt="Q map"></figure>
   <div>
     <table id="info-table"><tbody id="info"></tbody></table>
     <br>
     <table><tbody id="totals"></tbody></table>
   </div>
+  <figure id="camera-figure" hidden><figcaption>camera view</figcaption><img id="camera" class="picture" alt="camera view"></figure>
 </div>
+<div class="row" id="channels"></div>
 <script>
 "use strict";
 let state = null;

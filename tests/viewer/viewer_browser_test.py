@@ -1,11 +1,13 @@
 #!/usr/bin/python3
 """sam_viewer in a real browser: headless Chromium through chromedriver (python3-selenium).
 
-Starts sam_env_server and sam_viewer on free ports (with a token, which the viewer must pass
-on), opens the page, clicks a pixel of the first state channel, and checks that the server
-stepped with action row * 96 + col (the page's step counter and last action, the viewer's
-/api/state, the robot's pose from the server's GetScene) and that the pictures were reloaded;
-then resets with a seed from the page. Saves a screenshot of the page.
+Starts sam_env_server and sam_viewer (with a tiny untrained policy as its model) on free ports
+(with a token, which the viewer must pass on), opens the page and checks from its layout that the
+scene from above and the Q map lie in the first 1400 x 900 viewport, the state channels below
+them; clicks a pixel of the first state channel, and checks that the server stepped with action
+row * 96 + col (the page's step counter and last action, the viewer's /api/state, the robot's pose
+from the server's GetScene) and that the pictures were reloaded; then resets with a seed from the
+page. Saves a screenshot of the page.
 
 Exit 77 (ctest SKIP_RETURN_CODE) only when chromium, chromedriver or selenium is missing.
 """
@@ -68,10 +70,41 @@ def check(condition, message):
         raise AssertionError(message)
 
 
+FIRST_VIEWPORT = (1400, 900)
+
+
+def check_what_matters_is_on_top(driver):
+    """The scene and the Q map inside the first FIRST_VIEWPORT of the page, unscrolled; every
+    state channel below both."""
+    width, height = FIRST_VIEWPORT
+    driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
+                           {"width": width, "height": height, "deviceScaleFactor": 1, "mobile": False})
+    try:
+        layout = driver.execute_script(
+            "window.scrollTo(0, 0);"
+            " const box = (id) => { const r = document.getElementById(id).getBoundingClientRect();"
+            "   return [r.left, r.top, r.right, r.bottom]; };"
+            " return {viewport: [window.innerWidth, window.innerHeight], scene: box('scene'), qmap: box('qmap'),"
+            "   channels: Array.from(document.querySelectorAll('img.channel'), (i) => box(i.id))};")
+        check(layout["viewport"] == [width, height], f"the viewport is {layout['viewport']}, not {FIRST_VIEWPORT}")
+        for name in ("scene", "qmap"):
+            left, top, right, bottom = layout[name]
+            check(right - left > 100 and bottom - top > 100, f"the {name} is shown: {layout[name]}")
+            check(left >= 0 and top >= 0 and right <= width and bottom <= height,
+                  f"the {name} {layout[name]} lies inside the first {width}x{height} viewport")
+        pictures_bottom = max(layout["scene"][3], layout["qmap"][3])
+        check(len(layout["channels"]) == 4 and all(top >= pictures_bottom for _, top, _, _ in layout["channels"]),
+              f"the state channels {layout['channels']} lie below the scene and the Q map (bottom {pictures_bottom})")
+        return layout
+    finally:
+        driver.execute_cdp_cmd("Emulation.clearDeviceMetricsOverride", {})
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--server-binary", required=True)
     parser.add_argument("--viewer-binary", required=True)
+    parser.add_argument("--policy-writer", required=True, help="sam_viewer_write_tiny_policy: the model to load")
     parser.add_argument("--screenshot", required=True)
     args = parser.parse_args()
     for path in (CHROMIUM, CHROMEDRIVER):
@@ -83,7 +116,9 @@ def main():
     processes = []
     driver = None
     profile = tempfile.mkdtemp(prefix="sam_viewer_chromium_")
+    policy = os.path.join(profile, "tiny_policy.pt")
     try:
+        subprocess.run([args.policy_writer, policy], check=True, timeout=60)
         server, address = start([args.server_binary, "--port", "0", "--env", "SmallEmpty", "--threads", "1",
                                  "--stats-interval", "0"], "sam_env_server ready on ", env)
         processes.append(server)
@@ -95,8 +130,8 @@ def main():
             check(result.returncode == 2,
                   f"sam_viewer {' '.join(bad)} exits 2, not {result.returncode}: {result.stderr[-500:]}")
             check(named in result.stderr, f"sam_viewer {' '.join(bad)} names '{named}': {result.stderr[-500:]}")
-        viewer, base = start([args.viewer_binary, "--server", address, "--port", "0", "--seed", "3"],
-                             "sam_viewer ready on ", env)
+        viewer, base = start([args.viewer_binary, "--server", address, "--port", "0", "--seed", "3",
+                              "--model", policy], "sam_viewer ready on ", env)
         processes.append(viewer)
         check(base.startswith("http://127.0.0.1:"), f"the viewer binds to 127.0.0.1 by default, not {base}")
         before = get_state(base)
@@ -105,7 +140,7 @@ def main():
         options = webdriver.ChromeOptions()
         options.binary_location = CHROMIUM
         for flag in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-                     "--window-size=1700,1000", f"--user-data-dir={profile}"):
+                     "--window-size=1700,1400", f"--user-data-dir={profile}"):
             options.add_argument(flag)
         driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
         driver.set_page_load_timeout(20)
@@ -118,6 +153,8 @@ def main():
                 " return i !== null && i.complete && i.naturalWidth > 0 ? i.src : null;", element_id)
 
         first_src = wait.until(lambda d: loaded("channel-0"))
+        wait.until(lambda d: loaded("scene") and loaded("qmap"))
+        layout = check_what_matters_is_on_top(driver)
         channel = driver.find_element(By.ID, "channel-0")
         picture_before = channel.screenshot_as_png
 
@@ -157,7 +194,8 @@ def main():
         check(driver.find_element(By.ID, "steps").text == "0", "the step counter after the reset")
         reset = get_state(base)
         check(reset["episode_seed"] == 5 and reset["total_steps"] == 2 and reset["info"] is None, f"after reset: {reset}")
-        print(f"OK: clicked ({row}, {col}) -> action {action}; screenshot {args.screenshot}")
+        print(f"OK: scene {layout['scene']} and Q map {layout['qmap']} in the first {FIRST_VIEWPORT} viewport; "
+              f"clicked ({row}, {col}) -> action {action}; screenshot {args.screenshot}")
         return 0
     finally:
         if driver is not None:

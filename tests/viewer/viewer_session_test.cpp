@@ -8,10 +8,9 @@
 #include <filesystem>
 #include <thread>
 
-#include "learner/config/network_shape.h"
-#include "learner/q_networks/dqn_agent.h"
 #include "learner/q_networks/torchscript_policy.h"
 #include "tests/server/test_server.h"
+#include "tests/viewer/tiny_policy.h"
 #include "viewer/viewer_session.h"
 
 namespace sam::viewer {
@@ -19,16 +18,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A small untrained dense-action-map network exported as TorchScript, once per process.
+// The tests' tiny policy, exported once per process.
 const std::string& TinyPolicyPath() {
   static const std::string path = [] {
-    learner::DqnSettings settings;
-    settings.network = learner::MakeNetworkShape("small", learner::NetworkHead::kDenseActionMap, 4, 1);
-    settings.device = "cpu";
-    settings.init_seed = 3;
-    learner::DqnAgent agent(settings);
     const fs::path file = fs::temp_directory_path() / ("sam_viewer_test_policy_" + std::to_string(::getpid()) + ".pt");
-    agent.ExportPolicy(file.string());
+    WriteTinyPolicy(file.string());
     return file.string();
   }();
   return path;

@@ -18,7 +18,7 @@ from typing import Optional, Tuple
 
 from . import _codegen
 
-HOW_TO = ("Install the client: python3 -m venv --system-site-packages .venv && "
+HOW_TO = ("Install the client: /usr/bin/python3 -m venv --system-site-packages .venv && "
           ".venv/bin/pip install --no-build-isolation ./scripts/python; or, in a source checkout, "
           "apt-get install protobuf-compiler protobuf-compiler-grpc (the stubs are then generated on "
           "first use); or build the CMake target sam_proto_python and set "
