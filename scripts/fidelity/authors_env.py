@@ -5,6 +5,7 @@ bullet3 sources: see ../shared/anchor or docs/SIMULATION.md) and writes one JSON
   authors_env.py --anchor DIR random --env SmallEmpty --n 3000 --seed 0 [--episode-actions K] > steps.jsonl
   authors_env.py --anchor DIR cases --env SmallEmpty --layouts 20 --actions 30 --seed 0 > cases.jsonl
   authors_env.py --anchor DIR replay --cases cases.jsonl --seed 0 --straight > replay.jsonl
+  authors_env.py --anchor DIR task --env SmallEmpty --layouts 10 --actions 30 --seed 0 --states states.f32 > task.jsonl
   --paced (random and cases): actions only as stdin grants them, for interleave.py's turns
 
 `random`: uniformly random actions with the paper's config of the room; a record per action
@@ -12,11 +13,18 @@ bullet3 sources: see ../shared/anchor or docs/SIMULATION.md) and writes one JSON
 before every action (obstacles, robot and cube poses) is written with the action and what it did,
 so that our simulation can replay each action from exactly the same state. `replay`: plays a
 `cases` file again in their environment from the recorded poses alone, as ours does (the floor of
-the trajectory test: what a scene of poses leaves out).
+the trajectory test: what a scene of poses leaves out). `task`: the state and reward side by side
+(compare_task.py): before every action the maps are cleared and one view is taken from the current
+poses, so that the state and the plan depend only on the scene, which our side can load; then the
+action is played with the room's paper config. Each record has the scene, that fresh state, the
+step's reward, ministeps and cubes, every cube's partial-reward distance before and after as their
+step computed it, the poses of every view the step took (the maps' updates every 250 physics steps
+and the final one), and the state after the step; the states go to --states as float32 arrays.
 
 The simulation is only observed: pybullet.stepSimulation and getContactPoints are wrapped to
 count physics steps and see the collision flag, and poses are read; nothing is changed (`replay` only
-places bodies, through pybullet, as their own RealEnvironment.update_poses does).
+places bodies, through pybullet, as their own RealEnvironment.update_poses does; `task` also clears
+their maps before an action and wraps three of their methods to read what they compute).
 Everything pybullet prints goes to stderr; stdout carries only the JSON lines.
 """
 import argparse
@@ -269,6 +277,148 @@ def run_replay(args, out, yaml, p, environment, observer):
         env.close()
 
 
+def authors_channel_names(env):
+    """Their state's channels in their order (their get_state), by our channel names."""
+    names = ['overhead_map', 'robot']
+    if env.use_distance_to_receptacle_channel:
+        names.append('distance_to_receptacle')
+    if env.use_shortest_path_to_receptacle_channel:
+        names.append('shortest_path_to_receptacle')
+    if env.use_shortest_path_channel:
+        names.append('shortest_path_from_robot')
+    if env.use_position_channel:
+        names += ['position_x', 'position_y']
+    return names
+
+
+def cube_tilt_deg(p, orientation):
+    """Angle between a cube's own z axis and the world's z axis (0 for a cube resting upright)."""
+    z_axis_z = p.getMatrixFromQuaternion(orientation)[8]
+    return math.degrees(math.acos(max(-1.0, min(1.0, z_axis_z))))
+
+
+class TaskRecorder:
+    """Reads what one of their steps computes, by wrapping three of their methods on the instance:
+    _update_state (the poses each view is taken from: the robot pose their camera uses, and every
+    cube in play), _shortest_path_distance (each partial-reward distance, with the position it was
+    measured from) and _remove_cube (a cube's pose just before it is removed)."""
+
+    def __init__(self, p, env):
+        self.p, self.env = p, env
+        self.recording = False
+        self.views, self.distances, self.removed_poses = [], [], {}
+        update_state, path_distance, remove_cube = env._update_state, env._shortest_path_distance, env._remove_cube
+
+        def _update_state():
+            if self.recording:
+                self.views.append(self.view())
+            return update_state()
+
+        def _shortest_path_distance(source_position, target_position, configuration_space=None):
+            result = path_distance(source_position, target_position, configuration_space=configuration_space)
+            if self.recording:
+                self.distances.append((tuple(source_position[:2]), configuration_space is None, float(result)))
+            return result
+
+        def _remove_cube(cube_id, out_of_bounds=False):
+            if self.recording:
+                position, orientation = p.getBasePositionAndOrientation(cube_id)
+                self.removed_poses[env.cube_ids.index(cube_id)] = [
+                    position[0], position[1], position[2], heading_of(p, orientation)]
+            return remove_cube(cube_id, out_of_bounds=out_of_bounds)
+
+        env._update_state, env._shortest_path_distance, env._remove_cube = (
+            _update_state, _shortest_path_distance, _remove_cube)
+
+    def view(self):
+        env, p = self.env, self.p
+        cubes = []
+        for index, cube_id in enumerate(env.cube_ids):
+            if cube_id in env.removed_cube_ids_set:
+                continue
+            position, orientation = p.getBasePositionAndOrientation(cube_id)
+            cubes.append([index, position[0], position[1], position[2], heading_of(p, orientation),
+                          cube_tilt_deg(p, orientation)])
+        robot = [env.robot_position[0], env.robot_position[1], math.remainder(env.robot_heading, 2 * math.pi)]
+        return {'robot': robot, 'cubes': cubes}
+
+    def begin(self):
+        self.recording = True
+        self.views, self.distances, self.removed_poses = [], [], {}
+
+    def end(self):
+        self.recording = False
+
+
+def write_state(states_file, state):
+    """Appends their state (rows x cols x channels) as float32 channels x rows x cols; returns its offset."""
+    import numpy as np
+    offset = states_file.tell()
+    np.ascontiguousarray(np.transpose(state, (2, 0, 1)), dtype=np.float32).tofile(states_file)
+    return offset
+
+
+def fresh_map_state(env):
+    """Clears their maps and takes one view from the current poses, as their reset does; returns the state."""
+    env.global_overhead_map = env._create_padded_room_zeros()
+    env.occupancy_map = env._create_padded_room_zeros()
+    env.robot_position, env.robot_heading = env._get_robot_pose()
+    env._update_state()
+    return env.get_state()
+
+
+def run_task(args, out, yaml, p, environment, observer):
+    import numpy as np
+    rng = np.random.RandomState(args.seed)
+    with open(args.states, 'wb') as states_file:
+        for layout in range(args.layouts):
+            env = make_env(environment, yaml, args.anchor, args.env, args.seed + layout)
+            observer.env = env
+            env.reset()
+            recorder = TaskRecorder(p, env)
+            channels = authors_channel_names(env)
+            for index in range(args.actions):
+                state_before = write_state(states_file, fresh_map_state(env))
+                start = scene(p, env)
+                # The robot pose their state and plan were computed from (their heading formula).
+                start['robot'] = recorder.view()['robot']
+                positions_before = {c[0]: (c[1], c[2]) for c in start['cubes']}
+                action = int(rng.randint(env.get_action_space()))
+                recorder.begin()
+                record = step_record(p, env, observer, action)
+                recorder.end()
+                views = recorder.views
+                final_cubes = {c[0]: c[1:5] for c in views[-1]['cubes']}
+                final_cubes.update(recorder.removed_poses)
+                distances_before, distances_after = {}, {}
+                for position, before, distance_m in recorder.distances:
+                    if before:
+                        matches = [i for i, xy in positions_before.items() if xy == position]
+                        target = distances_before
+                    else:
+                        matches = [i for i, c in final_cubes.items() if (c[0], c[1]) == position]
+                        target = distances_after
+                    if len(matches) == 1:
+                        target[str(matches[0])] = distance_m
+                record.update({
+                    'env': args.env, 'layout': layout, 'index': index, 'scene': start, 'channels': channels,
+                    'state_before_offset': state_before,
+                    'state_after_offset': write_state(states_file, env.get_state()),
+                    # Their info's ministeps (their distance of the completed segments / ministep_size).
+                    'ministeps': record['distance_m'] / env.ministep_size,
+                    # Their turn (heading_difference of their step), from the final view's heading.
+                    'turn_rad': math.remainder(views[-1]['robot'][2] - start['robot'][2], 2 * math.pi),
+                    'views': views,
+                    'cubes_final': [[i] + final_cubes[i] for i in sorted(final_cubes)],
+                    'cube_distances_before_m': distances_before, 'cube_distances_after_m': distances_after,
+                    'cubes_after': cube_poses(p, env)})
+                fidelity_records.check_step_record(record)
+                out.write(json.dumps(record) + '\n')
+                if record['done']:
+                    break
+            env.close()
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('--anchor', required=True, help="folder where ../shared/anchor/build.sh built their environment")
@@ -295,6 +445,12 @@ def main():
     replay_parser.add_argument('--cases', required=True, help="a file the `cases` mode wrote")
     replay_parser.add_argument('--seed', type=int, default=0, help='the --seed the cases were made with')
     replay_parser.add_argument('--straight', action='store_true', help='straight-line movement (no shortest paths)')
+    task_parser = sub.add_parser('task')
+    task_parser.add_argument('--env', required=True, choices=sorted(ENVS))
+    task_parser.add_argument('--layouts', type=int, default=10)
+    task_parser.add_argument('--actions', type=int, default=30)
+    task_parser.add_argument('--seed', type=int, default=0)
+    task_parser.add_argument('--states', required=True, help='file the states are written to (float32)')
     args = parser.parse_args()
     if args.mode == 'replay' and not Path(args.cases).is_file():
         parser.error(f'--cases {args.cases}: no such file (write one with the cases mode)')
@@ -303,7 +459,7 @@ def main():
     if not (Path(args.anchor) / 'env' / 'environment.py').exists():
         parser.error(f'--anchor {args.anchor}: no env/environment.py there; build it with ../shared/anchor/build.sh')
     out, yaml, p, environment = load_authors(args.anchor)
-    modes = {'random': run_random, 'cases': run_cases, 'replay': run_replay}
+    modes = {'random': run_random, 'cases': run_cases, 'replay': run_replay, 'task': run_task}
     modes[args.mode](args, out, yaml, p, environment, Observer(p))
 
 

@@ -6,7 +6,15 @@
 //   results.jsonl
 //       each input line {"env", "scene" (explicit_scene.h's JSON), "action", ...} is played from
 //       exactly that scene; the input's other fields are passed through
-//   --paced (either mode): actions only as stdin grants them, for scripts/fidelity/interleave.py,
+//   sam_fidelity_probe task --cases task_input.jsonl --states states.f32 [--set key=value] > results.jsonl
+//       the state and reward side by side (scripts/fidelity/compare_task.py): each input line is a
+//       step of the authors' (authors_env.py task, its scene in explicit_scene.h's JSON); from the
+//       scene loaded with a new map (one view), the state, every cube's partial-reward distance and
+//       the step of the same action; then, from the scene again, our reward and state at the
+//       authors' poses: the cubes' distances at their final poses, and their step's views replayed
+//       (SetRobotPose, SetCubePose, RemoveCube, UpdateMapsFromCurrentPoses). The states are
+//       appended to --states (float32, channels x 96 x 96), the records give their byte offsets
+//   --paced (random and cases): actions only as stdin grants them, for scripts/fidelity/interleave.py,
 //       which alternates us with the authors' environment so that both meet the machine's same
 //       spells: an empty line on stdout says "waiting" (after the set-up, and when a grant is used
 //       up); each line of stdin grants that many actions; the end of stdin ends the run
@@ -24,6 +32,7 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -33,6 +42,9 @@
 #include "server/sim/environment.h"
 #include "server/sim/explicit_scene.h"
 #include "server/sim/geometry.h"
+#include "server/sim/layout.h"
+#include "server/sim/rewards.h"
+#include "server/sim/step_bookkeeping.h"
 #include "server/sim/text_values.h"
 
 namespace {
@@ -211,6 +223,15 @@ bool PlaceScene(Environment& env, const sam::sim::ExplicitScene& scene, const st
   return true;
 }
 
+// One line of a cases file; `where` names the file and line.
+Json ParseCaseLine(const std::string& line, const std::string& where) {
+  try {
+    return Json::parse(line);
+  } catch (const Json::parse_error& error) {
+    throw std::invalid_argument(where + " is not JSON: " + error.what());
+  }
+}
+
 int RunCases(const std::string& cases_path, bool straight, const KeyValues& overrides, SceneSetup setup,
              StdinPacer& pacer) {
   std::ifstream cases(cases_path);
@@ -225,12 +246,7 @@ int RunCases(const std::string& cases_path, bool straight, const KeyValues& over
     if (line.empty()) continue;
     if (!pacer.Grant()) break;
     const std::string where = cases_path + ":" + std::to_string(line_number);
-    Json input;
-    try {
-      input = Json::parse(line);
-    } catch (const Json::parse_error& error) {
-      throw std::invalid_argument(where + " is not JSON: " + error.what());
-    }
+    const Json input = ParseCaseLine(line, where);
     if (!input.contains("env") || !input["env"].is_string() || !input.contains("scene") || !input.contains("action") ||
         !input["action"].is_number_integer()) {
       throw std::invalid_argument(where + " needs \"env\" (a preset), \"scene\" and \"action\"");
@@ -262,6 +278,152 @@ int RunCases(const std::string& cases_path, bool straight, const KeyValues& over
     Json record = StepRecord(*env, action);
     for (const auto& [key, value] : input.items()) {
       if (key != "scene" && !record.contains(key)) record[key] = value;
+    }
+    std::cout << record.dump() << '\n';
+  }
+  return sam::cli::kExitSuccess;
+}
+
+// Appends the observation (float32, channel-major) to `states`; returns its offset in bytes.
+std::int64_t WriteState(std::ofstream& states, const sam::sim::Observation& observation) {
+  const std::int64_t offset = states.tellp();
+  states.write(reinterpret_cast<const char*>(observation.data.data()),
+               static_cast<std::streamsize>(observation.data.size() * sizeof(float)));
+  if (!states) throw std::runtime_error("--states: write failed at byte " + std::to_string(offset));
+  return offset;
+}
+
+// The position in the loaded scene of the authors' cube `id` ("cube_ids").
+int OurCubeIndex(const std::map<int, int>& index_of_id, const Json& id, const std::string& where) {
+  const auto found = index_of_id.find(id.get<int>());
+  if (found == index_of_id.end()) {
+    throw std::invalid_argument(where + ": cube " + id.dump() + " is not in the case's scene (\"cube_ids\")");
+  }
+  return found->second;
+}
+
+// The bodies at one of the authors' views: the robot where their camera was, each listed cube
+// ([id, x, y, z, yaw, ...]) at its pose, every other cube of the loaded scene removed.
+void PlaceView(Environment& env, const Json& view, const std::map<int, int>& index_of_id, const std::string& where) {
+  const Json& robot = view.at("robot");
+  env.SetRobotPose({robot.at(0).get<double>(), robot.at(1).get<double>(), robot.at(2).get<double>()});
+  std::set<int> placed;
+  for (const Json& cube : view.at("cubes")) {
+    const int index = OurCubeIndex(index_of_id, cube.at(0), where);
+    env.SetCubePose(index, {cube.at(1).get<double>(), cube.at(2).get<double>(), cube.at(4).get<double>()});
+    placed.insert(index);
+  }
+  for (const auto& [id, index] : index_of_id) {
+    if (!placed.contains(index)) env.RemoveCube(index);
+  }
+}
+
+// Our cube rewards and bookkeeping from the authors' step (its poses and flags): the partial
+// rewards from our distances before (at the scene, `distances_before_m` by our cube index) and
+// after (at their final poses, over the same one-view map), delivered and out-of-play cubes by our
+// tests, the penalties by our rule from their collision flag, completed distance and turn.
+// Leaves the cubes at their final poses; fills `distances_after` (by their id).
+sam::sim::StepInfo RewardAtAuthorsPoses(Environment& env, const Json& input,
+                                        const std::vector<double>& distances_before_m,
+                                        const std::map<int, int>& index_of_id, const std::string& where,
+                                        Json& distances_after) {
+  const sam::sim::EnvConfig& config = env.config();
+  const Json& final_cubes = input.at("cubes_final");
+  for (const Json& cube : final_cubes) {
+    env.SetCubePose(OurCubeIndex(index_of_id, cube.at(0), where),
+                    {cube.at(1).get<double>(), cube.at(2).get<double>(), cube.at(4).get<double>()});
+  }
+  sam::sim::StepEnd end;
+  sam::sim::StepInfo info;
+  for (const Json& cube : final_cubes) {
+    if (sam::sim::CubeOutOfPlay(cube.at(3).get<double>())) continue;
+    const int index = OurCubeIndex(index_of_id, cube.at(0), where);
+    const double distance_m = env.PartialRewardDistance_m(index);
+    distances_after[std::to_string(cube.at(0).get<int>())] = distance_m;
+    end.cube_reward +=
+        config.partial_rewards_scale * (distances_before_m[static_cast<std::size_t>(index)] - distance_m);
+  }
+  for (const Json& cube : final_cubes) {
+    if (sam::sim::CubeOutOfPlay(cube.at(3).get<double>())) continue;
+    if (sam::sim::CubeInReceptacle({cube.at(1).get<double>(), cube.at(2).get<double>()}, config.room_length,
+                                   config.room_width)) {
+      end.cube_reward += 1.0;
+      ++info.cubes;
+    }
+  }
+  end.completed_segments_m = input.at("authors_completed_distance_m").get<double>();
+  end.distance_m = end.completed_segments_m;
+  end.turn_rad = input.at("authors_turn_rad").get<double>();
+  end.remaining_cubes = static_cast<int>(input.at("cubes_after_count").get<int>());
+  info.collision = input.at("authors_collision").get<bool>();
+  int inactivity = 0;
+  sam::sim::FinishStepInfo(config, sam::sim::StepInfo{}, end, inactivity, info);
+  return info;
+}
+
+int RunTask(const std::string& cases_path, const std::string& states_path, const KeyValues& overrides) {
+  std::ifstream cases(cases_path);
+  if (!cases) throw std::invalid_argument("cannot read --cases " + cases_path);
+  std::ofstream states(states_path, std::ios::binary | std::ios::trunc);
+  if (!states) throw std::invalid_argument("cannot write --states " + states_path);
+  std::map<std::string, std::unique_ptr<Environment>> envs;
+  std::string line;
+  int line_number = 0;
+  while (std::getline(cases, line)) {
+    ++line_number;
+    if (line.empty()) continue;
+    const std::string where = cases_path + ":" + std::to_string(line_number);
+    const Json input = ParseCaseLine(line, where);
+    for (const char* field : {"env", "scene", "action", "cube_ids", "views", "cubes_final", "authors_collision",
+                              "authors_completed_distance_m", "authors_turn_rad", "cubes_after_count"}) {
+      if (!input.contains(field)) throw std::invalid_argument(where + " lacks \"" + field + "\"");
+    }
+    const std::string env_name = input["env"].get<std::string>();
+    auto& env = envs[env_name];
+    if (!env) env = std::make_unique<Environment>(ProbeConfig(env_name, false, overrides));
+    const sam::sim::ExplicitScene scene = sam::sim::ParseExplicitScene(input["scene"].dump());
+    const std::vector<int> ids = CubeIdsOf(input, where);
+    std::map<int, int> index_of_id;
+    for (std::size_t k = 0; k < ids.size(); ++k) index_of_id[ids[k]] = static_cast<int>(k);
+    const int action = input["action"].get<int>();
+    if (action < 0 || action >= env->spec().num_actions) {
+      throw std::invalid_argument(where + ": action " + std::to_string(action) + " is outside [0, " +
+                                  std::to_string(env->spec().num_actions) + ")");
+    }
+
+    // The scene with a new map (one view), and the same action from it.
+    env->ResetToScene(scene);
+    const std::int64_t state_before_offset = WriteState(states, env->observation());
+    std::vector<double> distances_before_m(ids.size());
+    Json distances_before = Json::object();
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      distances_before_m[k] = env->PartialRewardDistance_m(static_cast<int>(k));
+      distances_before[std::to_string(ids[k])] = distances_before_m[k];
+    }
+    Json record = StepRecord(*env, action);
+    record["state_before_offset"] = state_before_offset;
+    record["state_after_offset"] = WriteState(states, env->observation());
+    record["ministeps"] = env->last_info().ministeps;
+    record["cube_distances_before_m"] = distances_before;
+
+    // Our reward and state at the authors' poses, from the same scene.
+    env->ResetToScene(scene);
+    Json distances_after = Json::object();
+    const sam::sim::StepInfo at_authors =
+        RewardAtAuthorsPoses(*env, input, distances_before_m, index_of_id, where, distances_after);
+    for (const Json& view : input["views"]) {
+      PlaceView(*env, view, index_of_id, where);
+      env->UpdateMapsFromCurrentPoses();
+    }
+    record["at_authors_poses"] = {{"reward", at_authors.reward},
+                                  {"cubes", at_authors.cubes},
+                                  {"nonmovement", at_authors.nonmovement},
+                                  {"ministeps", at_authors.ministeps},
+                                  {"cube_distances_after_m", distances_after},
+                                  {"state_after_offset", WriteState(states, env->observation())}};
+    record["channels"] = env->spec().channel_names;
+    for (const char* field : {"env", "layout", "index"}) {
+      if (input.contains(field)) record[field] = input[field];
     }
     std::cout << record.dump() << '\n';
   }
@@ -301,8 +463,16 @@ int main(int argc, char** argv) {
                  "one world a layout, as the authors' replay: a later case moves its bodies to the case's poses "
                  "(needs \"cube_ids\") instead of loading a new world")
       ->excludes(free_run_flag);
+  auto* task =
+      app.add_subcommand("task",
+                         "the state and reward of each of the authors' task steps, from its scene and at its poses");
+  std::string task_cases_path;
+  std::string states_path;
+  task->add_option("--cases", task_cases_path, "JSON lines written by scripts/fidelity/compare_task.py")->required();
+  task->add_option("--states", states_path, "file the states are written to (float32)")->required();
   KeyValues overrides;
   bool paced = false;
+  task->add_option("--set", overrides, "key=value change to the preset (repeatable)");
   for (CLI::App* command : {random, cases}) {
     command->add_option("--set", overrides, "key=value change to the preset (repeatable)");
     command->add_flag("--paced", paced,
@@ -312,6 +482,7 @@ int main(int argc, char** argv) {
   if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   try {
     StdinPacer pacer(paced);
+    if (task->parsed()) return RunTask(task_cases_path, states_path, overrides);
     return random->parsed()
                ? RunRandom(env_name, n, seed, episode_actions, ProbeConfig(env_name, straight, overrides), pacer)
                : RunCases(cases_path, straight, overrides,
