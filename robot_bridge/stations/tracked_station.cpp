@@ -133,6 +133,10 @@ std::string TrackedStation::WhatIsMissing(const TrackedScene& scene) const {
   }
   if (scene.cubes.empty())
     add("no cubes: none of the cube tags " + JoinIds(tracker_.layout().cubes.ids) + " is tracked");
+  if (const auto fault = devices_->robot().Fault()) {
+    add("the robot cannot be driven (" + *fault +
+        "): put it down on the table, off its charger, and it gives control back");
+  }
   return missing;
 }
 
@@ -153,11 +157,15 @@ const sim::Observation& TrackedStation::Reset(sim::Environment& mirror, const St
   robot_pose_.reset();
   last_cube_poses_.clear();
   const double start_s = clock_.now_s();
+  if (const auto fault = devices_->robot().Fault()) {
+    // A robot picked up while the table is set gives control back once it is put down.
+    spdlog::info("station {}: Reset waits for the robot to be drivable again: {}", name_, *fault);
+  }
   int set_frames = 0;
   while (true) {
     ThrowIfStopped(stop, stops_before, "Reset");
     const TrackedScene& scene = TrackNextFrame();
-    const bool set = scene.has_room_frame && scene.robot && !scene.cubes.empty();
+    const bool set = scene.has_room_frame && scene.robot && !scene.cubes.empty() && !devices_->robot().Fault();
     set_frames = set ? set_frames + 1 : 0;
     if (set_frames >= reset_confirm_frames_) break;
     if (clock_.now_s() - start_s > timing_.reset_timeout_s) {
@@ -220,7 +228,7 @@ ControlOutcome TrackedStation::Drive(const sim::ActionPlan& plan, const StopSign
       episode_active_ = false;
       robot.Stop(std::string("the robot cannot be driven: ") + error.what());
       throw sim::EpisodeStateError("Step at station '" + name_ + "': " + error.what() +
-                                   "; the episode is over: Reset once the robot can be driven");
+                                   "; the episode is over: Reset waits until the robot can be driven again");
     }
   }
 }

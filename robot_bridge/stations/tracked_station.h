@@ -1,8 +1,9 @@
 // A station's Reset/Step against its mirror, from what its camera sees (docs/ROBOT.md, "How one step runs"):
 //  * Reset waits (on the station's clock) until the room frame, the robot and at least one cube
-//    are tracked, then starts the mirror's episode from that table (sim::Environment::ResetToScene),
-//    so the observation is built as in training. The client's seed is ignored: a person sets the
-//    table. Not seen within timing.reset_timeout_s: sim::EpisodeStateError saying what is missing.
+//    are tracked and the robot can be driven (a Vector picked up gives control back once it is
+//    put down; the driver then reports no fault), then starts the mirror's episode from that table
+//    (sim::Environment::ResetToScene), so the observation is built as in training. The client's seed is ignored: a
+//    person sets the table. Not seen within timing.reset_timeout_s: sim::EpisodeStateError saying what is missing.
 //  * Step plans the action in the mirror, drives the robot along the plan's waypoints with the
 //    waypoint controller from tracked poses (one control tick per camera frame), stops the wheels,
 //    waits until the table is still, writes the tracked poses into the mirror (its maps take a view

@@ -54,6 +54,8 @@ void FakeVectorServer::LoseControl() {
   lost.mutable_control_lost_event();
   SendOnControlStream(lost, "LoseControl");
   control_lost_ = true;
+  // The behavior that took control has the motors now: it holds the wheels.
+  if (behaviour_.wheels) behaviour_.wheels(0.0, 0.0);
 }
 
 void FakeVectorServer::GrantControlAgain() {

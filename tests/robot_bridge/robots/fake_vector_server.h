@@ -60,7 +60,8 @@ class FakeVectorServer final : public vector_api::ExternalInterface::Service {
   Record record() const;
   // Waits until `done(record)` holds, at most `timeout_s`; returns whether it held.
   bool WaitFor(const std::function<bool(const Record&)>& done, double timeout_s = 5.0) const;
-  // Sends control_lost_event on the open control stream; wheel commands are dropped from now on.
+  // Sends control_lost_event on the open control stream; the robot's own behavior stops the
+  // wheels, and wheel commands are dropped from now on.
   void LoseControl();
   // Sends control_granted_response on the open control stream, as the robot does when the
   // behavior that took control ends; wheel commands reach the wheels again.

@@ -9,9 +9,11 @@ add_executable(sam_bridge_stations_tests
   example_config_test.cpp
   fake_world_test.cpp
   mirror_table_test.cpp
+  small_empty_table.cpp
+  tracked_station_control_test.cpp
   tracked_station_test.cpp)
 target_link_libraries(sam_bridge_stations_tests PRIVATE sam_bridge_stations sam_bridge_stations_test_support
-                                                GTest::gtest_main)
+                                                sam_fake_vector_gateway GTest::gtest_main)
 target_compile_definitions(sam_bridge_stations_tests PRIVATE
   SAM_BRIDGE_EXAMPLES="${SAM_SOURCE_ROOT}/robot_bridge/examples")
 gtest_discover_tests(sam_bridge_stations_tests TEST_PREFIX "robot_bridge.stations." DISCOVERY_TIMEOUT 60

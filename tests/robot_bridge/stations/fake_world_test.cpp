@@ -7,19 +7,13 @@
 #include "robot_bridge/stations/mirror_table.h"
 #include "robot_bridge/stations/physics_plant.h"
 #include "server/sim/constants.h"
+#include "tests/robot_bridge/stations/small_empty_table.h"
 
 namespace sam::bridge {
 namespace {
 
 sim::ExplicitScene Table(const sim::Pose2& robot, std::vector<sim::Pose2> cubes) {
-  const sim::EnvConfig room = sim::PresetConfig("SmallEmpty");
-  sim::ExplicitScene table;
-  table.room_length_m = room.room_length;
-  table.room_width_m = room.room_width;
-  table.obstacles = RoomWallsAndFillets(room);
-  table.robot = robot;
-  table.cubes = std::move(cubes);
-  return table;
+  return testing::SmallEmptyTable(robot, std::move(cubes));
 }
 
 TEST(PhysicsPlant, DrivesTheSimulatedRobotAtItsVelocitiesAndWallsStopIt) {

@@ -15,6 +15,7 @@
 #include "server/sim/constants.h"
 #include "server/sim/environment.h"
 #include "tests/robot_bridge/stations/push_script.h"
+#include "tests/robot_bridge/stations/small_empty_table.h"
 
 namespace sam::bridge {
 namespace {
@@ -38,15 +39,7 @@ class FakeStationTest : public ::testing::Test {
 
   // The next table: the robot at `robot`, cubes (tags 5, 6, ...) at `cubes`, and `extra` obstacles.
   void SetTable(const sim::Pose2& robot, std::vector<sim::Pose2> cubes, std::vector<sim::Obstacle> extra = {}) {
-    sim::ExplicitScene table;
-    const sim::EnvConfig room = sim::PresetConfig("SmallEmpty");
-    table.room_length_m = room.room_length;
-    table.room_width_m = room.room_width;
-    table.obstacles = RoomWallsAndFillets(room);
-    table.obstacles.insert(table.obstacles.end(), extra.begin(), extra.end());
-    table.robot = robot;
-    table.cubes = std::move(cubes);
-    world_->SetNextTable(table);
+    world_->SetNextTable(testing::SmallEmptyTable(robot, std::move(cubes), extra));
   }
 
   sim::Pose2 WorldRobot() const { return world_->world().Scene().robot; }
