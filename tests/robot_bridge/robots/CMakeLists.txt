@@ -3,7 +3,7 @@
 # and bridge tests use too.
 find_package(OpenSSL REQUIRED)
 
-add_library(sam_fake_vector_gateway STATIC fake_vector_server.cpp self_signed_certificate.cpp)
+add_library(sam_fake_vector_gateway STATIC fake_vector_server.cpp self_signed_certificate.cpp unauthorized_gateway.cpp)
 target_include_directories(sam_fake_vector_gateway PUBLIC ${SAM_SOURCE_ROOT})
 target_link_libraries(sam_fake_vector_gateway PUBLIC sam_vector_proto OpenSSL::SSL OpenSSL::Crypto)
 

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/robot_bridge/robots/fake_vector_server.h"
+#include "tests/robot_bridge/robots/unauthorized_gateway.h"
 
 namespace sam::bridge {
 namespace {
@@ -14,6 +15,7 @@ namespace {
 using testing::CertificateAndKey;
 using testing::FakeVectorServer;
 using testing::MakeSelfSignedCertificate;
+using testing::UnauthorizedGateway;
 namespace vector_api = Anki::Vector::external_interface;
 
 constexpr char kName[] = "Vector-T3ST";
@@ -117,6 +119,16 @@ TEST_F(VectorDriverTest, AWrongGuidIsRefusedWithAClearError) {
   EXPECT_NE(error.find(kName), std::string::npos) << error;
   EXPECT_GE(server.record().unauthenticated_calls, 1);
   EXPECT_TRUE(server.record().control_requests.empty());
+}
+
+TEST_F(VectorDriverTest, AWrongGuidAnsweredWithHttp401BeforeGrpcIsRefusedWithAClearError) {
+  UnauthorizedGateway gateway(tls_);
+  const VectorEndpoint endpoint{kName, gateway.address(), tls_.cert_pem, "the test certificate", "not-the-guid"};
+  const std::string error = ConnectError(endpoint, FastOptions());
+  EXPECT_NE(error.find("refused the guid"), std::string::npos) << error;
+  EXPECT_NE(error.find("gRPC status 16"), std::string::npos) << error;  // UNAUTHENTICATED, from the HTTP status
+  EXPECT_NE(error.find("anki_vector.configure"), std::string::npos) << error;
+  EXPECT_EQ(gateway.requests_answered(), 1);
 }
 
 TEST_F(VectorDriverTest, ADriverPinnedToAnotherCertificateDoesNotConnect) {
