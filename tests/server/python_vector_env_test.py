@@ -103,7 +103,8 @@ class VectorEnvOverTwoServersTest(unittest.TestCase):
             self.assertEqual(envs.observation_space.shape, (4, 4, 96, 96))
             self.assertEqual(envs.single_action_space.n, 96 * 96)
             self.assertEqual(envs.action_space.shape, (4,))
-            self.assertEqual(envs.metadata["autoreset_mode"], "NextStep")
+            mode = envs.metadata["autoreset_mode"]  # gymnasium.vector.AutoresetMode.NEXT_STEP where installed
+            self.assertEqual(getattr(mode, "value", mode), "NextStep")
             first, _ = envs.reset(seed=[7, 7, 8, None])
             np.testing.assert_array_equal(first[0], first[1])  # two servers, one seed, one episode
             self.assertFalse(np.array_equal(first[0], first[2]))
