@@ -205,7 +205,7 @@ class Environment::Impl {
     return result;
   }
 
-  std::optional<double> PartialRewardDistance_m(int cube_index) {
+  double PartialRewardDistance_m(int cube_index) {
     RequireCube("PartialRewardDistance_m", cube_index);
     const bool shortest_path = config_.use_shortest_path_partial_rewards;
     if (shortest_path) EnsureReceptacleField();
@@ -451,8 +451,6 @@ void Environment::DriveRobotWithVelocity(double forward_m_per_s, double turn_rad
   impl_->DriveRobotWithVelocity(forward_m_per_s, turn_rad_per_s, duration_s);
 }
 ActionPlan Environment::PlanAction(int action) const { return impl_->PlanAction(action); }
-std::optional<double> Environment::PartialRewardDistance_m(int cube_index) {
-  return impl_->PartialRewardDistance_m(cube_index);
-}
+double Environment::PartialRewardDistance_m(int cube_index) { return impl_->PartialRewardDistance_m(cube_index); }
 
 }  // namespace sam::sim

@@ -130,11 +130,11 @@ class Environment : public EnvironmentInterface {
   void DriveRobotWithVelocity(double forward_m_per_s, double turn_rad_per_s, double duration_s);
   // The target and waypoints `action` would use from the current state; moves nothing.
   ActionPlan PlanAction(int action) const;
-  // The distance partial rewards measure from cube `cube_index` to the receptacle,
-  // over the current configuration space; nullopt when its pixel cannot reach the receptacle.
+  // The distance partial rewards measure from cube `cube_index` to the receptacle
+  // (CubeDistanceToReceptacle_m), over the current configuration space.
   // A mirror measures a real step's both ends with it before UpdateMapsFromCurrentPoses, so over
   // the step's start as Step does. Throws EpisodeStateError on a bad index.
-  std::optional<double> PartialRewardDistance_m(int cube_index);
+  double PartialRewardDistance_m(int cube_index);
 
  private:
   class Impl;

@@ -39,7 +39,7 @@ struct StepInfo {
   double reward = 0.0;
   bool done = false;
   bool truncated = false;     // ended by the inactivity cutoff, not by clearing every cube
-  double ministeps = 0.0;     // distance_m / ministep_size; the learner discounts by 0.99^ministeps
+  double ministeps = 0.0;     // completed segments / ministep_size (the authors'); discount 0.99^ministeps
   double distance_m = 0.0;    // whole path driven this step, including before a collision
   int cubes = 0;              // delivered this step
   int cubes_out_of_play = 0;  // knocked out of play this step (no reward)

@@ -2,6 +2,7 @@
 
 #include <cassert>
 
+#include "server/sim/actions.h"
 #include "server/sim/constants.h"
 #include "server/sim/layout.h"
 
@@ -11,14 +12,17 @@ bool CubeOutOfPlay(double cube_z_m) {
   return cube_z_m > kWallHeight_m + 0.49 * kCubeWidth_m || cube_z_m < kCubeWidth_m / 4;
 }
 
-std::optional<double> CubeDistanceToReceptacle_m(const EnvConfig& config, Vec2 cube, Vec2 receptacle,
-                                                 const ConfigurationSpace* cspace,
-                                                 const ShortestPathField* receptacle_field) {
+double CubeDistanceToReceptacle_m(const EnvConfig& config, Vec2 cube, Vec2 receptacle, const ConfigurationSpace* cspace,
+                                  const ShortestPathField* receptacle_field) {
   if (!config.use_shortest_path_partial_rewards) return Distance(cube, receptacle);
   assert(cspace != nullptr && receptacle_field != nullptr);
-  const Pixel pixel = cspace->NearestFree(cspace->geometry().PositionToPixel(cube));
-  if (!receptacle_field->Reachable(pixel)) return std::nullopt;
-  return receptacle_field->DistancePx(pixel) / kPixelsPerMeter;
+  // The authors trace the path from the cube's field; ours is traced back through the
+  // receptacle's, the same grid distances, so no field per cube is needed.
+  const std::vector<Vec2> path =
+      ShortestPathPositions(receptacle, cube, *cspace, *receptacle_field, /*check_straight=*/false, nullptr);
+  double length_m = 0.0;
+  for (std::size_t k = 1; k < path.size(); ++k) length_m += Distance(path[k - 1], path[k]);
+  return length_m;
 }
 
 StepCubeRewards::StepCubeRewards(const EnvConfig& config, Vec2 receptacle_m)
@@ -70,10 +74,9 @@ CubeStepOutcome StepCubeRewards::Finish(const std::vector<CubeInPlay>& cubes, co
   if (config_.partial_rewards_scale != 0.0) {
     for (const CubeInPlay* cube : staying) {
       if (cube->index >= static_cast<int>(start_distances_m_.size()) || !start_distances_m_[cube->index]) continue;
-      const auto final_distance =
+      const double final_distance_m =
           CubeDistanceToReceptacle_m(config_, cube->position_m, receptacle_m_, &start_cspace, &receptacle_field);
-      if (final_distance)
-        outcome.reward += config_.partial_rewards_scale * (*start_distances_m_[cube->index] - *final_distance);
+      outcome.reward += config_.partial_rewards_scale * (*start_distances_m_[cube->index] - final_distance_m);
     }
   }
   for (const CubeInPlay* cube : staying) {

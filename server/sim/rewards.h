@@ -15,12 +15,15 @@ namespace sam::sim {
 // A cube above the wall top or sunk below a quarter of its size leaves play without reward.
 bool CubeOutOfPlay(double cube_z_m);
 
-// Distance from a cube to the receptacle for partial rewards. With shortest-path partial
-// rewards, `cspace` and `receptacle_field` are those of the step's start; nullopt if the cube's
-// (snapped) pixel cannot reach the receptacle.
-std::optional<double> CubeDistanceToReceptacle_m(const EnvConfig& config, Vec2 cube, Vec2 receptacle,
-                                                 const ConfigurationSpace* cspace,
-                                                 const ShortestPathField* receptacle_field);
+// Distance from a cube to the receptacle for partial rewards, as the authors measure it. With
+// shortest-path partial rewards: the length of the simplified grid shortest path over `cspace`
+// (waypoints in line of sight dropped) with its end points replaced by the cube's and the
+// receptacle's exact positions, so in open space it is the straight line; the straight line too
+// when the cube's (snapped) pixel cannot reach the receptacle. `cspace` and `receptacle_field`
+// (from the receptacle's snapped pixel over `cspace`) are those of the step's start. Otherwise
+// the straight line.
+double CubeDistanceToReceptacle_m(const EnvConfig& config, Vec2 cube, Vec2 receptacle, const ConfigurationSpace* cspace,
+                                  const ShortestPathField* receptacle_field);
 
 // A cube still in play: its index in the world, where it is on the floor, and its height.
 struct CubeInPlay {
@@ -62,7 +65,7 @@ class StepCubeRewards {
 
   const EnvConfig& config_;
   Vec2 receptacle_m_;
-  std::vector<std::optional<double>> start_distances_m_;  // by cube index; nullopt = none measured
+  std::vector<std::optional<double>> start_distances_m_;  // by cube index; nullopt = not in play at the start
   std::optional<ConfigurationSpace> start_cspace_;        // kept from step to step for its storage
   bool measuring_ = false;                                // between Start and Finish
   bool start_cspace_kept_ = false;                        // start_cspace_ holds this step's start

@@ -18,7 +18,7 @@ void FinishStepInfo(const EnvConfig& config, const StepInfo& previous, const Ste
   info.truncated = info.done && !cleared;
   info.reward = reward;
   info.distance_m = end.distance_m;
-  info.ministeps = end.distance_m / config.ministep_size;
+  info.ministeps = end.completed_segments_m / config.ministep_size;
   info.inactivity = inactivity;
   info.cumulative_cubes = previous.cumulative_cubes + info.cubes;
   info.cumulative_distance_m = previous.cumulative_distance_m + end.distance_m;

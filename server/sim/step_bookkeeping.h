@@ -10,8 +10,9 @@ namespace sam::sim {
 struct StepEnd {
   double cube_reward = 0.0;  // delivered cubes and partial rewards, before the penalties
   double distance_m = 0.0;   // driven this step
-  // What the non-movement test counts: the authors credit a segment only once the robot stopped
-  // at its end, so a segment that a collision or the step limit cut short counts nothing.
+  // What the non-movement test and the discount (ministeps) count: the authors credit a segment
+  // only once the robot stopped at its end, so a segment that a collision or the step limit cut
+  // short counts nothing.
   double completed_segments_m = 0.0;
   double turn_rad = 0.0;    // heading change over the step
   int remaining_cubes = 0;  // still in play after it

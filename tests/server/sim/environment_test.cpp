@@ -147,7 +147,7 @@ TEST_P(PartialRewards, TowardsTheReceptacleIsPositiveAndAwayNegative) {
   EXPECT_FALSE(towards.info.collision);
   EXPECT_GT(towards.info.reward, 0.2);
   EXPECT_NEAR(towards.info.distance_m, 0.25 - kRobotRadius_m, 0.01);
-  EXPECT_NEAR(towards.info.ministeps, towards.info.distance_m / 0.25, 1e-12);
+  EXPECT_NEAR(towards.info.ministeps, towards.info.distance_m / 0.25, 1e-12);  // no segment cut short
 
   Arrange(env, Pose2{0.25, 0.0, std::numbers::pi}, {Pose2{0.15, 0.0, 0.0}, Pose2{-0.4, -0.2, 0.0}});
   const StepResult away = env.Step(PixelAction(0.25, 0.0));
@@ -165,18 +165,15 @@ TEST_P(PartialRewards, AMirrorMeasuringBothEndsGetsTheStepsPartialReward) {
   const std::vector<Pose2> cubes{Pose2{-0.15, 0.0, 0.0}};
   Arrange(simulated, robot, cubes);
   Arrange(mirror, robot, cubes);
-  const std::optional<double> before = mirror.PartialRewardDistance_m(0);
-  ASSERT_TRUE(before.has_value());
-  if (!GetParam()) {
-    EXPECT_NEAR(*before, Distance({-0.15, 0.0}, mirror.Scene().receptacle_center_m), 1e-12);
-  }
+  const double before_m = mirror.PartialRewardDistance_m(0);
+  // In the open room the shortest path is the straight line, as the authors measure it.
+  EXPECT_NEAR(before_m, Distance({-0.15, 0.0}, mirror.Scene().receptacle_center_m), 1e-12);
   const StepInfo info = simulated.Step(PixelAction(0.25, 0.0)).info;
   ASSERT_FALSE(info.collision || info.nonmovement || info.cubes > 0);
   mirror.SetRobotPose(simulated.Scene().robot);
   mirror.SetCubePose(0, simulated.Scene().cubes[0].pose);
-  const std::optional<double> after = mirror.PartialRewardDistance_m(0);
-  ASSERT_TRUE(after.has_value());
-  EXPECT_NEAR(info.reward, config.partial_rewards_scale * (*before - *after), 1e-9);
+  const double after_m = mirror.PartialRewardDistance_m(0);
+  EXPECT_NEAR(info.reward, config.partial_rewards_scale * (before_m - after_m), 1e-9);
   EXPECT_THROW(mirror.PartialRewardDistance_m(mirror.num_cubes()), EpisodeStateError);
 }
 
@@ -201,13 +198,15 @@ TEST(Environment, CollisionAndNonmovementPenalties) {
   // As in the authors' environment, the collision cut the only segment short, so the step also
   // counts as not moving (no segment completed, no turn): both penalties.
   EXPECT_TRUE(into_wall.info.nonmovement);
-  EXPECT_NEAR(into_wall.info.reward, -0.5, 1e-9);
+  // The far cube settles by micrometres, and its partial-reward distance is exact (the authors'),
+  // not a pixel's: a partial reward of the order of 1e-6 comes with the penalties.
+  EXPECT_NEAR(into_wall.info.reward, -0.5, 1e-4);
   // A target where the blade already is: the robot neither moves 5 mm nor turns 1 degree.
   Arrange(env, Pose2{0.0, 0.0, 0.0}, {Pose2{-0.4, 0.2, 0.0}});
   const StepResult idle = env.Step(PixelAction(kRobotRadius_m, 0.0));
   EXPECT_TRUE(idle.info.nonmovement);
   EXPECT_FALSE(idle.info.collision);
-  EXPECT_NEAR(idle.info.reward, -0.25, 1e-9);
+  EXPECT_NEAR(idle.info.reward, -0.25, 1e-4);
 }
 
 TEST(Environment, HundredIdleStepsEndTheEpisode) {

@@ -29,9 +29,7 @@ TEST(Rewards, ACubeLeavesPlayAboveTheWallTopOrSunkBelowAQuarterOfItsSize) {
 TEST(Rewards, EuclideanPartialRewardsNeedNoMapsAndIgnoreObstacles) {
   EnvConfig config;
   config.use_shortest_path_partial_rewards = false;
-  const auto distance = CubeDistanceToReceptacle_m(config, {0.1, 0.2}, {0.4, -0.2}, nullptr, nullptr);
-  ASSERT_TRUE(distance.has_value());
-  EXPECT_DOUBLE_EQ(*distance, 0.5);  // a 0.3 by 0.4 triangle
+  EXPECT_DOUBLE_EQ(CubeDistanceToReceptacle_m(config, {0.1, 0.2}, {0.4, -0.2}, nullptr, nullptr), 0.5);  // 3-4-5
 }
 
 // SmallEmpty's room; the receptacle 24 px (0.25 m) along +x from a cube, both at pixel centres.
@@ -41,12 +39,13 @@ class ShortestPathPartialRewards : public ::testing::Test {
       : geometry_(config_.room_length, config_.room_width),
         cspace_(geometry_, config_.room_length, config_.room_width) {}
 
-  // The receptacle's field over the configuration space as it is now.
-  std::optional<double> CubeDistance_m() {
+  // The receptacle's field over the configuration space as it is now, and the distance from `cube`.
+  double CubeDistance_m(Vec2 cube) {
     field_.Compute(cspace_.free(), cspace_.NearestFree(receptacle_pixel_));
-    return CubeDistanceToReceptacle_m(config_, geometry_.PixelCenter(cube_pixel_),
-                                      geometry_.PixelCenter(receptacle_pixel_), &cspace_, &field_);
+    return CubeDistanceToReceptacle_m(config_, cube, receptacle(), &cspace_, &field_);
   }
+  double CubeDistance_m() { return CubeDistance_m(geometry_.PixelCenter(cube_pixel_)); }
+  Vec2 receptacle() const { return geometry_.PixelCenter(receptacle_pixel_); }
 
   // Obstacle pixels in column `col` from `first_row` to `last_row`.
   void AddWall(int col, int first_row, int last_row) {
@@ -65,38 +64,47 @@ class ShortestPathPartialRewards : public ::testing::Test {
 
 TEST_F(ShortestPathPartialRewards, InAnOpenRoomItIsTheStraightLine) {
   ASSERT_TRUE(config_.use_shortest_path_partial_rewards);
-  const auto distance = CubeDistance_m();
-  ASSERT_TRUE(distance.has_value());
-  EXPECT_DOUBLE_EQ(*distance, 24 / kPixelsPerMeter);
+  EXPECT_DOUBLE_EQ(CubeDistance_m(), 24 / kPixelsPerMeter);
+}
+
+TEST_F(ShortestPathPartialRewards, ItUsesTheExactPositionsNotTheirPixels) {
+  // Off the pixel centres and along a diagonal the 8-connected grid metric is longer (here by
+  // about 8%) and steps by whole pixels; the authors' distance is the straight line between the
+  // exact positions.
+  const Vec2 cube{receptacle().x_m - 0.2031, receptacle().y_m - 0.0917};
+  EXPECT_NEAR(CubeDistance_m(cube), Distance(cube, receptacle()), 1e-12);
+  const Vec2 moved{cube.x_m + 0.0013, cube.y_m};  // a fraction of a pixel
+  EXPECT_NEAR(CubeDistance_m(cube) - CubeDistance_m(moved),
+              Distance(cube, receptacle()) - Distance(moved, receptacle()), 1e-12);
+  EXPECT_GT(CubeDistance_m(cube) - CubeDistance_m(moved), 0.0);
 }
 
 TEST_F(ShortestPathPartialRewards, ASeenWallBetweenMakesItTheWayAround) {
   // A 13 px wall across the line, half way; dilated by the robot radius (6 px) it is 25 px long.
   AddWall(cube_pixel_.col + 12, cube_pixel_.row - 6, cube_pixel_.row + 6);
-  const auto distance = CubeDistance_m();
-  ASSERT_TRUE(distance.has_value());
+  const double distance_m = CubeDistance_m();
   // The way crosses the wall's column at least 13 px off the line: at least twice the
   // hypotenuse of 12 px along and 13 px across.
-  EXPECT_GT(*distance, 2 * std::hypot(12.0, 13.0) / kPixelsPerMeter);
-  EXPECT_LT(*distance, 1.0);
-  EXPECT_DOUBLE_EQ(*distance, field_.DistancePx(cube_pixel_) / kPixelsPerMeter);
+  EXPECT_GT(distance_m, 2 * std::hypot(12.0, 13.0) / kPixelsPerMeter);
+  // Simplified to its corners, it is no longer than the grid path, which takes 45-degree steps.
+  EXPECT_LE(distance_m, field_.DistancePx(cube_pixel_) / kPixelsPerMeter + 1e-12);
 }
 
-TEST_F(ShortestPathPartialRewards, AWallAcrossTheWholeRoomLeavesNoDistance) {
+TEST_F(ShortestPathPartialRewards, AWallAcrossTheWholeRoomLeavesTheStraightLine) {
   AddWall(cube_pixel_.col + 12, 0, geometry_.rows() - 1);
-  EXPECT_FALSE(CubeDistance_m().has_value());
+  EXPECT_DOUBLE_EQ(CubeDistance_m(), 24 / kPixelsPerMeter);  // the authors' fallback
 }
 
-TEST_F(ShortestPathPartialRewards, ACubeAgainstAWallIsMeasuredFromTheNearestFreePixel) {
-  // The cube two pixels left of a short wall: inside its dilation, so not free itself.
+TEST_F(ShortestPathPartialRewards, ACubeAgainstAWallIsMeasuredFromItsOwnPosition) {
+  // The cube two pixels left of a short wall: inside its dilation, so not free itself. Its path
+  // starts at the nearest free pixel, but the first segment starts at the cube itself.
   AddWall(cube_pixel_.col + 2, cube_pixel_.row - 3, cube_pixel_.row + 3);
   ASSERT_FALSE(cspace_.IsFree(cube_pixel_));
-  const Pixel snapped = cspace_.NearestFree(cube_pixel_);
-  ASSERT_TRUE(cspace_.IsFree(snapped));
-  const auto distance = CubeDistance_m();
-  ASSERT_TRUE(distance.has_value());
-  EXPECT_DOUBLE_EQ(*distance, field_.DistancePx(snapped) / kPixelsPerMeter);
-  EXPECT_GT(*distance, 24 / kPixelsPerMeter);
+  const Vec2 cube = geometry_.PixelCenter(cube_pixel_);
+  const double distance_m = CubeDistance_m(cube);
+  EXPECT_GT(distance_m, 24 / kPixelsPerMeter);  // around the wall
+  // Moving the cube along the wall changes the distance: no flat band next to obstacles.
+  EXPECT_NE(CubeDistance_m(Vec2{cube.x_m, cube.y_m + 0.002}), distance_m);
 }
 
 // A step's cube bookkeeping.
@@ -156,8 +164,8 @@ TEST(Rewards, WithoutPartialRewardsOnlyDeliveriesCount) {
   EXPECT_EQ(outcome.delivered, std::vector<int>{3});
 }
 
-// The step's views grow the configuration space around where the cube ends up; the partial
-// reward still measures both ends over the space the step started from.
+// The step's views grow the configuration space with a wall between where the cube ends up and
+// the receptacle; the partial reward still measures both ends over the space the step started from.
 TEST(Rewards, ShortestPathDistancesAreOverTheConfigurationSpaceTheStepStartedFrom) {
   Room room;
   ASSERT_TRUE(room.config.use_shortest_path_partial_rewards);
@@ -166,15 +174,21 @@ TEST(Rewards, ShortestPathDistancesAreOverTheConfigurationSpaceTheStepStartedFro
   StepCubeRewards rewards(room.config, room.receptacle);
   rewards.Start({{0, start, kOnTheFloor_m}}, room.cspace, room.receptacle_field);
   rewards.BeforeConfigurationSpaceChanges(room.cspace);
-  ASSERT_TRUE(room.cspace.AddOccupiedPixels({room.geometry.PositionToPixel(end)}));
+  std::vector<Pixel> wall;  // x = 0.2 m, from y = -0.05 m to the room's top wall: the way goes below it
+  for (double y_m = -0.05; y_m <= room.config.room_width / 2; y_m += 0.5 / kPixelsPerMeter) {
+    wall.push_back(room.geometry.PositionToPixel({0.2, y_m}));
+  }
+  ASSERT_TRUE(room.cspace.AddOccupiedPixels(wall));
+  ShortestPathField grown_field;
+  grown_field.Compute(room.cspace.free(), room.cspace.NearestFree(room.geometry.PositionToPixel(room.receptacle)));
 
   const auto over_start = [&](Vec2 position) {
-    return *CubeDistanceToReceptacle_m(room.config, position, room.receptacle, &start_cspace, &room.receptacle_field);
+    return CubeDistanceToReceptacle_m(room.config, position, room.receptacle, &start_cspace, &room.receptacle_field);
   };
-  const auto end_over_grown =
-      CubeDistanceToReceptacle_m(room.config, end, room.receptacle, &room.cspace, &room.receptacle_field);
-  ASSERT_TRUE(end_over_grown.has_value());
-  ASSERT_NE(*end_over_grown, over_start(end));  // else the test could not tell the spaces apart
+  const double end_over_grown_m =
+      CubeDistanceToReceptacle_m(room.config, end, room.receptacle, &room.cspace, &grown_field);
+  EXPECT_DOUBLE_EQ(over_start(end), Distance(end, room.receptacle));  // open: the straight line
+  ASSERT_GT(end_over_grown_m, over_start(end) + 0.05);                // around the wall
 
   const CubeStepOutcome outcome = rewards.Finish({{0, end, kOnTheFloor_m}}, room.cspace, room.receptacle_field);
   EXPECT_EQ(outcome.reward, room.config.partial_rewards_scale * (over_start(start) - over_start(end)));
@@ -188,7 +202,7 @@ TEST(Rewards, AnUnchangedSpaceIsUsedAsItIs) {
   rewards.Start({{0, start, kOnTheFloor_m}}, room.cspace, room.receptacle_field);
   const CubeStepOutcome outcome = rewards.Finish({{0, end, kOnTheFloor_m}}, room.cspace, room.receptacle_field);
   const auto distance = [&](Vec2 position) {
-    return *CubeDistanceToReceptacle_m(room.config, position, room.receptacle, &room.cspace, &room.receptacle_field);
+    return CubeDistanceToReceptacle_m(room.config, position, room.receptacle, &room.cspace, &room.receptacle_field);
   };
   EXPECT_EQ(outcome.reward, room.config.partial_rewards_scale * (distance(start) - distance(end)));
   EXPECT_GT(outcome.reward, 0.0);

@@ -68,7 +68,7 @@ TEST(StepBookkeeping, NotMovingCostsTheNonmovementPenaltyAndBothPenaltiesAdd) {
   EXPECT_DOUBLE_EQ(info.reward, -0.75);
 }
 
-TEST(StepBookkeeping, ATurnOnTheSpotOrAPathCutShortDecidesNonmovement) {
+TEST(StepBookkeeping, ATurnOnTheSpotOrAPathCutShortDecidesNonmovementAndTheDiscount) {
   EnvConfig config;
   StepInfo info;
   int inactivity = 0;
@@ -83,6 +83,13 @@ TEST(StepBookkeeping, ATurnOnTheSpotOrAPathCutShortDecidesNonmovement) {
   FinishStepInfo(config, StepInfo{}, cut, inactivity, info);
   EXPECT_TRUE(info.nonmovement);
   EXPECT_DOUBLE_EQ(info.distance_m, 0.2);  // still reported as driven
+  EXPECT_DOUBLE_EQ(info.ministeps, 0.0);   // but not discounted, as the authors count it
+  // One segment finished (0.15 m), the next cut short after 0.05 m.
+  StepEnd partly = Drove(0.2);
+  partly.completed_segments_m = 0.15;
+  info = StepInfo{};
+  FinishStepInfo(config, StepInfo{}, partly, inactivity, info);
+  EXPECT_DOUBLE_EQ(info.ministeps, 0.15 / config.ministep_size);
 }
 
 TEST(StepBookkeeping, ClearingTheLastCubeIsDoneAndNotTruncated) {
