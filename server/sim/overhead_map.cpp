@@ -6,14 +6,14 @@
 namespace sam::sim {
 
 namespace {
-constexpr float kUnseen = -std::numeric_limits<float>::infinity();
+constexpr float kUnseen = std::numeric_limits<float>::infinity();
 }
 
 OverheadMap::OverheadMap(const MapGeometry& geometry)
     : geometry_(geometry),
       overhead_(geometry.rows(), geometry.cols(), 0.0f),
       occupancy_(geometry.rows(), geometry.cols(), 0),
-      view_top_z_(geometry.rows(), geometry.cols(), kUnseen) {}
+      view_lowest_z_(geometry.rows(), geometry.cols(), kUnseen) {}
 
 void OverheadMap::Clear() {
   overhead_.Fill(0.0f);
@@ -41,14 +41,14 @@ void OverheadMap::Integrate(const CameraImage& image, std::vector<Pixel>& newly_
       occupancy_[index] = 1;
       newly_occupied.push_back(pixel);
     }
-    float& top_z = view_top_z_[index];
-    if (top_z == kUnseen) touched_.push_back(static_cast<std::uint32_t>(index));
-    if (point.z > top_z) {
-      top_z = point.z;
+    float& lowest_z = view_lowest_z_[index];
+    if (lowest_z == kUnseen) touched_.push_back(static_cast<std::uint32_t>(index));
+    if (point.z < lowest_z) {
+      lowest_z = point.z;
       overhead_[index] = class_value[static_cast<unsigned char>(object_class)];
     }
   }
-  for (std::uint32_t index : touched_) view_top_z_[index] = kUnseen;
+  for (std::uint32_t index : touched_) view_lowest_z_[index] = kUnseen;
 }
 
 }  // namespace sam::sim

@@ -1,5 +1,8 @@
 // The global overhead map and occupancy map of one episode, accumulated from camera
-// point clouds: each view overwrites the pixels it sees with the class of its highest point there.
+// point clouds: each view overwrites the pixels it sees with the class of its lowest point there,
+// as the authors' environment does (it writes a view's points sorted by falling height, so the
+// lowest point of a pixel is written last): where a wall's or a cube's face meets the floor in one
+// pixel, the pixel shows floor.
 #pragma once
 
 #include <cstdint>
@@ -26,7 +29,7 @@ class OverheadMap {
   MapGeometry geometry_;
   Grid<float> overhead_;
   Grid<std::uint8_t> occupancy_;
-  Grid<float> view_top_z_;  // scratch: highest point of the current view per pixel
+  Grid<float> view_lowest_z_;  // scratch: lowest point of the current view per pixel
   std::vector<std::uint32_t> touched_;
 };
 

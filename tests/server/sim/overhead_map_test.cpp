@@ -23,10 +23,12 @@ TEST(OverheadMap, OneViewOfAKnownSceneHoldsTheRightClasses) {
   std::vector<Pixel> newly_occupied;
   maps.Integrate(image, newly_occupied);
 
-  // The column's face (the camera, 7 cm up, cannot see its 10 cm top), the cube's top (the highest
-  // surface wins over the floor behind it), the floor between, and unseen space.
-  EXPECT_EQ(maps.overhead()(geometry.PositionToPixel({-0.049, 0.0})), ClassValue(ObjectClass::kObstacle));
-  EXPECT_EQ(maps.overhead()(geometry.PositionToPixel({-0.049, 0.03})), ClassValue(ObjectClass::kObstacle));
+  // The column's face (the camera, 7 cm up, cannot see its 10 cm top) shares its pixels with the
+  // floor just in front of it, and the lowest point wins, as in the authors' maps: floor there, but
+  // occupied. The cube's top (its centre's pixel holds no floor point), the floor between, and
+  // unseen space.
+  EXPECT_EQ(maps.overhead()(geometry.PositionToPixel({-0.049, 0.0})), ClassValue(ObjectClass::kFloor));
+  EXPECT_EQ(maps.overhead()(geometry.PositionToPixel({-0.049, 0.03})), ClassValue(ObjectClass::kFloor));
   EXPECT_EQ(maps.overhead()(geometry.PositionToPixel({0.0, 0.0})), 0.0f) << "the column hides what is behind it";
   EXPECT_EQ(maps.overhead()(geometry.PositionToPixel({-0.15, 0.1})), ClassValue(ObjectClass::kCube));
   EXPECT_EQ(maps.overhead()(geometry.PositionToPixel({-0.15, -0.05})), ClassValue(ObjectClass::kFloor));
@@ -54,6 +56,30 @@ TEST(OverheadMap, OneViewOfAKnownSceneHoldsTheRightClasses) {
   const Pixel nearest = cspace.NearestFree(blocked);
   EXPECT_TRUE(cspace.IsFree(nearest));
   EXPECT_EQ(nearest, (Pixel{blocked.row, blocked.col - 4})) << "straight away from the column face";
+}
+
+TEST(OverheadMap, APixelShowsTheClassOfTheLowestPointOfTheLatestViewThere) {
+  const MapGeometry geometry(1.0, 0.5);
+  OverheadMap maps(geometry);
+  std::vector<Pixel> newly_occupied;
+  // A cube's face and the floor in front of it in one map pixel, the floor's point between two of
+  // the face's: the lowest is what the authors' code writes last (points sorted by falling height).
+  const Vec2 where{0.102, 0.046};
+  CameraImage face_and_floor;
+  face_and_floor.points = {Vec3f{0.101f, 0.045f, 0.02f}, Vec3f{0.102f, 0.046f, 0.0f}, Vec3f{0.103f, 0.047f, 0.03f}};
+  face_and_floor.classes = {ObjectClass::kCube, ObjectClass::kFloor, ObjectClass::kCube};
+  for (const Vec3f& point : face_and_floor.points)
+    ASSERT_EQ(geometry.PositionToPixel({point.x, point.y}), geometry.PositionToPixel(where));
+  maps.Integrate(face_and_floor, newly_occupied);
+  EXPECT_EQ(maps.overhead()(geometry.PositionToPixel(where)), ClassValue(ObjectClass::kFloor));
+
+  // A later view overwrites the pixels it sees, whatever they held.
+  CameraImage cube_top;
+  cube_top.points = {Vec3f{0.102f, 0.046f, 0.044f}};
+  cube_top.classes = {ObjectClass::kCube};
+  maps.Integrate(cube_top, newly_occupied);
+  EXPECT_EQ(maps.overhead()(geometry.PositionToPixel(where)), ClassValue(ObjectClass::kCube));
+  EXPECT_TRUE(newly_occupied.empty()) << "no obstacle point was seen";
 }
 
 TEST(ConfigurationSpace, RoomMaskMatchesTheShrunkRoom) {
