@@ -369,23 +369,25 @@ class Environment::Impl {
       ++steps;
       pose = world_->RobotPose();
 
-      if (Distance(w[index - 1], pose.position()) > kMoveStep_m && world_->RobotTouchesObstacle()) {
-        collision = true;
-        distance_m += Distance(w[index - 1], pose.position());
-        break;
-      }
-      if (Distance(pose.position(), previous.position()) < kNotMovingThreshold_m &&
-          std::abs(HeadingDifference(previous.heading_rad, pose.heading_rad)) < kNotTurningThreshold_rad) {
-        distance_m += Distance(w[index - 1], pose.position());
-        completed_segments_m += Distance(w[index - 1], pose.position());
-        if (index == last) break;
-        ++index;
-      }
+      // As the authors' loop: a collision ends the action after the rest of this physics step's
+      // checks, so a robot that stopped at its waypoint in the step it touched an obstacle is
+      // credited with the segment, and the map is updated on the step's count.
+      const bool hit = Distance(w[index - 1], pose.position()) > kMoveStep_m && world_->RobotTouchesObstacle();
+      if (hit) collision = true;
+      const double segment_m = Distance(w[index - 1], pose.position());
+      const bool stopped =
+          Distance(pose.position(), previous.position()) < kNotMovingThreshold_m &&
+          std::abs(HeadingDifference(previous.heading_rad, pose.heading_rad)) < kNotTurningThreshold_rad;
+      if (stopped) completed_segments_m += segment_m;
+      if (stopped || hit) distance_m += segment_m;
+      const bool done = hit || (stopped && index == last);
+      if (stopped && index != last) ++index;
       if (steps > kActionPhysicsStepLimit) {  // the authors' count: the 801st step ends it
-        distance_m += Distance(w[index - 1], pose.position());
+        if (!done) distance_m += Distance(w[index - 1], pose.position());
         break;
       }
       if (steps % kMapUpdatePhysicsSteps == 0) Observe();
+      if (done) break;
     }
     physics_steps += steps;
   }

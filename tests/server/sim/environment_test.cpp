@@ -9,6 +9,8 @@
 #include <thread>
 
 #include "server/sim/constants.h"
+#include "server/sim/explicit_scene.h"
+#include "tests/server/sim/scenes.h"
 
 namespace sam::sim {
 namespace {
@@ -207,6 +209,22 @@ TEST(Environment, CollisionAndNonmovementPenalties) {
   EXPECT_TRUE(idle.info.nonmovement);
   EXPECT_FALSE(idle.info.collision);
   EXPECT_NEAR(idle.info.reward, -0.25, 1e-4);
+}
+
+TEST(Environment, ARobotThatStopsAtItsWaypointInTheStepItTouchesAWallIsCreditedTheSegment) {
+  // One of the authors' scenes (SmallEmpty, seed 0, its first action, the cubes left out): the robot
+  // drives 0.145 m towards the top wall and comes to rest at its waypoint in the physics step its
+  // contact with the wall begins. Their loop flags the collision and still runs that step's
+  // waypoint check, which credits the segment: their ministeps are 0.581.
+  Environment env(PresetConfig("SmallEmpty"));
+  const RoomLayout room = testing::EmptyRoom(Pose2{0.04256826088650125, 0.08006325395567622, 0.6456813153095001}, {});
+  env.ResetToScene(ExplicitScene{room.room_length_m, room.room_width_m, room.obstacles, room.robot_start, {}});
+  const StepInfo& info = env.Step(2732).info;
+  EXPECT_TRUE(info.collision);
+  EXPECT_NEAR(info.ministeps, 0.581, 0.001);
+  EXPECT_NEAR(info.ministeps * env.config().ministep_size, info.distance_m, 1e-12) << "the whole path, credited";
+  EXPECT_FALSE(info.nonmovement);
+  EXPECT_NEAR(info.reward, -env.config().collision_penalty, 1e-12);
 }
 
 TEST(Environment, HundredIdleStepsEndTheEpisode) {
