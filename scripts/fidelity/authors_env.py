@@ -18,7 +18,7 @@ the trajectory test: what a scene of poses leaves out). `task`: the state and re
 poses, so that the state and the plan depend only on the scene, which our side can load; then the
 action is played with the room's paper config. Each record has the scene, that fresh state, the
 step's reward, ministeps and cubes, every cube's partial-reward distance before and after as their
-step computed it, the poses of every view the step took (the maps' updates every 250 physics steps
+step computed it (and before, with their path's source and target swapped), the poses of every view the step took (the maps' updates every 250 physics steps
 and the final one), and the state after the step; the states go to --states as float32 arrays.
 
 The simulation is only observed: pybullet.stepSimulation and getContactPoints are wrapped to
@@ -367,6 +367,59 @@ def fresh_map_state(env):
     return env.get_state()
 
 
+def our_crop(global_map, robot_x_m, robot_y_m, heading_rad):
+    """A global map sampled as our LocalCrop samples it: crop pixel (i, j) takes the map pixel under
+    the robot-frame offset (x right = -0.5 + j/96, y forward = 0.5 - i/96); off the map 0."""
+    import numpy as np
+    size = 96
+    i, j = np.meshgrid(np.arange(size), np.arange(size), indexing='ij')
+    right, forward = -0.5 + j / size, 0.5 - i / size
+    c, s = math.cos(heading_rad), math.sin(heading_rad)
+    x = robot_x_m + right * s + forward * c
+    y = robot_y_m - right * c + forward * s
+    rows, cols = global_map.shape
+    row = np.floor(rows / 2 - y * size).astype(np.int64)
+    col = np.floor(cols / 2 + x * size).astype(np.int64)
+    inside = (row >= 0) & (col >= 0) & (row < rows) & (col < cols)
+    return np.where(inside, global_map[np.clip(row, 0, rows - 1), np.clip(col, 0, cols - 1)], 0).astype(np.float32)
+
+
+def our_crop_states(environment, env, channels):
+    """Two states made from their last view's maps, to tell apart where ours differs: their global maps
+    sampled with our crop, and the same with the overhead map rebuilt so that the highest point of
+    each pixel wins (their code writes the points sorted by falling height, so the lowest is written
+    last). Only the paper configs' channels (overhead, robot, the two shortest-path distances)."""
+    import numpy as np
+    unsupported = [c for c in channels if c not in ('overhead_map', 'robot', 'shortest_path_to_receptacle',
+                                                    'shortest_path_from_robot')]
+    if unsupported:
+        raise SystemExit(f'authors_env.py task: channels {unsupported} are not compared; use a paper config')
+    x, y, heading = env.robot_position[0], env.robot_position[1], env.robot_heading
+    points, seg = env._get_new_observation()
+    flat = np.concatenate((points, seg[:, :, np.newaxis]), axis=2).reshape(-1, 4)
+    flat = flat[np.argsort(flat[:, 2], kind='stable')]
+    pixel_i, pixel_j = environment.position_to_pixel_indices(flat[:, 0], flat[:, 1], env.global_overhead_map.shape)
+    highest = env._create_padded_room_zeros()
+    highest[pixel_i, pixel_j] = flat[:, 3]
+    global_maps = {'overhead_map': env.global_overhead_map}
+    if 'shortest_path_to_receptacle' in channels:
+        global_maps['shortest_path_to_receptacle'] = env._create_global_shortest_path_to_receptacle_map()
+    if 'shortest_path_from_robot' in channels:
+        global_maps['shortest_path_from_robot'] = env._create_global_shortest_path_map(env.robot_position)
+    cropped = []
+    for channel in channels:
+        if channel == 'robot':
+            cropped.append(env.robot_state_channel)
+            continue
+        local = our_crop(global_maps[channel], x, y, heading)
+        if channel != 'overhead_map':
+            local -= local.min()
+        cropped.append(local)
+    with_highest = list(cropped)
+    with_highest[channels.index('overhead_map')] = our_crop(highest, x, y, heading)
+    return np.stack(cropped, axis=2), np.stack(with_highest, axis=2)
+
+
 def run_task(args, out, yaml, p, environment, observer):
     import numpy as np
     rng = np.random.RandomState(args.seed)
@@ -379,10 +432,17 @@ def run_task(args, out, yaml, p, environment, observer):
             channels = authors_channel_names(env)
             for index in range(args.actions):
                 state_before = write_state(states_file, fresh_map_state(env))
+                their_maps_our_crop, highest_our_crop = our_crop_states(environment, env, channels)
+                variants = {'their_maps_our_crop_offset': write_state(states_file, their_maps_our_crop),
+                            'highest_point_our_crop_offset': write_state(states_file, highest_our_crop)}
                 start = scene(p, env)
                 # The robot pose their state and plan were computed from (their heading formula).
                 start['robot'] = recorder.view()['robot']
                 positions_before = {c[0]: (c[1], c[2]) for c in start['cubes']}
+                # Their distance with source and target swapped (the field from the receptacle, the path
+                # traced back from the cube, as ours measures it), to tell the direction from the rest.
+                reversed_distances = {str(c[0]): float(env._shortest_path_distance(env.receptacle_position, c[1:4]))
+                                      for c in start['cubes']}
                 action = int(rng.randint(env.get_action_space()))
                 recorder.begin()
                 record = step_record(p, env, observer, action)
@@ -402,7 +462,7 @@ def run_task(args, out, yaml, p, environment, observer):
                         target[str(matches[0])] = distance_m
                 record.update({
                     'env': args.env, 'layout': layout, 'index': index, 'scene': start, 'channels': channels,
-                    'state_before_offset': state_before,
+                    'state_before_offset': state_before, 'state_before_variants': variants,
                     'state_after_offset': write_state(states_file, env.get_state()),
                     # Their info's ministeps (their distance of the completed segments / ministep_size).
                     'ministeps': record['distance_m'] / env.ministep_size,
@@ -411,6 +471,7 @@ def run_task(args, out, yaml, p, environment, observer):
                     'views': views,
                     'cubes_final': [[i] + final_cubes[i] for i in sorted(final_cubes)],
                     'cube_distances_before_m': distances_before, 'cube_distances_after_m': distances_after,
+                    'cube_distances_receptacle_to_cube_m': reversed_distances,
                     'cubes_after': cube_poses(p, env)})
                 fidelity_records.check_step_record(record)
                 out.write(json.dumps(record) + '\n')

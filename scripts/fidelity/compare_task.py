@@ -21,6 +21,12 @@ with its paper config on both sides:
    given their outcome: from the scene again, every cube at their final pose (our distances, our
    receptacle and out-of-play tests, our penalties from their collision flag, completed distance and
    turn), and their step's views replayed at their poses (our maps, our state).
+3. Where the scene's state differs, from what: their side also writes their maps sampled with our
+   crop (ours samples the map under each pixel's robot-frame offset; theirs crops at the robot's
+   pixel and rotates with scipy), and those maps with the overhead map rebuilt so that the highest
+   point of each pixel wins (as ours does; their code writes the lowest last). The crop's share is
+   theirs against their maps with our crop; the maps' share (rendering, overhead rule, configuration
+   space) is their maps with our crop against ours.
 
 A pixel differs: in the overhead map and the robot channel, any difference of class; in a distance
 channel, by more than 0.01. Channels are matched by name (their order puts the distance to the
@@ -101,21 +107,28 @@ def compare_room(authors_records, authors_states, our_records, our_states):
     """Per channel the differing shares of each pair of states, and the reward differences."""
     by_key = {(r['layout'], r['index']): r for r in our_records}
     shares = {}  # (pair, channel) -> [share per state]
-    rewards = {key: Differences() for key in ('distance_before', 'distance_after', 'reward_own', 'reward_at_poses',
-                                              'ministeps_own')}
+    rewards = {key: Differences() for key in ('distance_before', 'distance_reversed', 'distance_after', 'reward_own',
+                                              'reward_at_poses', 'ministeps_own')}
     same_cubes = {'own': 0, 'at_poses': 0}
     same_nonmovement = 0
     for theirs in authors_records:
         ours = by_key[(theirs['layout'], theirs['index'])]
         name = case_name(theirs)
-        pairs = {
-            'scene': (theirs['state_before_offset'], ours['state_before_offset']),
-            'after_own': (theirs['state_after_offset'], ours['state_after_offset']),
-            'after_at_poses': (theirs['state_after_offset'], ours['at_authors_poses']['state_after_offset']),
+        variants = theirs['state_before_variants']
+        pairs = {  # label: (their side: which file, offset, channels), (our side: the same)
+            'scene': ('authors', theirs['state_before_offset'], 'ours', ours['state_before_offset']),
+            'crop_only': ('authors', theirs['state_before_offset'], 'authors', variants['their_maps_our_crop_offset']),
+            'maps_only': ('authors', variants['their_maps_our_crop_offset'], 'ours', ours['state_before_offset']),
+            'maps_highest': ('authors', variants['highest_point_our_crop_offset'], 'ours',
+                             ours['state_before_offset']),
+            'after_own': ('authors', theirs['state_after_offset'], 'ours', ours['state_after_offset']),
+            'after_at_poses': ('authors', theirs['state_after_offset'], 'ours',
+                               ours['at_authors_poses']['state_after_offset']),
         }
-        for pair, (their_offset, our_offset) in pairs.items():
-            their_state = read_state(authors_states, their_offset, theirs['channels'])
-            our_state = read_state(our_states, our_offset, ours['channels'])
+        sides = {'authors': (authors_states, theirs['channels']), 'ours': (our_states, ours['channels'])}
+        for pair, (first, first_offset, second, second_offset) in pairs.items():
+            their_state = read_state(sides[first][0], first_offset, sides[first][1])
+            our_state = read_state(sides[second][0], second_offset, sides[second][1])
             for channel, their_channel in their_state.items():
                 if channel not in our_state:
                     raise SystemExit(f'{name}: their channel {channel} is not among ours {ours["channels"]}')
@@ -123,6 +136,8 @@ def compare_room(authors_records, authors_states, our_records, our_states):
                     (differing_share(channel, their_channel, our_state[channel]), name))
         for cube, their_distance in theirs['cube_distances_before_m'].items():
             rewards['distance_before'].add(their_distance, ours['cube_distances_before_m'][cube], f'{name} cube {cube}')
+        for cube, their_distance in theirs.get('cube_distances_receptacle_to_cube_m', {}).items():
+            rewards['distance_reversed'].add(their_distance, ours['cube_distances_before_m'][cube], f'{name} cube {cube}')
         at_poses = ours['at_authors_poses']
         for cube, their_distance in theirs['cube_distances_after_m'].items():
             if cube in at_poses['cube_distances_after_m']:
@@ -139,9 +154,13 @@ def compare_room(authors_records, authors_states, our_records, our_states):
 
 
 PAIRS = [('scene', 'the scene, a new map (one view), the same poses'),
+         ('crop_only', 'the scene: theirs against their maps sampled by our crop'),
+         ('maps_only', 'the scene: their maps sampled by our crop against ours'),
+         ('maps_highest', 'the scene: the same, their overhead map with the highest point winning'),
          ('after_at_poses', 'after the action, ours at their poses (their views replayed)'),
          ('after_own', 'after the action, each side its own physics')]
 REWARD_ROWS = [('distance_before', 'partial-reward distance of each cube, the scene (m)'),
+               ('distance_reversed', 'the same, their path traced from the receptacle as ours is (m)'),
                ('distance_after', 'partial-reward distance of each cube at their final pose (m)'),
                ('reward_at_poses', 'step reward, ours at their poses'),
                ('reward_own', 'step reward, each side its own physics'),
