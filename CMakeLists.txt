@@ -49,6 +49,24 @@ find_package(Threads REQUIRED)
 # Bullet in double precision, as pybullet is built (Debian ships both; see docs/SIMULATION.md).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET_FLOAT64 REQUIRED IMPORTED_TARGET bullet-float64)
+# The physics extensions (server/sim/physics/) mirror Bullet 3.24's solver code line by line and
+# are bit for bit Bullet's only against it: another Bullet needs the upgrade in docs/BULLET.md.
+set(SAM_BULLET_VERSION 3.24)
+if(NOT BULLET_FLOAT64_VERSION VERSION_EQUAL SAM_BULLET_VERSION)
+  message(FATAL_ERROR "pkg-config's bullet-float64 is Bullet ${BULLET_FLOAT64_VERSION} (${BULLET_FLOAT64_INCLUDEDIR}); "
+                      "sam needs Bullet ${SAM_BULLET_VERSION} (Debian 12: libbullet-dev), whose solver code "
+                      "server/sim/physics/ mirrors. Another version: docs/BULLET.md, \"Upgrading Bullet\".")
+endif()
+find_file(SAM_BULLET_SCALAR_HEADER LinearMath/btScalar.h PATHS ${BULLET_FLOAT64_INCLUDE_DIRS} NO_DEFAULT_PATH NO_CACHE)
+file(STRINGS "${SAM_BULLET_SCALAR_HEADER}" sam_bullet_header_version REGEX "^#define BT_BULLET_VERSION [0-9]+")
+string(REGEX REPLACE "^#define BT_BULLET_VERSION ([0-9]+).*" "\\1" sam_bullet_header_version "${sam_bullet_header_version}")
+string(REPLACE "." "" sam_bullet_wanted_header_version "${SAM_BULLET_VERSION}")
+if(NOT sam_bullet_header_version STREQUAL sam_bullet_wanted_header_version)
+  message(FATAL_ERROR "${SAM_BULLET_SCALAR_HEADER} says BT_BULLET_VERSION '${sam_bullet_header_version}', though "
+                      "pkg-config's bullet-float64 is ${BULLET_FLOAT64_VERSION}; sam needs Bullet "
+                      "${SAM_BULLET_VERSION}'s headers (${sam_bullet_wanted_header_version}). Another version: "
+                      "docs/BULLET.md, \"Upgrading Bullet\".")
+endif()
 find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)

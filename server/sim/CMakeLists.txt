@@ -9,18 +9,19 @@ add_library(sam_sim
   actions.cpp
   camera.cpp
   configuration_space.cpp
-  drive_constraint.cpp
   egl_context.cpp
   environment.cpp
   explicit_scene.cpp
   layout.cpp
   local_crop.cpp
-  multibody_contact_rows.cpp
-  multibody_row_solver.cpp
   overhead_map.cpp
   path_simplification.cpp
+  physics/contact_islands.cpp
+  physics/drive_constraint.cpp
+  physics/multibody_contact_rows.cpp
+  physics/multibody_row_solver.cpp
+  physics/rigid_multibody_response.cpp
   rewards.cpp
-  rigid_multibody_response.cpp
   step_bookkeeping.cpp
   shortest_path_field.cpp
   state.cpp
@@ -35,4 +36,4 @@ set_target_properties(sam_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # count or of aliasing; the dot products' sums keep their order (in-order reductions), so the bits
 # are the same (every golden hash holds). 7-8% less CPU for the same recorded actions
 # (docs/BENCHMARKS.md, compare_builds.py).
-set_source_files_properties(multibody_row_solver.cpp PROPERTIES COMPILE_OPTIONS "-O3")
+set_source_files_properties(physics/multibody_row_solver.cpp PROPERTIES COMPILE_OPTIONS "-O3")

@@ -2,7 +2,7 @@
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
-#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyFixedConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <btBulletDynamicsCommon.h>
 
@@ -10,12 +10,14 @@
 #include <cmath>
 #include <mutex>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 
 #include "server/sim/constants.h"
-#include "server/sim/drive_constraint.h"
 #include "server/sim/environment.h"
-#include "server/sim/multibody_row_solver.h"
+#include "server/sim/physics/contact_islands.h"
+#include "server/sim/physics/drive_constraint.h"
+#include "server/sim/physics/multibody_row_solver.h"
 
 // The broadphase's AABB padding, a process-wide Bullet global; pybullet sets it to 0 at reset.
 extern btScalar gDbvtMargin;
@@ -83,45 +85,30 @@ void UsePybulletSolverSettings(btMultiBodyDynamicsWorld& world) {
   world.setForceUpdateAllAabbs(false);
 }
 
-// Bullet joins two bodies into one simulation island when their bounding boxes overlap, so a
-// resting cube near the robot stays awake and costs 50 solver iterations every physics step.
-// Here only bodies with contact points between them share an island (the solver's constraints
-// are the same either way), so resting cubes sleep until something touches them.
-class ContactIslands final : public btSimulationIslandManager {
- public:
-  void updateActivationState(btCollisionWorld* collision_world, btDispatcher* dispatcher) override {
-    btCollisionObjectArray& objects = collision_world->getCollisionObjectArray();
-    int index = 0;
-    for (int i = 0; i < objects.size(); ++i) {
-      btCollisionObject* object = objects[i];
-      if (!object->isStaticOrKinematicObject()) object->setIslandTag(index++);
-      object->setCompanionId(-1);
-      object->setHitFraction(1);
-    }
-    initUnionFind(index);
-    for (int m = 0; m < dispatcher->getNumManifolds(); ++m) {
-      const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
-      if (manifold->getNumContacts() == 0) continue;
-      const btCollisionObject* a = manifold->getBody0();
-      const btCollisionObject* b = manifold->getBody1();
-      if (a->mergesSimulationIslands() && b->mergesSimulationIslands()) {
-        getUnionFind().unite(a->getIslandTag(), b->getIslandTag());
-      }
-    }
+std::unique_ptr<btMultiBodyConstraintSolver> MakeSolver(physics::SolverChoice choice) {
+  using physics::MultiBodyRowSolver;
+  switch (choice) {
+    case physics::SolverChoice::kExtensions:
+      return std::make_unique<MultiBodyRowSolver>(MultiBodyRowSolver::ConeClip::kSumOverMagnitude);
+    case physics::SolverChoice::kExtensionsWithBulletArithmetic:
+      return std::make_unique<MultiBodyRowSolver>(MultiBodyRowSolver::ConeClip::kAtan2);
+    case physics::SolverChoice::kBullet: return std::make_unique<btMultiBodyConstraintSolver>();
   }
-};
+  throw std::invalid_argument("World: solver choice " + std::to_string(static_cast<int>(choice)) +
+                              " is none of kExtensions, kExtensionsWithBulletArithmetic, kBullet");
+}
 
-class MultiBodyWorld final : public btMultiBodyDynamicsWorld {
- public:
-  MultiBodyWorld(btDispatcher* dispatcher, btBroadphaseInterface* broadphase, btMultiBodyConstraintSolver* solver,
-                 btCollisionConfiguration* configuration)
-      : btMultiBodyDynamicsWorld(dispatcher, broadphase, solver, configuration) {
-    // Replaced the way btDiscreteDynamicsWorld allocates (and, owning it, frees) its manager.
-    m_islandManager->~btSimulationIslandManager();
-    btAlignedFree(m_islandManager);
-    m_islandManager = new (btAlignedAlloc(sizeof(ContactIslands), 16)) ContactIslands();
+// A fixed constraint from `body`'s base to the world at the identity.
+std::unique_ptr<btMultiBodyFixedConstraint> MakeDrive(physics::SolverChoice choice, btMultiBody* body) {
+  btMatrix3x3 identity;
+  identity.setIdentity();
+  const btVector3 origin(0, 0, 0);
+  if (choice == physics::SolverChoice::kBullet) {
+    return std::make_unique<btMultiBodyFixedConstraint>(body, -1, static_cast<btRigidBody*>(nullptr), origin, origin,
+                                                        identity, identity);
   }
-};
+  return std::make_unique<physics::DriveConstraint>(body, -1, origin, origin, identity, identity);
+}
 
 }  // namespace
 
@@ -130,8 +117,9 @@ struct World::Bodies {
   btCollisionDispatcher dispatcher{&collision_configuration};
   btHashedOverlappingPairCache pair_cache;
   btDbvtBroadphase broadphase{&pair_cache};
-  MultiBodyRowSolver solver;
-  MultiBodyWorld world{&dispatcher, &broadphase, &solver, &collision_configuration};
+  physics::SolverChoice solver_choice;
+  std::unique_ptr<btMultiBodyConstraintSolver> solver = MakeSolver(solver_choice);
+  physics::MultiBodyWorldWithContactIslands world{&dispatcher, &broadphase, solver.get(), &collision_configuration};
 
   double room_length_m = 0.0;
   double room_width_m = 0.0;
@@ -141,9 +129,9 @@ struct World::Bodies {
   std::vector<btMultiBody*> cubes;
   std::vector<bool> cube_removed;
   btMultiBody* robot = nullptr;
-  std::unique_ptr<DriveConstraint> drive;
+  std::unique_ptr<btMultiBodyFixedConstraint> drive;
 
-  Bodies() { broadphase.setVelocityPrediction(0); }
+  explicit Bodies(physics::SolverChoice choice) : solver_choice(choice) { broadphase.setVelocityPrediction(0); }
 
   ~Bodies() {
     if (drive) world.removeMultiBodyConstraint(drive.get());
@@ -238,7 +226,7 @@ struct World::Bodies {
   }
 };
 
-World::World(const RoomLayout& layout) : bodies_(std::make_unique<Bodies>()) {
+World::World(const RoomLayout& layout, physics::SolverChoice solver) : bodies_(std::make_unique<Bodies>(solver)) {
   ConfigureBulletOnce();
   Bodies& b = *bodies_;
   b.room_length_m = layout.room_length_m;
@@ -337,10 +325,7 @@ World::World(const RoomLayout& layout) : bodies_(std::make_unique<Bodies>()) {
   b.multibodies.push_back(std::move(robot));
 
   // The drive: a fixed constraint from the robot's base to the world.
-  btMatrix3x3 identity_basis;
-  identity_basis.setIdentity();
-  b.drive = std::make_unique<DriveConstraint>(b.robot, -1, btVector3(0, 0, 0), btVector3(0, 0, 0), identity_basis,
-                                              identity_basis);
+  b.drive = MakeDrive(b.solver_choice, b.robot);
   b.world.addMultiBodyConstraint(b.drive.get());
   b.AimDrive(start, 0, kRobotDriveForce_N);
 }

@@ -10,6 +10,7 @@
 
 #include "server/sim/geometry.h"
 #include "server/sim/layout.h"
+#include "server/sim/physics/solver_choice.h"
 #include "server/sim/random.h"
 
 namespace sam::sim {
@@ -21,7 +22,9 @@ struct BodyPose3 {
 
 class World {
  public:
-  explicit World(const RoomLayout& layout);
+  // `solver` picks the code that solves each physics step (physics/solver_choice.h); every
+  // environment uses the default, tests compare it with stock Bullet.
+  explicit World(const RoomLayout& layout, physics::SolverChoice solver = physics::SolverChoice::kExtensions);
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;

@@ -1,4 +1,4 @@
-#include "server/sim/multibody_row_solver.h"
+#include "server/sim/physics/multibody_row_solver.h"
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
@@ -11,9 +11,9 @@
 #include <memory>
 #include <vector>
 
-#include "tests/server/sim/bullet_test_scene.h"
+#include "tests/server/sim/physics/bullet_test_scene.h"
 
-namespace sam::sim {
+namespace sam::sim::physics {
 namespace {
 
 constexpr double kTimeStep_s = kTestTimeStep_s;
@@ -114,8 +114,8 @@ class PushedCubes {
 std::unique_ptr<PushedCubes<MultiBodyRowSolver>> PushAsBullet(double cube_rolling_friction, int extra_solver_mode = 0) {
   PushedCubes<btMultiBodyConstraintSolver> bullet(cube_rolling_friction, extra_solver_mode);
   auto ours = std::make_unique<PushedCubes<MultiBodyRowSolver>>(cube_rolling_friction, extra_solver_mode,
-                                                                MultiBodyRowSolver::ConeClip::kBulletsTrigonometry,
-                                                                MultiBodyRowSolver::ContactSetup::kRigidMultiBodies);
+                                                                MultiBodyRowSolver::ConeClip::kAtan2,
+                                                                MultiBodyRowSolver::ContactSetup::kRigidResponse);
   auto same = [](const btMultiBody& a, const btMultiBody& b) {
     return a.getBasePos() == b.getBasePos() && a.getBaseVel() == b.getBaseVel() &&
            a.getBaseOmega() == b.getBaseOmega() && a.getWorldToBaseRot() == b.getWorldToBaseRot();
@@ -162,8 +162,8 @@ TEST(MultiBodyRowSolver, AManifoldItDoesNotCoverIsSetUpByBullet) {
 }
 
 TEST(MultiBodyRowSolver, WithBulletsContactSetupEveryManifoldGoesToBullet) {
-  PushedCubes<MultiBodyRowSolver> ours(0.0, 0, MultiBodyRowSolver::ConeClip::kBulletsTrigonometry,
-                                       MultiBodyRowSolver::ContactSetup::kBullets);
+  PushedCubes<MultiBodyRowSolver> ours(0.0, 0, MultiBodyRowSolver::ConeClip::kAtan2,
+                                       MultiBodyRowSolver::ContactSetup::kBullet);
   for (int step = 0; step < 10; ++step) ours.Step();
   EXPECT_EQ(ours.solver().rigid_manifolds_set_up(), 0);
   EXPECT_GT(ours.solver().bullet_manifolds_set_up(), 10);
@@ -183,7 +183,7 @@ TEST(MultiBodyRowSolver, TheWorldUsesTwoFrictionDirectionsWithTheImplicitCone) {
 
 TEST(MultiBodyRowSolver, WithBulletsTrigonometryItIsBulletsSolverBitForBit) {
   SlidingCubes<btMultiBodyConstraintSolver> bullet(1.0);
-  SlidingCubes<MultiBodyRowSolver> ours(1.0, MultiBodyRowSolver::ConeClip::kBulletsTrigonometry);
+  SlidingCubes<MultiBodyRowSolver> ours(1.0, MultiBodyRowSolver::ConeClip::kAtan2);
   for (int step = 0; step < 240; ++step) {
     bullet.Step();
     ours.Step();
@@ -241,4 +241,4 @@ TEST(MultiBodyRowSolver, ASlidingCubeSlowsAtTheFrictionConesLimit) {
 }
 
 }  // namespace
-}  // namespace sam::sim
+}  // namespace sam::sim::physics

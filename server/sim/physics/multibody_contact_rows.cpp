@@ -1,28 +1,23 @@
-// MultiBodyRowSolver's contact setup: Bullet 3.24's convertMultiBodyContact,
-// setupMultiBodyContactConstraint and addMultiBodyFrictionConstraint for a manifold between two
-// multibodies that RigidMultiBodyResponse covers, the same rows in the same order with the same
-// arithmetic, under the solver settings a room uses (no articulated warm-starting, no cached
-// friction directions, no rolling, spinning or anisotropic friction). Anything else goes to Bullet.
-#include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
+#include "server/sim/physics/multibody_contact_rows.h"
+
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
-#include "server/sim/multibody_row_solver.h"
+#include "server/sim/physics/row_dot.h"
 
-namespace sam::sim {
+namespace sam::sim::physics {
 namespace {
 
 constexpr int kSettingsNotCovered = SOLVER_USE_ARTICULATED_WARMSTARTING | SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
 
+// btSequentialImpulseConstraintSolver::restitutionCurve (protected there).
+btScalar RestitutionCurve(btScalar relative_velocity, btScalar restitution, btScalar velocity_threshold) {
+  if (btFabs(relative_velocity) < velocity_threshold) return 0.;
+  return restitution * -relative_velocity;
+}
+
 }  // namespace
 
-struct MultiBodyRowSolver::ManifoldEnds {
-  const RigidMultiBodyResponse* a;
-  int link_a;
-  const RigidMultiBodyResponse* b;
-  int link_b;
-};
-
-const RigidMultiBodyResponse* MultiBodyRowSolver::ResponseOf(btMultiBody& body) {
+const RigidMultiBodyResponse* MultiBodyContactRows::ResponseOf(btMultiBody& body) {
   for (const RigidMultiBodyResponse& response : responses_) {
     if (&response.body() == &body) return &response;
   }
@@ -30,7 +25,7 @@ const RigidMultiBodyResponse* MultiBodyRowSolver::ResponseOf(btMultiBody& body) 
   return &responses_.emplace_back(body);
 }
 
-bool MultiBodyRowSolver::CoversManifold(const btPersistentManifold& manifold, const btContactSolverInfo& info) {
+bool MultiBodyContactRows::Covers(const btPersistentManifold& manifold, const btContactSolverInfo& info) {
   if ((info.m_solverMode & kSettingsNotCovered) != 0) return false;
   const btMultiBodyLinkCollider* collider_a = btMultiBodyLinkCollider::upcast(manifold.getBody0());
   const btMultiBodyLinkCollider* collider_b = btMultiBodyLinkCollider::upcast(manifold.getBody1());
@@ -44,33 +39,7 @@ bool MultiBodyRowSolver::CoversManifold(const btPersistentManifold& manifold, co
   return true;
 }
 
-void MultiBodyRowSolver::convertContacts(btPersistentManifold** manifolds, int num_manifolds,
-                                         const btContactSolverInfo& info) {
-  if (contact_setup_ == ContactSetup::kBullets) {
-    bullet_manifolds_set_up_ += num_manifolds;
-    btMultiBodyConstraintSolver::convertContacts(manifolds, num_manifolds, info);
-    return;
-  }
-  responses_.clear();
-  for (int i = 0; i < num_manifolds; ++i) {
-    btPersistentManifold* manifold = manifolds[i];
-    if (btMultiBodyLinkCollider::upcast(manifold->getBody0()) == nullptr &&
-        btMultiBodyLinkCollider::upcast(manifold->getBody1()) == nullptr) {
-      ++bullet_manifolds_set_up_;
-      convertContact(manifold, info);
-    } else if (CoversManifold(*manifold, info)) {
-      ++rigid_manifolds_set_up_;
-      ConvertRigidContact(*manifold, info);
-    } else {
-      ++bullet_manifolds_set_up_;
-      convertMultiBodyContact(manifold, info);
-    }
-  }
-  // The joint and drive rows, and their warm start, after the contacts, as Bullet does.
-  btMultiBodyConstraintSolver::convertContacts(nullptr, 0, info);
-}
-
-void MultiBodyRowSolver::ConvertRigidContact(btPersistentManifold& manifold, const btContactSolverInfo& info) {
+void MultiBodyContactRows::SetUp(btPersistentManifold& manifold, const btContactSolverInfo& info) {
   const btMultiBodyLinkCollider* collider_a = btMultiBodyLinkCollider::upcast(manifold.getBody0());
   const btMultiBodyLinkCollider* collider_b = btMultiBodyLinkCollider::upcast(manifold.getBody1());
   const ManifoldEnds ends{ResponseOf(*collider_a->m_multiBody), collider_a->m_link,
@@ -85,19 +54,19 @@ void MultiBodyRowSolver::ConvertRigidContact(btPersistentManifold& manifold, con
       continue;
     }
     btScalar relaxation = 0;
-    const int normal_row = m_multiBodyNormalContactConstraints.size();
-    btMultiBodySolverConstraint& row = NewContactRow(m_multiBodyNormalContactConstraints, ends, point);
-    SetUpContactRow(row, ends, point.m_normalWorldOnB, point, info, relaxation, /*is_friction=*/false);
-    row.m_frictionIndex = m_multiBodyFrictionContactConstraints.size();
+    const int normal_row = normal_rows_.size();
+    btMultiBodySolverConstraint& row = NewRow(normal_rows_, ends, point);
+    SetUpRow(row, ends, point.m_normalWorldOnB, point, info, relaxation, /*is_friction=*/false);
+    row.m_frictionIndex = friction_rows_.size();
 
     btPlaneSpace1(point.m_normalWorldOnB, point.m_lateralFrictionDir1, point.m_lateralFrictionDir2);
     point.m_lateralFrictionDir1.normalize();
     point.m_lateralFrictionDir2.normalize();
     const btVector3* directions[2] = {&point.m_lateralFrictionDir1, &point.m_lateralFrictionDir2};
     for (int d = 0; d < (two_directions ? 2 : 1); ++d) {
-      btMultiBodySolverConstraint& friction = NewContactRow(m_multiBodyFrictionContactConstraints, ends, point);
+      btMultiBodySolverConstraint& friction = NewRow(friction_rows_, ends, point);
       friction.m_frictionIndex = normal_row;
-      SetUpContactRow(friction, ends, *directions[d], point, info, relaxation, /*is_friction=*/true);
+      SetUpRow(friction, ends, *directions[d], point, info, relaxation, /*is_friction=*/true);
     }
     if (two_directions && (info.m_solverMode & SOLVER_DISABLE_VELOCITY_DEPENDENT_FRICTION_DIRECTION) != 0) {
       point.m_contactPointFlags |= BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
@@ -105,8 +74,8 @@ void MultiBodyRowSolver::ConvertRigidContact(btPersistentManifold& manifold, con
   }
 }
 
-btMultiBodySolverConstraint& MultiBodyRowSolver::NewContactRow(btMultiBodyConstraintArray& rows,
-                                                               const ManifoldEnds& ends, btManifoldPoint& point) {
+btMultiBodySolverConstraint& MultiBodyContactRows::NewRow(btMultiBodyConstraintArray& rows, const ManifoldEnds& ends,
+                                                          btManifoldPoint& point) {
   btMultiBodySolverConstraint& row = rows.expandNonInitializing();
   row.m_orgConstraint = nullptr;
   row.m_orgDofIndex = -1;
@@ -120,9 +89,9 @@ btMultiBodySolverConstraint& MultiBodyRowSolver::NewContactRow(btMultiBodyConstr
   return row;
 }
 
-void MultiBodyRowSolver::SetUpContactRow(btMultiBodySolverConstraint& row, const ManifoldEnds& ends,
-                                         const btVector3& normal, btManifoldPoint& point,
-                                         const btContactSolverInfo& info, btScalar& relaxation, bool is_friction) {
+void MultiBodyContactRows::SetUpRow(btMultiBodySolverConstraint& row, const ManifoldEnds& ends, const btVector3& normal,
+                                    btManifoldPoint& point, const btContactSolverInfo& info, btScalar& relaxation,
+                                    bool is_friction) {
   relaxation = info.m_sor;
   const btScalar inverse_time_step = btScalar(1) / info.m_timeStep;
 
@@ -148,12 +117,12 @@ void MultiBodyRowSolver::SetUpContactRow(btMultiBodySolverConstraint& row, const
   cfm *= inverse_time_step;
 
   const btVector3 lever_a = point.getPositionWorldOnA() - ends.a->LinkOrigin(row.m_linkA);
-  ends.a->AddRowEnd(m_data, point.getPositionWorldOnA(), btVector3(0, 0, 0), normal, row.m_deltaVelAindex,
+  ends.a->AddRowEnd(data_, point.getPositionWorldOnA(), btVector3(0, 0, 0), normal, row.m_deltaVelAindex,
                     row.m_jacAindex);
   row.m_relpos1CrossNormal = lever_a.cross(normal);
   row.m_contactNormal1 = normal;
   const btVector3 lever_b = point.getPositionWorldOnB() - ends.b->LinkOrigin(row.m_linkB);
-  ends.b->AddRowEnd(m_data, point.getPositionWorldOnB(), btVector3(0, 0, 0), -normal, row.m_deltaVelBindex,
+  ends.b->AddRowEnd(data_, point.getPositionWorldOnB(), btVector3(0, 0, 0), -normal, row.m_deltaVelBindex,
                     row.m_jacBindex);
   row.m_relpos2CrossNormal = -lever_b.cross(normal);
   row.m_contactNormal2 = -normal;
@@ -162,12 +131,12 @@ void MultiBodyRowSolver::SetUpContactRow(btMultiBodySolverConstraint& row, const
   const btMultiBody& body_b = ends.b->body();
   const int coordinates_a = body_a.getNumDofs() + 6;
   const int coordinates_b = body_b.getNumDofs() + 6;
-  const btScalar* jacobian_a = &m_data.m_jacobians[row.m_jacAindex];
-  const btScalar* jacobian_b = &m_data.m_jacobians[row.m_jacBindex];
+  const btScalar* jacobian_a = &data_.m_jacobians[row.m_jacAindex];
+  const btScalar* jacobian_b = &data_.m_jacobians[row.m_jacBindex];
   const btScalar denominator_a =
-      RowDot(jacobian_a, &m_data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex], coordinates_a);
+      RowDot(jacobian_a, &data_.m_deltaVelocitiesUnitImpulse[row.m_jacAindex], coordinates_a);
   const btScalar denominator_b =
-      RowDot(jacobian_b, &m_data.m_deltaVelocitiesUnitImpulse[row.m_jacBindex], coordinates_b);
+      RowDot(jacobian_b, &data_.m_deltaVelocitiesUnitImpulse[row.m_jacBindex], coordinates_b);
   const btScalar denominator = denominator_a + denominator_b + cfm;
   // A singular (redundant) row is switched off.
   row.m_jacDiagABInv = denominator > SIMD_EPSILON ? relaxation / denominator : btScalar(0);
@@ -186,7 +155,7 @@ void MultiBodyRowSolver::SetUpContactRow(btMultiBodySolverConstraint& row, const
   row.m_friction = point.m_combinedFriction;
   btScalar restitution = 0;
   if (!is_friction) {
-    restitution = restitutionCurve(relative_velocity, point.m_combinedRestitution, info.m_restitutionVelocityThreshold);
+    restitution = RestitutionCurve(relative_velocity, point.m_combinedRestitution, info.m_restitutionVelocityThreshold);
     if (restitution <= btScalar(0)) restitution = 0;
   }
 
@@ -215,4 +184,4 @@ void MultiBodyRowSolver::SetUpContactRow(btMultiBodySolverConstraint& row, const
   row.m_appliedPushImpulse = 0;
 }
 
-}  // namespace sam::sim
+}  // namespace sam::sim::physics

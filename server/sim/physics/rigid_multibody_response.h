@@ -5,7 +5,7 @@
 // the latter inverts the spatial inertia every time (two 3x3 inverses and five 3x3 products),
 // though it is the same for the whole step. This class does the same arithmetic in the same order,
 // on Bullet's own inline vector types, with the inverse's blocks computed once: the same bits
-// (tests/server/sim/rigid_multibody_response_test.cpp), at a fraction of the cost.
+// (tests/server/sim/physics/rigid_multibody_response_test.cpp), at a fraction of the cost.
 #pragma once
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
@@ -14,15 +14,7 @@
 
 #include <vector>
 
-namespace sam::sim {
-
-// The sum of a[i] * b[i] over a row's n entries, from +0 in index order, as Bullet sums a row's
-// dot products (no reassociation: the same bits).
-inline btScalar RowDot(const btScalar* a, const btScalar* b, int n) {
-  btScalar sum = 0;
-  for (int i = 0; i < n; ++i) sum += a[i] * b[i];
-  return sum;
-}
+namespace sam::sim::physics {
 
 class RigidMultiBodyResponse {
  public:
@@ -75,4 +67,4 @@ class RigidMultiBodyResponse {
   btMatrix3x3 inverse_lower_right_;
 };
 
-}  // namespace sam::sim
+}  // namespace sam::sim::physics

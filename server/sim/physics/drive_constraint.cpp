@@ -1,4 +1,4 @@
-#include "server/sim/drive_constraint.h"
+#include "server/sim/physics/drive_constraint.h"
 
 #include <BulletDynamics/ConstraintSolver/btGeneric6DofSpring2Constraint.h>
 #include <BulletDynamics/ConstraintSolver/btSolverBody.h>
@@ -6,7 +6,9 @@
 
 #include <optional>
 
-namespace sam::sim {
+#include "server/sim/physics/row_dot.h"
+
+namespace sam::sim::physics {
 
 DriveConstraint::DriveConstraint(btMultiBody* body, int link, const btVector3& pivot_in_body,
                                  const btVector3& pivot_in_world, const btMatrix3x3& frame_in_body,
@@ -116,4 +118,4 @@ void DriveConstraint::FillRow(btMultiBodySolverConstraint& row, btMultiBodyJacob
   row.m_upperLimit = m_maxAppliedImpulse;
 }
 
-}  // namespace sam::sim
+}  // namespace sam::sim::physics

@@ -12,7 +12,7 @@
 #include <memory>
 #include <vector>
 
-namespace sam::sim {
+namespace sam::sim::physics {
 
 inline constexpr double kTestTimeStep_s = 1.0 / 240;
 inline constexpr double kTestGravity_mps2 = 9.8;
@@ -128,4 +128,4 @@ class BulletTestScene {
   std::vector<btMultiBodyConstraint*> constraints_;
 };
 
-}  // namespace sam::sim
+}  // namespace sam::sim::physics

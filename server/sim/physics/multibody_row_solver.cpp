@@ -1,10 +1,20 @@
-#include "server/sim/multibody_row_solver.h"
+#include "server/sim/physics/multibody_row_solver.h"
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
 #include <cmath>
 
-namespace sam::sim {
+#include "server/sim/physics/row_dot.h"
+
+// The solver keeps a multibody's own velocity change in step with its copy (ApplyImpulse,
+// solveGroupCacheFriendlyIterations) because Bullet does, and Bullet's write-back relies on it.
+#ifndef DIRECTLY_UPDATE_VELOCITY_DURING_SOLVER_ITERATIONS
+#error \
+    "btMultiBodyConstraintSolver.h no longer defines DIRECTLY_UPDATE_VELOCITY_DURING_SOLVER_ITERATIONS: Bullet's write-back changed (docs/BULLET.md)"
+#endif
+
+namespace sam::sim::physics {
 namespace {
 
 inline void AddScaled(btScalar* target, const btScalar* direction, btScalar scale, int n) {
@@ -84,8 +94,9 @@ inline MultiBodyRowSolver::RowSide MultiBodyRowSolver::SideB(const btMultiBodySo
     if (Immovable(side.multibody)) return;
     const btScalar* unit_response = &m_data.m_deltaVelocitiesUnitImpulse[side.jacobian_index];
     AddScaled(&m_data.m_deltaVelocities[side.velocity_index], unit_response, impulse, DofsOf(side.multibody));
-    // Bullet is built with DIRECTLY_UPDATE_VELOCITY_DURING_SOLVER_ITERATIONS: the multibody's own
-    // velocity change is kept up to date with the solver's copy, here or after the iterations.
+    // As Bullet with DIRECTLY_UPDATE_VELOCITY_DURING_SOLVER_ITERATIONS (its header defines it): the
+    // multibody's own velocity change is kept up to date with the solver's copy, here or after the
+    // iterations.
     if (!defer_body_velocity_changes_) side.multibody->applyDeltaVeeMultiDof2(unit_response, impulse);
   } else if (side.solver_body >= 0) {
     btSolverBody& body = m_tmpSolverBodyPool[side.solver_body];
@@ -136,7 +147,7 @@ inline btScalar MultiBodyRowSolver::ResolveFrictionPair(const btMultiBodySolverC
     // sin(atan2(first, second)) and cos(...); the quotients below are the same numbers to a
     // rounding, at a fraction of the cost (atan2 of (0, 0) is 0: sine 0, cosine 1).
     btScalar sine = 0, cosine = 1;
-    if (cone_clip_ == ConeClip::kBulletsTrigonometry) {
+    if (cone_clip_ == ConeClip::kAtan2) {
       const btScalar angle = std::atan2(sum_first, sum_second);
       sine = std::sin(angle);
       cosine = std::cos(angle);
@@ -177,6 +188,32 @@ void MultiBodyRowSolver::CollectRowBodies() {
       collect((*rows)[j].m_multiBodyB);
     }
   }
+}
+
+void MultiBodyRowSolver::convertContacts(btPersistentManifold** manifolds, int num_manifolds,
+                                         const btContactSolverInfo& info) {
+  if (contact_setup_ == ContactSetup::kBullet) {
+    bullet_manifolds_set_up_ += num_manifolds;
+    btMultiBodyConstraintSolver::convertContacts(manifolds, num_manifolds, info);
+    return;
+  }
+  contact_rows_.StartIsland();
+  for (int i = 0; i < num_manifolds; ++i) {
+    btPersistentManifold* manifold = manifolds[i];
+    if (btMultiBodyLinkCollider::upcast(manifold->getBody0()) == nullptr &&
+        btMultiBodyLinkCollider::upcast(manifold->getBody1()) == nullptr) {
+      ++bullet_manifolds_set_up_;
+      convertContact(manifold, info);
+    } else if (contact_rows_.Covers(*manifold, info)) {
+      ++rigid_manifolds_set_up_;
+      contact_rows_.SetUp(*manifold, info);
+    } else {
+      ++bullet_manifolds_set_up_;
+      convertMultiBodyContact(manifold, info);
+    }
+  }
+  // The joint and drive rows, and their warm start, after the contacts, as Bullet does.
+  btMultiBodyConstraintSolver::convertContacts(nullptr, 0, info);
 }
 
 btScalar MultiBodyRowSolver::solveGroupCacheFriendlyIterations(btCollisionObject** bodies, int num_bodies,
@@ -295,4 +332,4 @@ btScalar MultiBodyRowSolver::solveSingleIteration(int iteration, btCollisionObje
   return residual_sq;
 }
 
-}  // namespace sam::sim
+}  // namespace sam::sim::physics

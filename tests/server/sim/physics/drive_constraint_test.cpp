@@ -1,4 +1,4 @@
-#include "server/sim/drive_constraint.h"
+#include "server/sim/physics/drive_constraint.h"
 
 #include <gtest/gtest.h>
 
@@ -7,9 +7,9 @@
 #include <memory>
 #include <type_traits>
 
-#include "tests/server/sim/bullet_test_scene.h"
+#include "tests/server/sim/physics/bullet_test_scene.h"
 
-namespace sam::sim {
+namespace sam::sim::physics {
 namespace {
 
 btMatrix3x3 YawBasis(double yaw_rad) { return btMatrix3x3(btQuaternion(btVector3(0, 0, 1), yaw_rad)); }
@@ -104,4 +104,4 @@ TEST(DriveConstraint, ABodyRigidMultiBodyResponseDoesNotCoverGetsBulletsRows) {
 }
 
 }  // namespace
-}  // namespace sam::sim
+}  // namespace sam::sim::physics

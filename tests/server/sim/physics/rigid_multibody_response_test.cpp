@@ -1,4 +1,4 @@
-#include "server/sim/rigid_multibody_response.h"
+#include "server/sim/physics/rigid_multibody_response.h"
 
 #include <gtest/gtest.h>
 
@@ -6,9 +6,9 @@
 #include <random>
 #include <string>
 
-#include "tests/server/sim/bullet_test_scene.h"
+#include "tests/server/sim/physics/bullet_test_scene.h"
 
-namespace sam::sim {
+namespace sam::sim::physics {
 namespace {
 
 // A floor, a cube and a two-part body like the robot (its link heavier than the robot's blade,
@@ -146,4 +146,4 @@ TEST(RigidMultiBodyResponse, CoversBodiesWithoutDofsOnly) {
 }
 
 }  // namespace
-}  // namespace sam::sim
+}  // namespace sam::sim::physics

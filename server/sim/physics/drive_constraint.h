@@ -4,15 +4,15 @@
 // each of the constraint's six rows, and inverts the robot's spatial inertia for each; this class
 // works the pose out once and takes the rows' Jacobians and unit responses from
 // RigidMultiBodyResponse, and otherwise sets the rows up as Bullet does (fillMultiBodyConstraint):
-// the same bits (tests/server/sim/drive_constraint_test.cpp). A body RigidMultiBodyResponse does
+// the same bits (tests/server/sim/physics/drive_constraint_test.cpp). A body RigidMultiBodyResponse does
 // not cover gets Bullet's fillMultiBodyConstraint.
 #pragma once
 
 #include <BulletDynamics/Featherstone/btMultiBodyFixedConstraint.h>
 
-#include "server/sim/rigid_multibody_response.h"
+#include "server/sim/physics/rigid_multibody_response.h"
 
-namespace sam::sim {
+namespace sam::sim::physics {
 
 class DriveConstraint final : public btMultiBodyFixedConstraint {
  public:
@@ -31,4 +31,4 @@ class DriveConstraint final : public btMultiBodyFixedConstraint {
                btScalar position_error, const btContactSolverInfo& info, bool angular);
 };
 
-}  // namespace sam::sim
+}  // namespace sam::sim::physics

@@ -1,6 +1,6 @@
-#include "server/sim/rigid_multibody_response.h"
+#include "server/sim/physics/rigid_multibody_response.h"
 
-namespace sam::sim {
+namespace sam::sim::physics {
 namespace {
 
 btMatrix3x3 Diagonal(btScalar x, btScalar y, btScalar z) { return btMatrix3x3(x, 0, 0, 0, y, 0, 0, 0, z); }
@@ -165,4 +165,4 @@ void RigidMultiBodyResponse::AddRowEnd(btMultiBodyJacobianData& data, const btVe
   UnitResponse(jacobian, &data.m_deltaVelocitiesUnitImpulse[jacobian_index]);
 }
 
-}  // namespace sam::sim
+}  // namespace sam::sim::physics
