@@ -11,6 +11,11 @@ add_test(NAME sim.fidelity_records
 add_test(NAME sim.compare_builds
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_builds_test.py $<TARGET_FILE:sam_fidelity_probe>)
 
+# The state and reward side by side (scripts/fidelity/compare_task.py): our probe's task mode and
+# made-up records of the authors' side.
+add_test(NAME sim.compare_task
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_task_test.py $<TARGET_FILE:sam_fidelity_probe>)
+
 # The side-by-side harness's arithmetic (scripts/fidelity/compare.py) on made-up records.
 add_test(NAME sim.compare COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_test.py)
 
