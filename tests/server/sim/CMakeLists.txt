@@ -16,6 +16,7 @@ add_executable(sam_server_sim_tests
   overhead_map_test.cpp
   path_simplification_test.cpp
   physics/bullet_version_test.cpp
+  physics/contact_islands_test.cpp
   physics/drive_constraint_test.cpp
   physics/multibody_row_solver_test.cpp
   physics/rigid_multibody_response_test.cpp

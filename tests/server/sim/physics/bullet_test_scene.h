@@ -1,6 +1,7 @@
 // A small Featherstone world for the physics tests, built as the room builds its bodies: boxes as
 // pybullet's createMultiBody makes them (a base alone; mass 0 makes it fixed), and a two-part
-// body like the robot (a base and a link on a fixed joint), with the room's solver settings.
+// body like the robot (a base and a link on a fixed joint), with the room's solver settings, solved
+// by `Solver` in a `DynamicsWorld`.
 #pragma once
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
@@ -17,7 +18,7 @@ namespace sam::sim::physics {
 inline constexpr double kTestTimeStep_s = 1.0 / 240;
 inline constexpr double kTestGravity_mps2 = 9.8;
 
-template <typename Solver>
+template <typename Solver, typename DynamicsWorld = btMultiBodyDynamicsWorld>
 class BulletTestScene {
  public:
   template <typename... SolverArgs>
@@ -73,7 +74,7 @@ class BulletTestScene {
 
   void Step() { world_.stepSimulation(kTestTimeStep_s, 0); }
 
-  btMultiBodyDynamicsWorld& world() { return world_; }
+  DynamicsWorld& world() { return world_; }
   Solver& solver() { return solver_; }
 
  private:
@@ -121,7 +122,7 @@ class BulletTestScene {
   btCollisionDispatcher dispatcher_{&configuration_};
   btDbvtBroadphase broadphase_;
   Solver solver_;
-  btMultiBodyDynamicsWorld world_{&dispatcher_, &broadphase_, &solver_, &configuration_};
+  DynamicsWorld world_{&dispatcher_, &broadphase_, &solver_, &configuration_};
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
   std::vector<std::unique_ptr<btMultiBody>> bodies_;
