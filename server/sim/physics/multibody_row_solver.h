@@ -46,6 +46,9 @@ class MultiBodyRowSolver final : public btMultiBodyConstraintSolver {
       : cone_clip_(cone_clip),
         contact_setup_(contact_setup),
         contact_rows_(m_data, m_multiBodyNormalContactConstraints, m_multiBodyFrictionContactConstraints) {}
+  // contact_rows_ refers to this solver's own rows.
+  MultiBodyRowSolver(const MultiBodyRowSolver&) = delete;
+  MultiBodyRowSolver& operator=(const MultiBodyRowSolver&) = delete;
 
   // Manifolds set up by each path since construction (tests and benchmarks).
   long long rigid_manifolds_set_up() const { return rigid_manifolds_set_up_; }
