@@ -198,6 +198,7 @@ def compare_network(args, network, authors, work_dir):
     def build():
         net = policy.build_network()
         return narrow_to_our_widths(net, resnet, shapes) if network == 'small' else net
+    torch.manual_seed(manifest['init_seed'])  # their random initialisation, compared in scale only
     policy_net = build()
     theirs_shapes = {name[len('module.'):]: tuple(t.shape) for name, t in policy_net.state_dict().items()}
     unused = {'resnet18.fc.weight', 'resnet18.fc.bias'}
@@ -207,6 +208,7 @@ def compare_network(args, network, authors, work_dir):
         sys.exit(f'compare_trainer.py: their {network} network and ours differ in ' +
                  ', '.join(f'{n} (theirs {theirs_shapes.get(n)}, ours {shapes.get(n)})' for n in differing))
     initial = load_npy_tree(probe_dir / 'parameters_0', names)
+    initialisation = compare_initialisation(policy_net, initial) if network == 'paper' else None
     result = policy_net.load_state_dict({f'module.{n}': torch.from_numpy(v) for n, v in initial.items()}, strict=False)
     if set(result.missing_keys) != {f'module.{n}' for n in unused} or result.unexpected_keys:
         sys.exit(f'compare_trainer.py: loading our weights left {result.missing_keys} unset and '
@@ -256,7 +258,33 @@ def compare_network(args, network, authors, work_dir):
         torch.nn.utils.clip_grad_norm_ = clip_grad_norm
     fc_after = policy_net.state_dict()
     fc_unchanged = all(torch.equal(fc_before[n], fc_after[f'module.{n}']) for n in unused)
-    return manifest, rows, fixture_steps, initial, fc_unchanged
+    return manifest, rows, fixture_steps, initial, fc_unchanged, initialisation
+
+
+def compare_initialisation(their_fresh_net, our_initial):
+    """Per tensor, the RMS of our initial values and of their freshly built network's (random on both sides,
+    so only the scale of each initialisation is compared); tensors of fewer than 256 values are left out."""
+    import numpy as np
+    rows = []
+    for name, tensor in their_fresh_net.state_dict().items():
+        name = name[len('module.'):]
+        if name not in our_initial or tensor.numel() < 256:
+            continue
+        rms = lambda v: float(np.sqrt(np.mean(np.square(v.astype(np.float64)))))  # noqa: E731
+        ours, theirs = rms(our_initial[name]), rms(tensor.detach().numpy())
+        rows.append((name, ours, theirs, ours / theirs))
+    return rows
+
+
+def print_initialisation(rows, tolerance=0.1):
+    print('\nInitial weights, RMS per tensor (ours; theirs as their code builds them, another random draw):\n')
+    print('| tensor | ours | theirs | ratio |')
+    print('|---|---:|---:|---:|')
+    for name, ours, theirs, ratio in rows:
+        print(f'| `{name}` | {ours:.5f} | {theirs:.5f} | {ratio:.3f} |')
+    off = [name for name, _, _, ratio in rows if abs(ratio - 1) > tolerance]
+    print(f'\ninitialisation: {len(rows) - len(off)} of {len(rows)} tensors within {tolerance:.0%} of their scale'
+          + (f'; off: {", ".join(off)}' if off else ''))
 
 
 def print_table(network, manifest, rows, tolerance, fc_unchanged):
@@ -270,7 +298,7 @@ def print_table(network, manifest, rows, tolerance, fc_unchanged):
         theirs_norm = 'not computed' if r['grad_norm_theirs'] is None else f'{r["grad_norm_theirs"]:.6g}'
         print(f'| {r["step"]} | {r["loss_ours"]:.7g} | {r["loss_theirs"]:.7g} | {r["loss_relative"]:.1e} | '
               f'{r["grad_norm_ours"]:.6g} | {theirs_norm} | {r["parameters_relative"]:.1e} | '
-              f'`{r["worst_tensor"]}` |')
+              f'{"`" + r["worst_tensor"] + "`" if r["parameters_relative"] > 0 else "(all equal)"} |')
     worst = max(max(r['loss_relative'], r['parameters_relative']) for r in rows)
     verdict = 'agree' if worst <= tolerance else 'DISAGREE'
     print(f'\n{network}: largest relative difference {worst:.1e} (tolerance {tolerance:g}): {verdict}; '
@@ -346,8 +374,11 @@ def main():
         work_dir = args.work_dir.resolve() if args.work_dir else temp / 'probe'
         all_agree = True
         for network in args.network:
-            manifest, rows, fixture_steps, initial, fc_unchanged = compare_network(args, network, authors, work_dir)
+            manifest, rows, fixture_steps, initial, fc_unchanged, initialisation = compare_network(
+                args, network, authors, work_dir)
             all_agree &= print_table(network, manifest, rows, args.tolerance, fc_unchanged) and fc_unchanged
+            if initialisation:
+                print_initialisation(initialisation)
             if args.write_fixture:
                 write_fixture(args.write_fixture, network, manifest, fixture_steps, initial, provenance)
     sys.exit(0 if all_agree else 1)
