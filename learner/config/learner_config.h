@@ -53,7 +53,8 @@ struct LearnerConfig {
   std::string checkpoints_dir = "checkpoints";
 
   // --- Ours -----------------------------------------------------------------------------------
-  std::string network = "paper";  // "paper" (ResNet-18 widths) or "small" (CPU-sized)
+  std::string network = "paper";  // "paper" (ResNet-18 widths), "small" or "unet" (CPU-sized)
+  std::string optimizer = "sgd";  // "sgd" (the paper's) or "adam"
   double momentum = 0.9;
   int updates_per_transition = 1;        // gradient steps per stored transition once learning
   std::uint64_t seed = 0;                // network init, exploration, replay sampling, episode seeds

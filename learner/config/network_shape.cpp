@@ -17,7 +17,11 @@ NetworkShape MakeNetworkShape(std::string_view size, NetworkHead head, int input
     shape.head_channels = {16, 8};
     return shape;
   }
-  throw std::invalid_argument("unknown network size '" + std::string(size) + "' (allowed: paper, small)");
+  if (size == "unet") {
+    shape.topology = NetworkTopology::kUNet;
+    return shape;
+  }
+  throw std::invalid_argument("unknown network size '" + std::string(size) + "' (allowed: paper, small, unet)");
 }
 
 }  // namespace sam::learner

@@ -1,8 +1,10 @@
 #include "learner/q_networks/device.h"
 
 #include <torch/cuda.h>
+#include <torch/utils.h>
 
 #include <stdexcept>
+#include <string>
 
 namespace sam::learner {
 
@@ -16,6 +18,12 @@ torch::Device ResolveDevice(const std::string& name) {
   }
   if (name == "auto") return torch::cuda::is_available() ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU);
   throw std::invalid_argument("unknown device '" + name + "' (allowed: auto, cpu, cuda)");
+}
+
+void SetComputeThreads(int threads) {
+  if (threads < 0)
+    throw std::invalid_argument("--threads " + std::to_string(threads) + ": give 0 (one per core) or more");
+  if (threads > 0) torch::set_num_threads(threads);
 }
 
 }  // namespace sam::learner

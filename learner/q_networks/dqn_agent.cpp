@@ -9,6 +9,20 @@
 #include "learner/q_networks/networks.h"
 
 namespace sam::learner {
+namespace {
+
+std::unique_ptr<torch::optim::Optimizer> MakeOptimizer(const DqnSettings& settings,
+                                                       const std::vector<torch::Tensor>& parameters) {
+  if (settings.optimizer == OptimizerKind::kAdam) {
+    return std::make_unique<torch::optim::Adam>(
+        parameters, torch::optim::AdamOptions(settings.learning_rate).weight_decay(settings.weight_decay));
+  }
+  return std::make_unique<torch::optim::SGD>(
+      parameters,
+      torch::optim::SGDOptions(settings.learning_rate).momentum(settings.momentum).weight_decay(settings.weight_decay));
+}
+
+}  // namespace
 
 class DqnAgent::Impl {
  public:
@@ -16,9 +30,7 @@ class DqnAgent::Impl {
       : device(ResolveDevice(settings.device)),
         online((torch::manual_seed(settings.init_seed), QNetwork(settings.network))),
         target(QNetwork(settings.network)),
-        optimizer(online->parameters(), torch::optim::SGDOptions(settings.learning_rate)
-                                            .momentum(settings.momentum)
-                                            .weight_decay(settings.weight_decay)) {
+        optimizer(MakeOptimizer(settings, online->parameters())) {
     online->to(device);
     target->to(device);
     CopyOnlineToTarget();
@@ -41,7 +53,7 @@ class DqnAgent::Impl {
   torch::Device device;
   QNetwork online;
   QNetwork target;
-  torch::optim::SGD optimizer;
+  std::unique_ptr<torch::optim::Optimizer> optimizer;
 };
 
 DqnAgent::DqnAgent(const DqnSettings& settings) : impl_(std::make_unique<Impl>(settings)), settings_(settings) {
@@ -84,7 +96,7 @@ TrainStepStats DqnAgent::TrainStep(const TransitionBatch& batch) {
   }
   torch::Tensor q = impl_->online->forward(states).reshape({n, -1});
   torch::Tensor loss = ChosenActionLoss(q, actions, targets);
-  impl_->optimizer.zero_grad();
+  impl_->optimizer->zero_grad();
   loss.backward();
   TrainStepStats stats;
   if (settings_.grad_norm_clipping) {
@@ -92,7 +104,7 @@ TrainStepStats DqnAgent::TrainStep(const TransitionBatch& batch) {
   } else {
     stats.grad_norm = torch::nn::utils::clip_grad_norm_(impl_->online->parameters(), 1e30);
   }
-  impl_->optimizer.step();
+  impl_->optimizer->step();
   torch::NoGradGuard no_grad;
   torch::Tensor chosen = q.gather(1, actions.unsqueeze(1)).squeeze(1);
   stats.loss = loss.item<double>();
@@ -108,7 +120,7 @@ void DqnAgent::Save(const std::string& directory) const {
   const std::filesystem::path dir(directory);
   torch::save(impl_->online, (dir / "online_network.pt").string());
   torch::save(impl_->target, (dir / "target_network.pt").string());
-  torch::save(impl_->optimizer, (dir / "optimizer.pt").string());
+  torch::save(*impl_->optimizer, (dir / "optimizer.pt").string());
 }
 
 void DqnAgent::Load(const std::string& directory) {
@@ -116,7 +128,7 @@ void DqnAgent::Load(const std::string& directory) {
   try {
     torch::load(impl_->online, (dir / "online_network.pt").string(), impl_->device);
     torch::load(impl_->target, (dir / "target_network.pt").string(), impl_->device);
-    torch::load(impl_->optimizer, (dir / "optimizer.pt").string(), impl_->device);
+    torch::load(*impl_->optimizer, (dir / "optimizer.pt").string(), impl_->device);
   } catch (const c10::Error& error) {
     throw std::runtime_error("cannot load the networks and optimizer from '" + directory +
                              "' (a different network or config?): " + error.what_without_backtrace());

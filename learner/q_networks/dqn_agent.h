@@ -1,5 +1,5 @@
 // The double-DQN learner (docs/LEARNER.md, "What a run does"): online and target Q-networks, SGD with momentum and
-// weight decay, gradient-norm clipping, one update per call. No LibTorch types in this header.
+// weight decay (the paper's) or Adam, gradient-norm clipping, one update per call. No LibTorch types in this header.
 #pragma once
 
 #include <cstdint>
@@ -14,8 +14,14 @@
 
 namespace sam::learner {
 
+enum class OptimizerKind {
+  kSgd,   // the paper's: momentum, L2 weight decay
+  kAdam,  // betas 0.9 / 0.999, L2 weight decay; the learning rate is the same key
+};
+
 struct DqnSettings {
   NetworkShape network;
+  OptimizerKind optimizer = OptimizerKind::kSgd;
   int height = 96;
   int width = 96;
   double learning_rate = 0.01;

@@ -23,7 +23,20 @@ std::string ParameterName(const std::string& dotted) {
   return name;
 }
 
-std::string ForwardSource(const NetworkShape& shape) {
+// A BasicBlock whose parameters start with `block` ("self.resnet18_layer1_0_"), in place on x.
+void BasicBlockSource(std::ostringstream& code, const std::string& block, bool downsample) {
+  code << "    out = torch.relu(torch.conv2d(x, " << block << "conv1_weight, None, [1, 1], [1, 1]))\n";
+  code << "    out = torch.conv2d(out, " << block << "conv2_weight, None, [1, 1], [1, 1])\n";
+  if (downsample) {
+    code << "    x = torch.relu(out + torch.conv2d(x, " << block << "downsample_0_weight, None, [1, 1], [0, 0]))\n";
+  } else {
+    code << "    x = torch.relu(out + x)\n";
+  }
+}
+
+constexpr const char* kUpsampleTwice = "torch.upsample_bilinear2d(x, [x.size(2) * 2, x.size(3) * 2], True)";
+
+std::string ResNetForwardSource(const NetworkShape& shape) {
   std::ostringstream code;
   code << "def forward(self, x):\n";
   code << "    x = torch.relu(torch.conv2d(x, self.resnet18_conv1_weight, None, [2, 2], [3, 3]))\n";
@@ -32,13 +45,7 @@ std::string ForwardSource(const NetworkShape& shape) {
   for (int s = 0; s < 4; ++s) {
     for (int b = 0; b < 2; ++b) {
       const std::string block = "self.resnet18_layer" + std::to_string(s + 1) + "_" + std::to_string(b) + "_";
-      code << "    out = torch.relu(torch.conv2d(x, " << block << "conv1_weight, None, [1, 1], [1, 1]))\n";
-      code << "    out = torch.conv2d(out, " << block << "conv2_weight, None, [1, 1], [1, 1])\n";
-      if (b == 0 && channels != shape.stage_channels[s]) {
-        code << "    x = torch.relu(out + torch.conv2d(x, " << block << "downsample_0_weight, None, [1, 1], [0, 0]))\n";
-      } else {
-        code << "    x = torch.relu(out + x)\n";
-      }
+      BasicBlockSource(code, block, b == 0 && channels != shape.stage_channels[s]);
       channels = shape.stage_channels[s];
     }
   }
@@ -47,12 +54,44 @@ std::string ForwardSource(const NetworkShape& shape) {
     code << "    return torch.linear(x, self.resnet18_fc_weight, self.resnet18_fc_bias)\n";
   } else {
     code << "    x = torch.relu(torch.conv2d(x, self.conv1_weight, self.conv1_bias, [1, 1], [0, 0]))\n";
-    code << "    x = torch.upsample_bilinear2d(x, [x.size(2) * 2, x.size(3) * 2], True)\n";
+    code << "    x = " << kUpsampleTwice << "\n";
     code << "    x = torch.relu(torch.conv2d(x, self.conv2_weight, self.conv2_bias, [1, 1], [0, 0]))\n";
-    code << "    x = torch.upsample_bilinear2d(x, [x.size(2) * 2, x.size(3) * 2], True)\n";
+    code << "    x = " << kUpsampleTwice << "\n";
     code << "    return torch.conv2d(x, self.conv3_weight, self.conv3_bias, [1, 1], [0, 0])\n";
   }
   return code.str();
+}
+
+std::string UNetForwardSource(const NetworkShape& shape) {
+  std::ostringstream code;
+  code << "def forward(self, x):\n";
+  for (int s = 1; s <= 4; ++s) {
+    const std::string stage = "self.encoder" + std::to_string(s) + "_";
+    code << "    x = torch.relu(torch.conv2d(x, " << stage << "down_weight, " << stage
+         << "down_bias, [2, 2], [1, 1]))\n";
+    for (int b = 0; b < QNetworkImpl::kUNetBlocks[s - 1]; ++b) {
+      BasicBlockSource(code, stage + "block" + std::to_string(b) + "_", false);
+    }
+    code << "    skip" << s << " = x\n";
+  }
+  if (shape.head == NetworkHead::kSteering) {
+    code << "    x = torch.flatten(torch.adaptive_avg_pool2d(x, [1, 1]), 1)\n";
+    code << "    return torch.linear(x, self.fc_weight, self.fc_bias)\n";
+    return code.str();
+  }
+  for (int d = 3; d >= 1; --d) {
+    const std::string decoder = "self.decoder" + std::to_string(d) + "_";
+    const char* padding = d == 1 ? "[0, 0]" : "[1, 1]";
+    code << "    x = torch.relu(torch.conv2d(torch.cat([" << kUpsampleTwice << ", skip" << d << "], 1), " << decoder
+         << "weight, " << decoder << "bias, [1, 1], " << padding << "))\n";
+  }
+  code << "    x = torch.conv2d(x, self.output_weight, self.output_bias, [1, 1], [0, 0])\n";
+  code << "    return " << kUpsampleTwice << "\n";
+  return code.str();
+}
+
+std::string ForwardSource(const NetworkShape& shape) {
+  return shape.topology == NetworkTopology::kUNet ? UNetForwardSource(shape) : ResNetForwardSource(shape);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <random>
 
+#include "learner/q_networks/device.h"
 #include "learner/q_networks/dqn_agent.h"
 #include "learner/replay/replay_buffer.h"
 #include "server/cli/exit_codes.h"
@@ -14,14 +15,18 @@
 int main(int argc, char** argv) try {
   using namespace sam::learner;
   CLI::App app{"Time the learner's training step"};
-  std::vector<std::string> sizes{"small", "paper"};
+  std::vector<std::string> sizes{"small", "unet", "paper"};
   std::string device = "auto";
   int steps = 3, batch_size = 32;
   app.add_option("--network", sizes, "network sizes to time");
   app.add_option("--device", device, "auto, cpu or cuda");
   app.add_option("--steps", steps, "timed training steps per size");
   app.add_option("--batch-size", batch_size, "minibatch size");
+  int threads = 0;
+  app.add_option("--threads", threads, "CPU threads for the network (default: one per core)")
+      ->check(CLI::NonNegativeNumber);
   if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
+  SetComputeThreads(threads);
   for (const std::string& size : sizes) {
     DqnSettings settings;
     settings.network = MakeNetworkShape(size, NetworkHead::kDenseActionMap, 4, 1);

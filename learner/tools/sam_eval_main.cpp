@@ -3,6 +3,8 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +12,7 @@
 #include <sstream>
 
 #include "learner/config/config_loading.h"
+#include "learner/q_networks/device.h"
 #include "learner/q_networks/torchscript_policy.h"
 #include "learner/training/evaluation.h"
 #include "learner/vector_env/server_flags.h"
@@ -41,12 +44,16 @@ int main(int argc, char** argv) {
   server_flags.AddTo(app);
   app.add_option("--out", out_dir, "where eval.json, the curve CSV/PNG and the video go (default <model dir>/eval)");
   app.add_option("--device", device, "auto, cpu or cuda")->check(CLI::IsMember({"auto", "cpu", "cuda"}));
+  int threads = 0;
+  app.add_option("--threads", threads, "CPU threads for the network (default: one per core)")
+      ->check(CLI::NonNegativeNumber);
   app.add_flag("--random", random_policy, "uniformly random actions instead of a model");
   app.add_flag("--video", video, "record the first episode (with --servers, from each step's GetScene)");
   int pictures = 0;
   app.add_option("--pictures", pictures, "write state + Q-map pictures of the first episode's first N greedy steps");
   if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   try {
+    SetComputeThreads(threads);
     if (model.empty() && !random_policy) throw std::invalid_argument("give --model policy.pt or --random");
     if (sources.config_path.empty() && !model.empty()) {
       const fs::path beside = fs::path(model).parent_path() / "config.yml";
@@ -69,6 +76,8 @@ int main(int argc, char** argv) {
       const auto& spec = env->spec();
       policy = std::make_unique<TorchScriptPolicy>(model, spec.channels, spec.height, spec.width, device);
     }
+    options.collision_penalty = config.env.collision_penalty;
+    options.nonmovement_penalty = config.env.nonmovement_penalty;
     if (video) options.video_path_stem = (fs::path(out_dir) / "episode_0").string();
     if (pictures > 0) {
       options.pictures_dir = (fs::path(out_dir) / "q_maps").string();
@@ -80,8 +89,14 @@ int main(int argc, char** argv) {
     WriteCurveCsv(result, (fs::path(out_dir) / "cubes_vs_distance.csv").string());
     WriteCurvePng(result, (fs::path(out_dir) / "cubes_vs_distance.png").string());
     std::cout << json << std::endl;
-    std::fprintf(stderr, "sam_eval: %zu episodes, %.2f +- %.2f cubes per episode, %.2f m per episode; %s\n",
+    const BehaviourCounts& b = result.behaviour;
+    const double steps = std::max<std::int64_t>(1, b.steps);
+    std::fprintf(stderr,
+                 "sam_eval: %zu episodes, %.2f +- %.2f cubes per episode, %.2f m per episode; of %lld steps: "
+                 "%.0f%% collisions, %.0f%% non-movements, %.0f%% repeated actions, %.0f%% pushes away; %s\n",
                  result.episodes.size(), result.mean_cubes, result.std_cubes, result.mean_distance_m,
+                 static_cast<long long>(b.steps), 100 * b.collisions / steps, 100 * b.nonmovements / steps,
+                 100 * b.repeated_actions / steps, 100 * b.pushes_away / steps,
                  (fs::path(out_dir) / "eval.json").string().c_str());
     return sam::cli::kExitSuccess;
   } catch (const std::exception& error) {  // a bad flag or config value (LearnerConfigError, sim::ConfigError) exits 2

@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "learner/config/config_loading.h"
+#include "learner/q_networks/device.h"
 #include "learner/training/trainer.h"
 #include "learner/vector_env/server_flags.h"
 #include "server/cli/exit_codes.h"
@@ -42,6 +43,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   server_flags.AddTo(app);
   app.add_option("--device", options.device, "auto, cpu or cuda")->check(CLI::IsMember({"auto", "cpu", "cuda"}));
+  int threads = 0;
+  app.add_option("--threads", threads, "CPU threads for the network (default: one per core)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--stop-after", options.stop_after_transitions, "stop after this many transitions (for tests)");
   app.add_flag("--dry-run", dry_run, "validate and print the resolved config as JSON, then exit");
   app.add_flag("--list-keys", list_keys,
@@ -49,6 +53,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-progress", no_progress, "no live progress line");
   if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   try {
+    SetComputeThreads(threads);
     if (!resume_dir.empty()) {
       if (!sources.config_path.empty())
         throw std::invalid_argument("--resume uses the run's own config.yml; drop --config");
@@ -84,10 +89,12 @@ int main(int argc, char** argv) {
     const TrainerResult result = Train(options);
     std::printf(
         "{\"transitions\": %lld, \"total_transitions\": %lld, \"episodes\": %lld, \"lost_episodes\": %lld, "
-        "\"wall_s\": %.1f, \"replay_bytes_per_transition\": %.0f, \"interrupted\": %s, \"out\": \"%s\"}\n",
+        "\"wall_s\": %.1f, \"acting_s\": %.1f, \"replay_sampling_s\": %.1f, \"updating_s\": %.1f, "
+        "\"replay_bytes_per_transition\": %.0f, \"interrupted\": %s, \"out\": \"%s\"}\n",
         static_cast<long long>(result.transitions), static_cast<long long>(result.total_transitions),
         static_cast<long long>(result.episodes), static_cast<long long>(result.lost_episodes), result.wall_s,
-        result.replay_bytes_per_transition, result.interrupted ? "true" : "false", options.out_dir.c_str());
+        result.acting_s, result.sampling_s, result.updating_s, result.replay_bytes_per_transition,
+        result.interrupted ? "true" : "false", options.out_dir.c_str());
     return result.interrupted ? sam::cli::kExitInterrupted : sam::cli::kExitSuccess;
   } catch (const std::exception& error) {  // a bad flag or config value (LearnerConfigError, sim::ConfigError) exits 2
     spdlog::error("{}", error.what());

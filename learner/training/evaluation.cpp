@@ -39,6 +39,8 @@ EvaluationResult Evaluate(QFunction* policy, VectorEnv& env, const EvaluationOpt
   int next_episode = 0, finished = 0, pictures_written = 0;
   std::unique_ptr<EpisodeVideo> video;
   ActorLoop actor(env, policy);
+  BehaviourRecorder behaviour(options.collision_penalty, options.nonmovement_penalty);
+  std::vector<sim::Observation> chosen_on(env.size());  // each stepping slot's state before its step
   const bool dense_map = spec.num_actions == spec.height * spec.width;
   const ActorLoop::GreedyObserver picture_of_first_episode = [&](const SlotCommand& command,
                                                                  const sim::Observation& state, const float* q) {
@@ -71,6 +73,7 @@ EvaluationResult Evaluate(QFunction* policy, VectorEnv& env, const EvaluationOpt
         episode = EpisodeEvaluation{};
         episode.seed = command.seed;
       }
+      if (command.kind == SlotCommand::Kind::kStep) chosen_on[s] = env.observation(s);
       commands.push_back(command);  // a kStep's action is the actor's choice
     }
     const std::vector<SlotOutcome> outcomes = actor.Act(commands, options.epsilon, rng, picture_of_first_episode);
@@ -85,6 +88,7 @@ EvaluationResult Evaluate(QFunction* policy, VectorEnv& env, const EvaluationOpt
       const bool recording = !options.video_path_stem.empty() && slot.episode == 0;
       if (commands[k].kind == SlotCommand::Kind::kReset) {
         slot.needs_reset = false;
+        behaviour.StartEpisode(commands[k].slot);
         if (recording) {
           if (auto scene = env.Scene(commands[k].slot)) {
             video = std::make_unique<EpisodeVideo>(options.video_path_stem);
@@ -94,6 +98,8 @@ EvaluationResult Evaluate(QFunction* policy, VectorEnv& env, const EvaluationOpt
         continue;
       }
       const sim::StepInfo& info = outcomes[k].info;
+      behaviour.Chose(commands[k].slot, commands[k].action, chosen_on[commands[k].slot], dense_map);
+      behaviour.Stepped(info);
       episode.cubes += info.cubes;
       episode.distance_m += info.distance_m;
       episode.reward += info.reward;
@@ -123,6 +129,7 @@ EvaluationResult Evaluate(QFunction* policy, VectorEnv& env, const EvaluationOpt
   result.std_cubes = std::sqrt(std::max(0.0, sum_sq / n - result.mean_cubes * result.mean_cubes));
   result.mean_distance_m = distance / n;
   result.mean_steps = steps / n;
+  result.behaviour = behaviour.counts();
   return result;
 }
 
@@ -147,6 +154,7 @@ std::string EvaluationJson(const EvaluationResult& result) {
   json["mean_steps"] = result.mean_steps;
   json["seeds"] = seeds;
   json["episodes"] = result.episodes.size();
+  json["behaviour"] = BehaviourJson(result.behaviour);
   if (!result.video.empty()) json["video"] = result.video;
   return json.dump(2);
 }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "learner/q_networks/q_function.h"
+#include "learner/training/policy_behaviour.h"
 #include "learner/vector_env/vector_env.h"
 
 namespace sam::learner {
@@ -21,6 +22,9 @@ struct EvaluationOptions {
   std::string pictures_dir;     // non-empty: state + Q-map picture of the first episode's greedy steps
   int max_pictures = 50;
   int max_steps_per_episode = 100000;  // safety net; the environment's inactivity cutoff ends episodes
+  // The environment's penalties, to tell what the cubes earned in a step (policy_behaviour.h).
+  double collision_penalty = 0.25;
+  double nonmovement_penalty = 0.25;
 };
 
 struct CurvePoint {
@@ -43,7 +47,8 @@ struct EvaluationResult {
   double std_cubes = 0.0;  // population standard deviation over episodes
   double mean_distance_m = 0.0;
   double mean_steps = 0.0;
-  std::string video;  // what was written, if anything
+  std::string video;          // what was written, if anything
+  BehaviourCounts behaviour;  // over every step of every episode
 };
 
 // `policy` null: uniformly random actions.

@@ -1,5 +1,7 @@
 #include "learner/training/learner_step.h"
 
+#include <chrono>
+
 namespace sam::learner {
 
 LearnerStep::LearnerStep(DqnAgent& agent, ReplayBuffer& replay, const LearnerConfig& config, std::size_t loss_window)
@@ -8,9 +10,14 @@ LearnerStep::LearnerStep(DqnAgent& agent, ReplayBuffer& replay, const LearnerCon
 const std::vector<TrainStepStats>& LearnerStep::Learn(std::int64_t transition, std::mt19937_64& replay_rng) {
   stats_.clear();
   if (transition >= config_.learning_starts && replay_.size() >= config_.batch_size) {
+    using Clock = std::chrono::steady_clock;
     for (int u = 0; u < config_.updates_per_transition; ++u) {
+      const auto start = Clock::now();
       replay_.Sample(config_.batch_size, replay_rng, &batch_);
+      const auto sampled = Clock::now();
       stats_.push_back(agent_.TrainStep(batch_));
+      sampling_s_ += std::chrono::duration<double>(sampled - start).count();
+      updating_s_ += std::chrono::duration<double>(Clock::now() - sampled).count();
       losses_.push_back(stats_.back().loss);
       if (losses_.size() > loss_window_) losses_.pop_front();
     }

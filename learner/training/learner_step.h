@@ -32,6 +32,10 @@ class LearnerStep {
   // The last `loss_window` updates' losses of this process, oldest first.
   std::vector<double> RecentLosses() const { return {losses_.begin(), losses_.end()}; }
 
+  // Wall time this process spent drawing and decoding minibatches, and in the updates themselves.
+  double sampling_s() const { return sampling_s_; }
+  double updating_s() const { return updating_s_; }
+
  private:
   DqnAgent& agent_;
   ReplayBuffer& replay_;
@@ -40,6 +44,8 @@ class LearnerStep {
   std::vector<TrainStepStats> stats_;
   std::size_t loss_window_;
   std::deque<double> losses_;
+  double sampling_s_ = 0.0;
+  double updating_s_ = 0.0;
 };
 
 }  // namespace sam::learner

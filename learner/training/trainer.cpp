@@ -1,5 +1,6 @@
 #include "learner/training/trainer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -36,6 +37,7 @@ DqnSettings MakeDqnSettings(const LearnerConfig& config, const sim::EnvSpec& spe
                                       spec.channels, steering ? spec.num_actions : 1);
   settings.height = spec.height;
   settings.width = spec.width;
+  settings.optimizer = config.optimizer == "adam" ? OptimizerKind::kAdam : OptimizerKind::kSgd;
   settings.learning_rate = config.learning_rate;
   settings.momentum = config.momentum;
   settings.weight_decay = config.weight_decay;
@@ -107,7 +109,9 @@ class TrainingRun {
         break;
       }
       std::vector<SlotCommand> commands = NextCommands();
+      const auto acting = Clock::now();
       const std::vector<SlotOutcome> outcomes = actor_->Act(commands, Epsilon(), state_.action_rng);
+      acting_s_ += std::chrono::duration<double>(Clock::now() - acting).count();
       for (std::size_t k = 0; k < outcomes.size() && !stop; ++k) stop = Absorb(commands[k], outcomes[k]);
       ShowProgress(false);
     }
@@ -140,10 +144,18 @@ class TrainingRun {
     result.resumed_from = resumed_from_;
     result.total_transitions = total;
     result.interrupted = interrupted;
+    result.acting_s = acting_s_;
+    result.sampling_s = learner_->sampling_s();
+    result.updating_s = learner_->updating_s();
     for (const SlotState& slot : state_.slots) result.steps_in_progress += slot.needs_reset ? 0 : slot.episode_steps;
     spdlog::info("run {}: {} transitions, {} episodes in {}; replay {:.0f} bytes/transition ({:.1f} MB)", out_.string(),
                  result.transitions, result.episodes, FormatDuration(result.wall_s), result.replay_bytes_per_transition,
                  result.replay_bytes / 1e6);
+    const double wall_s = std::max(result.wall_s, 1e-9);
+    spdlog::info("run {}: time in acting {:.0f}%, replay sampling {:.0f}%, updates {:.0f}%, the rest {:.0f}%",
+                 out_.string(), 100 * result.acting_s / wall_s, 100 * result.sampling_s / wall_s,
+                 100 * result.updating_s / wall_s,
+                 100 * (wall_s - result.acting_s - result.sampling_s - result.updating_s) / wall_s);
     return result;
   }
 
@@ -322,6 +334,7 @@ class TrainingRun {
   TrainingState state_;
   std::vector<std::int64_t> transitions_per_slot_;
   std::string resumed_from_;
+  double acting_s_ = 0.0;
 };
 
 }  // namespace

@@ -46,6 +46,12 @@ struct TrainerResult {
   std::int64_t steps_in_progress = 0;              // transitions of the episodes still running at the end
   std::int64_t total_transitions = 0;              // the budget: learning_starts + total_timesteps
   bool interrupted = false;                        // stopped by TrainerOptions::interrupt, checkpointed
+  // Where this process's wall time went: choosing actions and stepping the environments, drawing
+  // minibatches from the replay, and the gradient updates; the rest (storing transitions,
+  // checkpoints, logs) is wall_s less these.
+  double acting_s = 0.0;
+  double sampling_s = 0.0;
+  double updating_s = 0.0;
 };
 
 TrainerResult Train(const TrainerOptions& options);

@@ -135,7 +135,7 @@ TEST(LearnerConfigFormats, JsonErrorsNameTheKeyAndTheSource) {
   EXPECT_NE(message_of("{\"use_double_dqn\": 1}").find("'use_double_dqn'"), std::string::npos);
   EXPECT_NE(message_of("{\"use_double_dqn\": 1}").find("run/config.json"), std::string::npos);
   EXPECT_NE(message_of("{\"batch_sise\": 3}").find("did you mean 'batch_size'"), std::string::npos);
-  EXPECT_NE(message_of("{\"network\": \"huge\"}").find("(allowed: paper, small)"), std::string::npos);
+  EXPECT_NE(message_of("{\"network\": \"huge\"}").find("(allowed: paper, small, unet)"), std::string::npos);
   EXPECT_NE(message_of("[1, 2]").find("must be a JSON object"), std::string::npos);
   EXPECT_NE(message_of("{").find("is not valid JSON"), std::string::npos);
   EXPECT_EQ(message_of("{\"batch_size\": 64, \"fixed_step_size\": 0.25}"), "");

@@ -82,6 +82,16 @@ TEST(LearnerConfig, OverridesAndValidation) {
 
   sources.overrides = {"network=huge"};
   EXPECT_THROW(LoadConfig(sources), LearnerConfigError);
+  sources.overrides = {"network=unet", "optimizer=adam"};
+  EXPECT_EQ(LoadConfig(sources).optimizer, "adam");
+  EXPECT_EQ(LoadConfig(sources).network, "unet");
+  sources.overrides = {"optimizer=rmsprop"};
+  try {
+    LoadConfig(sources);
+    FAIL() << "optimizer=rmsprop was accepted";
+  } catch (const LearnerConfigError& error) {
+    EXPECT_NE(std::string(error.what()).find("(allowed: sgd, adam)"), std::string::npos) << error.what();
+  }
   sources.overrides = {"batch_size"};
   EXPECT_THROW(LoadConfig(sources), LearnerConfigError);
   // Channels must agree with the environment's channel keys.

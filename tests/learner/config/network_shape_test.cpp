@@ -28,12 +28,21 @@ TEST(NetworkShape, TheSmallSizeKeepsTheHeadInputsAndOutputs) {
   EXPECT_EQ(shape.head_channels, (std::array<int, 2>{16, 8}));
 }
 
+TEST(NetworkShape, TheUNetIsItsOwnTopologyWithTheHeadInputsAndOutputs) {
+  const NetworkShape shape = MakeNetworkShape("unet", NetworkHead::kDenseActionMap, 4, 1);
+  EXPECT_EQ(shape.topology, NetworkTopology::kUNet);
+  EXPECT_EQ(shape.input_channels, 4);
+  EXPECT_EQ(shape.num_outputs, 1);
+  EXPECT_EQ(shape.unet_channels, (std::array<int, 4>{16, 32, 48, 64}));
+  EXPECT_EQ(MakeNetworkShape("small", NetworkHead::kDenseActionMap, 4, 1).topology, NetworkTopology::kResNet);
+}
+
 TEST(NetworkShape, AnUnknownSizeIsNamedWithTheAllowedOnes) {
   try {
     MakeNetworkShape("huge", NetworkHead::kDenseActionMap, 4, 1);
     FAIL() << "size 'huge' was accepted";
   } catch (const std::invalid_argument& error) {
-    EXPECT_STREQ(error.what(), "unknown network size 'huge' (allowed: paper, small)");
+    EXPECT_STREQ(error.what(), "unknown network size 'huge' (allowed: paper, small, unet)");
   }
   EXPECT_THROW(MakeNetworkShape("Paper", NetworkHead::kDenseActionMap, 4, 1), std::invalid_argument);
 }

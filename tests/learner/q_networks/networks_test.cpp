@@ -1,4 +1,5 @@
-// The paper's network: shapes, parameter count, initialisation.
+// The paper's network: shapes, parameter count, initialisation; the U-Net's shapes, receptive
+// field and parameter names.
 #include "learner/q_networks/networks.h"
 
 #include <gtest/gtest.h>
@@ -37,6 +38,26 @@ TEST(QNetwork, KaimingFanOutInitialisation) {
       const double expected = std::sqrt(2.0 / (512 * 9));
       EXPECT_NEAR(p.value().std().item<double>(), expected, expected * 0.02);
     }
+  }
+}
+
+TEST(QNetwork, TheUNetMapsEveryPixelToAQValueAndSeesTheWholeCrop) {
+  torch::manual_seed(5);
+  QNetwork dense(MakeNetworkShape("unet", NetworkHead::kDenseActionMap, 4, 1));
+  QNetwork steering(MakeNetworkShape("unet", NetworkHead::kSteering, 6, 18));
+  {
+    torch::NoGradGuard no_grad;
+    EXPECT_EQ(dense->forward(torch::zeros({2, 4, 96, 96})).sizes(), (std::vector<int64_t>{2, 1, 96, 96}));
+    EXPECT_EQ(steering->forward(torch::zeros({1, 6, 96, 96})).sizes(), (std::vector<int64_t>{1, 18}));
+  }
+  // A change in one corner of the input reaches the Q value at the opposite corner: the receptive
+  // field covers the crop, as the policy needs to see the receptacle from anywhere.
+  const torch::Tensor input = torch::rand({1, 4, 96, 96}).requires_grad_(true);
+  dense->forward(input).index({0, 0, 95, 95}).backward();
+  EXPECT_GT(input.grad().index({0, torch::indexing::Slice(), 0, 0}).abs().sum().item<double>(), 0.0);
+  const auto names = dense->named_parameters().keys();
+  for (const char* name : {"encoder1.down.weight", "encoder4.block1.conv2.weight", "decoder1.bias", "output.weight"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
   }
 }
 

@@ -12,14 +12,16 @@
 namespace sam::learner {
 namespace {
 
-TEST(TorchScriptExport, ReloadsAndGivesTheSameQMap) {
+class TorchScriptExport : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(TorchScriptExport, ReloadsAndGivesTheSameQMap) {
   for (NetworkHead head : {NetworkHead::kDenseActionMap, NetworkHead::kSteering}) {
     torch::manual_seed(7);
     const int channels = head == NetworkHead::kSteering ? 6 : 4;
-    QNetwork net(MakeNetworkShape("small", head, channels, head == NetworkHead::kSteering ? 18 : 1));
-    const auto path =
-        (std::filesystem::temp_directory_path() / ("sam_policy_test_" + std::to_string(static_cast<int>(head)) + ".pt"))
-            .string();
+    QNetwork net(MakeNetworkShape(GetParam(), head, channels, head == NetworkHead::kSteering ? 18 : 1));
+    const auto path = (std::filesystem::temp_directory_path() / (std::string("sam_policy_test_") + GetParam() + "_" +
+                                                                 std::to_string(static_cast<int>(head)) + ".pt"))
+                          .string();
     ExportTorchScript(net, path);
     auto loaded = torch::jit::load(path);
     torch::NoGradGuard no_grad;
@@ -40,6 +42,8 @@ TEST(TorchScriptExport, ReloadsAndGivesTheSameQMap) {
     std::filesystem::remove(path);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(ResNetAndUNet, TorchScriptExport, ::testing::Values("small", "unet"));
 
 }  // namespace
 }  // namespace sam::learner

@@ -49,9 +49,16 @@ TEST(Evaluation, SameSeedsSameEpisodesAndTheJsonSummary) {
     EXPECT_EQ(c1.episodes[e].steps, c2.episodes[e].steps);
     EXPECT_DOUBLE_EQ(c1.episodes[e].distance_m, c2.episodes[e].distance_m);
   }
+  // Every step of every episode is in the behaviour counts, each with the pixel it chose.
+  int steps = 0;
+  for (const auto& e : c1.episodes) steps += e.steps;
+  EXPECT_EQ(c1.behaviour.steps, steps);
+  std::int64_t targets = 0;
+  for (std::int64_t n : c1.behaviour.targets) targets += n;
+  EXPECT_EQ(targets, steps);
   const std::string json = EvaluationJson(a);
-  for (const char* key :
-       {"\"cubes_per_episode\"", "\"mean\"", "\"std\"", "\"mean_distance_m\"", "\"steps_per_episode\""}) {
+  for (const char* key : {"\"cubes_per_episode\"", "\"mean\"", "\"std\"", "\"mean_distance_m\"",
+                          "\"steps_per_episode\"", "\"behaviour\"", "\"collision_share\"", "\"target_share\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   }
   const std::string csv = (fs::path(options.out_dir) / "curve.csv").string();

@@ -22,6 +22,11 @@ TEST(Training, ShortRunWritesItsOutputs) {
   EXPECT_EQ(result.transitions, 40);
   EXPECT_EQ(result.losses.size(), 30u);
   EXPECT_GE(result.episodes, 1);  // the inactivity cutoff of 6 ends episodes quickly
+  // Acting, sampling and updating each took time, and together no more than the run.
+  EXPECT_GT(result.acting_s, 0.0);
+  EXPECT_GT(result.sampling_s, 0.0);
+  EXPECT_GT(result.updating_s, 0.0);
+  EXPECT_LE(result.acting_s + result.sampling_s + result.updating_s, result.wall_s);
   const fs::path out(options.out_dir);
   for (const char* file :
        {"config.yml", "episodes.csv", "steps.csv", "policy.pt", "success", "q_map_latest.png", "checkpoints/latest"}) {
