@@ -51,7 +51,8 @@ if [ -e "$run_dir/checkpoints/latest" ]; then
 else
   build/learner/sam_learner --config "$experiment" "${overrides[@]}" --out "$run_dir" >/dev/null
 fi
-build/learner/sam_eval --model "$run_dir/policy.pt" --video --pictures 5 >/dev/null
+# The evaluation of the paper's tables is 20 episodes; 100 (seeds 0-99) give a mean to about 0.1 cube.
+build/learner/sam_eval --model "$run_dir/policy.pt" --episodes 100 --seed 0 --video --pictures 5 >/dev/null
 /usr/bin/python3 scripts/plot_training.py "$run_dir" --out "$run_dir/training_curves.png" >/dev/null
 
 cat >&2 <<SUMMARY
@@ -60,7 +61,8 @@ run.sh: done. Everything is in $run_dir:
   policy.pt                         the trained policy (TorchScript; see README "Use the policy")
   training_curves.png               cubes per episode and loss against transitions
   episodes.csv, steps.csv           the same numbers as CSV; tensorboard/ for TensorBoard
-  eval/eval.json                    evaluation: cubes per episode (mean, std), distance, every episode
+  eval/eval.json                    evaluation over 100 episodes: cubes per episode (mean, std), distance,
+                                    every episode, and what the policy did (collisions, pushes, targets)
   eval/cubes_vs_distance.png        the paper's cubes-versus-distance curve
   eval/episode_0.*                  a video of the first evaluation episode
   eval/q_maps/                      state and Q-map pictures of its first greedy steps
