@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Our simulation against the authors', side by side on this machine (issue #8).
+"""Our simulation against the authors', side by side on this machine.
 
   /usr/bin/python3 scripts/fidelity/compare.py --anchor ~/sam-anchor [--rooms SmallEmpty,...]
       [--n 3000] [--seeds 1] [--layouts 20] [--actions 30] [--turn-actions 20] [--core N] [--out fidelity-out]
@@ -52,7 +52,7 @@ import fidelity_records  # noqa: E402
 import interleave  # noqa: E402
 
 ROOMS = ['SmallEmpty', 'SmallColumns', 'LargeColumns', 'LargeDivider']
-# Done-when thresholds of issue #8.
+# The thresholds the comparison passes or fails on.
 POSE_TOLERANCE_M = 0.003
 HEADING_TOLERANCE_RAD = math.radians(1)
 PHYSICS_STEPS_TOLERANCE = 0.10

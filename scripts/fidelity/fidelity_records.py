@@ -56,7 +56,7 @@ def per_action_se_by_episode(records, field):
 
 
 def summarize(records):
-    """The statistics of issue #8's table, from step records of one room."""
+    """The statistics table of the physics comparison, from step records of one room."""
     n = len(records)
     free = [r for r in records if not r['collision']]
     cubes = [r['cubes'] for r in records]
