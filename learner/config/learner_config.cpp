@@ -53,6 +53,10 @@ const std::vector<sim::ConfigField<LearnerConfig>>& LearnerFields() {
         MemberField("optimizer", &C::optimizer,
                     "sgd (the paper's, with momentum) or adam; both take learning_rate and weight_decay",
                     {"sgd", "adam"}),
+        MemberField("memory_format", &C::memory_format,
+                    "contiguous (the authors') or channels_last (faster convolutions on CPUs, same values to "
+                    "float rounding)",
+                    {"contiguous", "channels_last"}),
         MemberField("momentum", &C::momentum, "SGD momentum"),
         MemberField("updates_per_transition", &C::updates_per_transition,
                     "gradient steps per stored transition once learning"),

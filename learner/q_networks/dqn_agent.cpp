@@ -22,6 +22,18 @@ std::unique_ptr<torch::optim::Optimizer> MakeOptimizer(const DqnSettings& settin
       torch::optim::SGDOptions(settings.learning_rate).momentum(settings.momentum).weight_decay(settings.weight_decay));
 }
 
+torch::MemoryFormat TorchFormat(MemoryFormat format) {
+  return format == MemoryFormat::kChannelsLast ? torch::MemoryFormat::ChannelsLast : torch::MemoryFormat::Contiguous;
+}
+
+// Re-strides every 4-D parameter in place (same tensors, so the optimizer keeps them).
+void UseMemoryFormat(torch::nn::Module& network, MemoryFormat format) {
+  torch::NoGradGuard no_grad;
+  for (auto& parameter : network.parameters()) {
+    if (parameter.dim() == 4) parameter.set_data(parameter.data().contiguous(TorchFormat(format)));
+  }
+}
+
 }  // namespace
 
 class DqnAgent::Impl {
@@ -33,6 +45,8 @@ class DqnAgent::Impl {
         optimizer(MakeOptimizer(settings, online->parameters())) {
     online->to(device);
     target->to(device);
+    UseMemoryFormat(*online, settings.memory_format);
+    UseMemoryFormat(*target, settings.memory_format);
     CopyOnlineToTarget();
     target->eval();
   }
@@ -47,7 +61,8 @@ class DqnAgent::Impl {
   torch::Tensor Input(const float* data, int count, const DqnSettings& settings) const {
     return torch::from_blob(const_cast<float*>(data),
                             {count, settings.network.input_channels, settings.height, settings.width}, torch::kFloat32)
-        .to(device);
+        .to(device)
+        .contiguous(TorchFormat(settings.memory_format));
   }
 
   torch::Device device;
@@ -129,6 +144,8 @@ void DqnAgent::Load(const std::string& directory) {
     torch::load(impl_->online, (dir / "online_network.pt").string(), impl_->device);
     torch::load(impl_->target, (dir / "target_network.pt").string(), impl_->device);
     torch::load(*impl_->optimizer, (dir / "optimizer.pt").string(), impl_->device);
+    UseMemoryFormat(*impl_->online, settings_.memory_format);
+    UseMemoryFormat(*impl_->target, settings_.memory_format);
   } catch (const c10::Error& error) {
     throw std::runtime_error("cannot load the networks and optimizer from '" + directory +
                              "' (a different network or config?): " + error.what_without_backtrace());

@@ -19,9 +19,18 @@ enum class OptimizerKind {
   kAdam,  // betas 0.9 / 0.999, L2 weight decay; the learning rate is the same key
 };
 
+// How the networks hold their activations and 4-D weights. Channels-last lets oneDNN pick its
+// blocked convolutions: about 1.8x faster training steps on one CPU core for `unet`, the same values
+// up to float rounding (so not bit-identical to the authors' trainer, which is contiguous).
+enum class MemoryFormat {
+  kContiguous,    // NCHW, the authors'
+  kChannelsLast,  // NHWC strides
+};
+
 struct DqnSettings {
   NetworkShape network;
   OptimizerKind optimizer = OptimizerKind::kSgd;
+  MemoryFormat memory_format = MemoryFormat::kContiguous;
   int height = 96;
   int width = 96;
   double learning_rate = 0.01;

@@ -99,7 +99,8 @@ std::string ForwardSource(const NetworkShape& shape) {
 void ExportTorchScript(QNetwork& network, const std::string& path) {
   torch::jit::Module module("SpatialActionMapsPolicy");
   for (const auto& item : network->named_parameters()) {
-    module.register_parameter(ParameterName(item.key()), item.value().detach().to(torch::kCPU).clone(), false);
+    module.register_parameter(ParameterName(item.key()), item.value().detach().to(torch::kCPU).contiguous().clone(),
+                              false);
   }
   const NetworkShape& shape = network->shape();
   module.register_attribute("num_input_channels", c10::IntType::get(), shape.input_channels);

@@ -38,6 +38,8 @@ DqnSettings MakeDqnSettings(const LearnerConfig& config, const sim::EnvSpec& spe
   settings.height = spec.height;
   settings.width = spec.width;
   settings.optimizer = config.optimizer == "adam" ? OptimizerKind::kAdam : OptimizerKind::kSgd;
+  settings.memory_format =
+      config.memory_format == "channels_last" ? MemoryFormat::kChannelsLast : MemoryFormat::kContiguous;
   settings.learning_rate = config.learning_rate;
   settings.momentum = config.momentum;
   settings.weight_decay = config.weight_decay;

@@ -1,9 +1,11 @@
 // The agent: a train step on a fixed batch (SGD and Adam), seeded initialisation, the optimizer's
-// state through Save and Load.
+// state through Save and Load, channels-last against contiguous.
 #include "learner/q_networks/dqn_agent.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <random>
 #include <vector>
@@ -80,6 +82,65 @@ TEST(DqnAgent, SameSeedSameNetwork) {
   DqnAgent c(settings);
   EXPECT_NE(a.QValues(state.data(), 1), c.QValues(state.data(), 1));
 }
+
+// Channels-last changes only the convolutions' summation order: after three updates the two
+// layouts hold the same network to float rounding.
+class DqnAgentMemoryFormats : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(DqnAgentMemoryFormats, ChannelsLastTrainsTheSameNetworkToFloatRounding) {
+  DqnSettings settings;
+  settings.network = MakeNetworkShape(GetParam(), NetworkHead::kDenseActionMap, 4, 1);
+  settings.device = "cpu";
+  settings.init_seed = 3;
+  settings.optimizer = OptimizerKind::kAdam;
+  settings.learning_rate = 1e-3;
+  DqnAgent contiguous(settings);
+  settings.memory_format = MemoryFormat::kChannelsLast;
+  DqnAgent channels_last(settings);
+  const TransitionBatch batch = FixedBatch();
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(channels_last.TrainStep(batch).loss, contiguous.TrainStep(batch).loss, 1e-4);
+  }
+  const auto a = contiguous.OnlineParameters();
+  const auto b = channels_last.OnlineParameters();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t t = 0; t < a.size(); ++t) {
+    ASSERT_EQ(a[t].name, b[t].name);
+    ASSERT_EQ(a[t].shape, b[t].shape);
+    float worst = 0.0f;
+    for (std::size_t i = 0; i < a[t].values.size(); ++i) {
+      worst = std::max(worst, std::abs(a[t].values[i] - b[t].values[i]));
+    }
+    EXPECT_LT(worst, 1e-4f) << a[t].name;
+  }
+  std::vector<float> state(batch.states.begin(), batch.states.begin() + batch.shape.floats());
+  const std::vector<float> qa = contiguous.QValues(state.data(), 1);
+  const std::vector<float> qb = channels_last.QValues(state.data(), 1);
+  ASSERT_EQ(qa.size(), qb.size());
+  for (std::size_t i = 0; i < qa.size(); ++i) ASSERT_NEAR(qa[i], qb[i], 1e-4) << "action " << i;
+}
+
+TEST_P(DqnAgentMemoryFormats, ChannelsLastSaveAndLoadKeepTheNextStep) {
+  DqnSettings settings;
+  settings.network = MakeNetworkShape(GetParam(), NetworkHead::kDenseActionMap, 4, 1);
+  settings.device = "cpu";
+  settings.memory_format = MemoryFormat::kChannelsLast;
+  settings.optimizer = OptimizerKind::kAdam;
+  settings.learning_rate = 1e-3;
+  const TransitionBatch batch = FixedBatch();
+  DqnAgent saved(settings);
+  saved.TrainStep(batch);
+  const auto dir = std::filesystem::temp_directory_path() / (std::string("sam_dqn_agent_cl_test_") + GetParam());
+  std::filesystem::create_directories(dir);
+  saved.Save(dir.string());
+  DqnAgent loaded(settings);
+  loaded.Load(dir.string());
+  EXPECT_EQ(loaded.TrainStep(batch).loss, saved.TrainStep(batch).loss);
+  EXPECT_EQ(loaded.TrainStep(batch).loss, saved.TrainStep(batch).loss);
+  std::filesystem::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(SmallAndUNet, DqnAgentMemoryFormats, ::testing::Values("small", "unet"));
 
 }  // namespace
 }  // namespace sam::learner
