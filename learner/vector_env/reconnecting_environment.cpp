@@ -47,10 +47,9 @@ const sim::Observation& ReconnectingEnvironment::Reset(std::optional<std::uint64
 }
 
 std::optional<sim::SceneSnapshot> ReconnectingEnvironment::Scene() const {
-  const auto* remote = dynamic_cast<const client::RemoteEnvironment*>(instance_.get());
-  if (remote == nullptr) return std::nullopt;
+  if (!instance_) return std::nullopt;
   try {
-    return remote->Scene();
+    return instance_->Scene();
   } catch (const client::EnvClientError& error) {
     spdlog::warn("slot {} ({}): no scene for the video frame: {}", slot_, address_, error.what());
     return std::nullopt;

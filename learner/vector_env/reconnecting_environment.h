@@ -36,9 +36,9 @@ class ReconnectingEnvironment : public sim::EnvironmentInterface {
   // not help.
   const sim::Observation& Reset(std::optional<std::uint64_t> seed = std::nullopt) override;
   const sim::StepResult& Step(int action) override;
-  // The remote instance's scene (GetScene), for a video; nullopt while lost, for an instance that
-  // is not remote, or when the call fails (a missing video frame is not worth losing the instance).
-  std::optional<sim::SceneSnapshot> Scene() const;
+  // The instance's scene, for a video; nullopt while lost, where the instance has none, or when the
+  // call fails (a missing video frame is not worth losing the instance).
+  std::optional<sim::SceneSnapshot> Scene() const override;
 
  private:
   // Drops the instance, schedules the next attempt; the error to throw.

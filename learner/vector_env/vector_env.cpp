@@ -97,17 +97,7 @@ const sim::Observation& VectorEnv::observation(int slot) const { return slots_.a
 
 std::optional<sim::SceneSnapshot> VectorEnv::Scene(int slot) {
   Slot* s = slots_.at(slot).get();
-  return s->worker
-      .Submit([s]() -> std::optional<sim::SceneSnapshot> {
-        if (const auto* simulation = dynamic_cast<const sim::Environment*>(s->instance.get())) {
-          return simulation->Scene();
-        }
-        if (const auto* remote = dynamic_cast<const ReconnectingEnvironment*>(s->instance.get())) {
-          return remote->Scene();
-        }
-        return std::nullopt;
-      })
-      .get();
+  return s->worker.Submit([s] { return s->instance->Scene(); }).get();
 }
 
 }  // namespace sam::learner

@@ -25,13 +25,12 @@ const sim::StepResult& BridgeInstance::Step(int action) {
   return claim_.hardware().Step(*mirror_, action, stop_);
 }
 
-service::InstanceScene BridgeInstance::Scene() const {
-  if (!mirror_->episode_started()) {
-    throw sim::EpisodeStateError("GetScene: station '" + station().name +
-                                 "' has not been Reset yet, so its mirror has no scene");
-  }
-  return service::InstanceScene{mirror_->Scene(), claim_.hardware().CameraViewPng()};
+std::optional<sim::SceneSnapshot> BridgeInstance::Scene() const {
+  if (!mirror_->episode_started()) return std::nullopt;
+  return mirror_->Scene();
 }
+
+std::string BridgeInstance::CameraViewPng() const { return claim_.hardware().CameraViewPng(); }
 
 void BridgeInstance::Stop(const std::string& cause) { claim_.StopRobot(cause); }
 

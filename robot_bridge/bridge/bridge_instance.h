@@ -25,8 +25,9 @@ class BridgeInstance final : public service::HostedInstance {
   const sim::Observation& Reset(std::optional<std::uint64_t> seed = std::nullopt) override;
   // Throws sim::EpisodeStateError before the first successful Reset.
   const sim::StepResult& Step(int action) override;
-  // The mirror's scene and the station's camera debug view.
-  service::InstanceScene Scene() const override;
+  // The mirror's scene (nullopt before the first Reset) and the station's camera debug view.
+  std::optional<sim::SceneSnapshot> Scene() const override;
+  std::string CameraViewPng() const override;
   void Stop(const std::string& cause) override;
   void ClearStop() override;
 

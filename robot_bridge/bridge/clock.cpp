@@ -28,6 +28,8 @@ double SimulatedClock::now_s() const {
   return now_s_;
 }
 
+std::unique_ptr<Clock> SimulatedClock::ClockForOneStation() const { return std::make_unique<SimulatedClock>(now_s()); }
+
 void SimulatedClock::SleepFor(double duration_s) {
   if (duration_s <= 0.0) return;
   std::lock_guard lock(mutex_);

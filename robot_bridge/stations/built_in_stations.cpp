@@ -83,9 +83,7 @@ std::unique_ptr<TrackedStation> MakeTrackedStation(const StationConfig& station,
       FakeWorldOptions world;
       world.frames_per_s = kFakeWorldFramesPerSecond;
       world.robot = FakeWorldRobot(station);
-      // On simulated time, each fake world keeps its own (the stations run side by side).
-      std::unique_ptr<Clock> own_clock;
-      if (dynamic_cast<SimulatedClock*>(&clock) != nullptr) own_clock = std::make_unique<SimulatedClock>(clock.now_s());
+      std::unique_ptr<Clock> own_clock = clock.ClockForOneStation();
       Clock& station_clock = own_clock ? *own_clock : clock;
       TrackedStationParts parts = FakeWorldStationParts(station, world, station_clock);
       parts.own_clock = std::move(own_clock);

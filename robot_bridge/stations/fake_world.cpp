@@ -95,7 +95,7 @@ void FakeWorld::BeginEpisode() {
 }
 
 cv::Mat FakeWorld::Render() {
-  const sim::SceneSnapshot scene = world_.Scene();
+  const sim::SceneSnapshot scene = *world_.Scene();
   std::map<int, sim::Pose2> cubes;
   for (std::size_t c = 0; c < scene.cubes.size(); ++c) {
     const int tag_id = TagOfCube(static_cast<int>(c));
@@ -118,7 +118,7 @@ CameraFrame FakeWorld::NextFrame() {
 }
 
 void FakeWorld::EndAction() {
-  const sim::SceneSnapshot scene = world_.Scene();
+  const sim::SceneSnapshot scene = *world_.Scene();
   for (std::size_t c = 0; c < scene.cubes.size(); ++c) {
     const sim::CubeState& cube = scene.cubes[c];
     if (cube.removed) continue;

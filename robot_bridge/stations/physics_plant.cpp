@@ -7,7 +7,7 @@
 
 namespace sam::bridge {
 
-sim::Pose2 PhysicsPlant::pose() const { return world_.Scene().robot; }
+sim::Pose2 PhysicsPlant::pose() const { return world_.Scene()->robot; }
 
 double PhysicsPlant::step_s() const { return sim::kPhysicsTimeStep_s; }
 

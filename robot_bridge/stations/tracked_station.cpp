@@ -257,7 +257,7 @@ const sim::StepResult& TrackedStation::Step(sim::Environment& mirror, int action
   const sim::ActionPlan plan = mirror.PlanAction(action);
   ThrowIfStopped(stop, stops_before, "Step");
   const sim::EnvConfig& config = mirror.config();
-  const sim::SceneSnapshot start = mirror.Scene();
+  const sim::SceneSnapshot start = *mirror.Scene();
   const bool partial_rewards = config.partial_rewards_scale != 0.0;
   std::vector<std::optional<double>> initial_distances(start.cubes.size());
   for (std::size_t c = 0; c < start.cubes.size() && partial_rewards; ++c) {
@@ -299,7 +299,7 @@ const sim::StepResult& TrackedStation::Step(sim::Environment& mirror, int action
     }
   }
   double reward = 0.0;
-  const sim::SceneSnapshot placed = mirror.Scene();
+  const sim::SceneSnapshot placed = *mirror.Scene();
   for (std::size_t c = 0; c < initial_distances.size(); ++c) {
     if (!initial_distances[c] || placed.cubes[c].removed) continue;
     const std::optional<double> final_distance = mirror.PartialRewardDistance_m(static_cast<int>(c));
@@ -322,7 +322,7 @@ const sim::StepResult& TrackedStation::Step(sim::Environment& mirror, int action
   // Into the held buffer: a copy without an allocation, beside a real step's seconds of driving.
   last_result_.observation = mirror.UpdateMapsFromCurrentPoses();
 
-  const sim::SceneSnapshot end = mirror.Scene();
+  const sim::SceneSnapshot end = *mirror.Scene();
   sim::StepEnd step_end;
   step_end.cube_reward = reward;
   step_end.distance_m = distance_m;

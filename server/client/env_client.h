@@ -150,8 +150,9 @@ class RemoteEnvironment : public sim::EnvironmentInterface {
   // first Reset or after done. The response is parsed straight into the held result.
   const sim::StepResult& Step(int action) override;
   const sim::Observation& observation() const { return result_.observation; }
-  // The instance's scene from above (EnvClient::GetScene): for videos of remote episodes.
-  sim::SceneSnapshot Scene() const { return client_->GetScene(env_id_); }
+  // The instance's scene from above (EnvClient::GetScene): for videos of remote episodes. Throws
+  // EnvClientError (FAILED_PRECONDITION before the first Reset).
+  std::optional<sim::SceneSnapshot> Scene() const override { return client_->GetScene(env_id_); }
   void Close();  // idempotent
 
  private:

@@ -201,9 +201,13 @@ grpc::Status EnvironmentService::GetScene(grpc::ServerContext* context, const v1
         .Submit(instance.worker_index,
                 [&instance, response] {
                   if (!instance.environment) throw ClosedError(instance);
-                  InstanceScene scene = instance.environment->Scene();
-                  wire::SceneToProto(scene.snapshot, response);
-                  response->set_camera_view_png(std::move(scene.camera_view_png));
+                  const std::optional<sim::SceneSnapshot> scene = instance.environment->Scene();
+                  if (!scene) {
+                    throw sim::EpisodeStateError("GetScene: instance '" + instance.env_id +
+                                                 "' has not been Reset yet, so it has no scene");
+                  }
+                  wire::SceneToProto(*scene, response);
+                  response->set_camera_view_png(instance.environment->CameraViewPng());
                 })
         .get();
   });

@@ -15,18 +15,13 @@
 
 namespace sam::service {
 
-// What GetScene answers.
-struct InstanceScene {
-  sim::SceneSnapshot snapshot;
-  std::string camera_view_png;  // a robot bridge's camera debug view; empty for a simulation
-};
-
-// One hosted environment. Reset, Step and Scene run on the instance's worker thread, one at a
-// time; Stop may come from any thread while they run.
+// One hosted environment. Reset, Step, Scene and CameraViewPng run on the instance's worker
+// thread, one at a time; Stop may come from any thread while they run. GetScene answers Scene()
+// (nullopt before the first Reset: FAILED_PRECONDITION) with CameraViewPng().
 class HostedInstance : public sim::EnvironmentInterface {
  public:
-  // The scene for GetScene; throws sim::EpisodeStateError before the first Reset.
-  virtual InstanceScene Scene() const = 0;
+  // A robot bridge's camera debug view as a PNG; empty for a simulation.
+  virtual std::string CameraViewPng() const { return {}; }
   // Halts whatever the instance moves in the world now (a real robot's wheels) and makes the
   // running Reset or Step, and any that starts before ClearStop, return promptly. Returns
   // promptly; `cause` says why, for the log ("CloseEnv", "idle timeout", "SIGTERM", "client

@@ -38,11 +38,9 @@ const sim::Observation& SimulationInstance::Reset(std::optional<std::uint64_t> s
 
 const sim::StepResult& SimulationInstance::Step(int action) { return environment_->Step(action); }
 
-InstanceScene SimulationInstance::Scene() const {
-  if (!environment_->episode_started()) {
-    throw sim::EpisodeStateError("GetScene: the instance has not been Reset yet, so it has no scene");
-  }
-  return InstanceScene{environment_->Scene(), ""};
+std::optional<sim::SceneSnapshot> SimulationInstance::Scene() const {
+  if (!environment_->episode_started()) return std::nullopt;
+  return environment_->Scene();
 }
 
 void SimulationInstance::Stop(const std::string&) {}

@@ -18,7 +18,7 @@ class SimulationInstance final : public HostedInstance {
   const sim::EnvSpec& spec() const override { return environment_->spec(); }
   const sim::Observation& Reset(std::optional<std::uint64_t> seed = std::nullopt) override;
   const sim::StepResult& Step(int action) override;
-  InstanceScene Scene() const override;
+  std::optional<sim::SceneSnapshot> Scene() const override;  // nullopt before the first Reset
   // A simulation moves nothing between calls and each step is bounded by its config, so there
   // is nothing to halt; a draining server abandons steps through the abandon flag instead.
   void Stop(const std::string& cause) override;

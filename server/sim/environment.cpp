@@ -430,7 +430,7 @@ bool Environment::episode_active() const { return impl_->active_; }
 bool Environment::episode_started() const { return impl_->reset_once_; }
 const StepInfo& Environment::last_info() const { return impl_->result_.info; }
 const StepTimings& Environment::last_timings() const { return impl_->timings_; }
-SceneSnapshot Environment::Scene() const { return impl_->Scene(); }
+std::optional<SceneSnapshot> Environment::Scene() const { return impl_->Scene(); }
 
 int Environment::num_cubes() const {
   impl_->RequireWorld("num_cubes");

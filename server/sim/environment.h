@@ -60,25 +60,6 @@ struct StepTimings {
   int renders = 0;
 };
 
-// The true scene, for pictures and tests.
-struct ObstacleFootprint {
-  std::vector<Vec2> polygon_m;  // convex outline seen from above, counter-clockwise
-};
-struct CubeState {
-  Pose2 pose;
-  double z_m = 0.0;
-  bool removed = false;
-};
-struct SceneSnapshot {
-  double room_length_m = 0.0;
-  double room_width_m = 0.0;
-  Vec2 receptacle_center_m;
-  double receptacle_width_m = 0.0;
-  Pose2 robot;
-  std::vector<CubeState> cubes;
-  std::vector<ObstacleFootprint> obstacles;  // walls, corner fillets, columns, divider
-};
-
 class Environment : public EnvironmentInterface {
  public:
   // Throws ConfigError for an impossible config.
@@ -113,7 +94,7 @@ class Environment : public EnvironmentInterface {
   bool episode_started() const;  // reset at least once (a scene exists)
   const StepInfo& last_info() const;
   const StepTimings& last_timings() const;
-  SceneSnapshot Scene() const;
+  std::optional<SceneSnapshot> Scene() const override;  // always a scene; before the first Reset, the room alone
 
   // --- Mirror hooks (robot bridge). Poses are in the room frame. -----------------------------
   int num_cubes() const;  // cubes created at reset, removed ones included

@@ -1,13 +1,15 @@
 // The plain types every environment speaks (observation, spec, step result) and the one
 // abstract environment the simulation, the remote client and the robot bridge implement:
-// spec, reset, step. Kept apart from environment.h so a user of the contract need not see the
-// simulation.
+// spec, reset, step, and the scene where it knows one. Kept apart from environment.h so a user of the contract need not
+// see the simulation.
 #pragma once
 
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "server/sim/geometry.h"
 
 namespace sam::sim {
 
@@ -53,6 +55,25 @@ struct StepInfo {
   int steps = 0;          // steps taken this episode, this one included
 };
 
+// The true scene from above, for pictures, videos and tests.
+struct ObstacleFootprint {
+  std::vector<Vec2> polygon_m;  // convex outline seen from above, counter-clockwise
+};
+struct CubeState {
+  Pose2 pose;
+  double z_m = 0.0;
+  bool removed = false;
+};
+struct SceneSnapshot {
+  double room_length_m = 0.0;
+  double room_width_m = 0.0;
+  Vec2 receptacle_center_m;
+  double receptacle_width_m = 0.0;
+  Pose2 robot;
+  std::vector<CubeState> cubes;
+  std::vector<ObstacleFootprint> obstacles;  // walls, corner fillets, columns, divider
+};
+
 struct StepResult {
   Observation observation;  // also returned when the step ends the episode
   StepInfo info;
@@ -75,6 +96,10 @@ class EnvironmentInterface {
   virtual const Observation& Reset(std::optional<std::uint64_t> seed = std::nullopt) = 0;
   // Throws InvalidActionError (environment.h) for an action outside [0, num_actions).
   virtual const StepResult& Step(int action) = 0;
+  // The scene from above where the implementation knows it (a simulation; a mirror of a real
+  // room; a remote instance, asked over the wire); nullopt where it has none to give: by
+  // default, and for a hosted instance before its first Reset.
+  virtual std::optional<SceneSnapshot> Scene() const { return std::nullopt; }
 };
 
 }  // namespace sam::sim

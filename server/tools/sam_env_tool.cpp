@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
         spec.action_kind == sam::sim::ActionKind::kSpatialMap ? 24 * spec.width + spec.width / 2 : spec.num_actions / 4;
 
     sam::sim::Observation observation = env.Reset(seed);
-    std::vector<sam::sim::Vec2> path = {env.Scene().robot.position()};
+    std::vector<sam::sim::Vec2> path = {env.Scene()->robot.position()};
     const int total = scripted.empty() ? steps : std::min<int>(steps, static_cast<int>(scripted.size()));
     for (int step = 0; step < total; ++step) {
       const int action = !scripted.empty() ? scripted[step] : forward ? forward_action : random_action(random);
@@ -80,9 +80,9 @@ int main(int argc, char** argv) {
       }
       const sam::sim::StepResult& result = env.Step(action);
       const auto& info = result.info;
-      path.push_back(env.Scene().robot.position());
+      path.push_back(env.Scene()->robot.position());
       std::snprintf(name, sizeof(name), "/step%04d_scene.png", step);
-      sam::pictures::WriteImage(out_dir + name, sam::pictures::ScenePicture(env.Scene(), path));
+      sam::pictures::WriteImage(out_dir + name, sam::pictures::ScenePicture(*env.Scene(), path));
       std::printf(
           "step %3d action %5d reward %+7.3f cubes %d (episode %d) distance %.3f m collision %d physics_steps %d%s\n",
           step, action, info.reward, info.cubes, info.cumulative_cubes, info.distance_m, info.collision ? 1 : 0,

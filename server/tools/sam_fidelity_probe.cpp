@@ -62,14 +62,14 @@ double ProcessCpuMs() {
 
 // Steps once and describes the step as fidelity_records.py's STEP_FIELDS.
 Json StepRecord(Environment& env, int action) {
-  const sam::sim::SceneSnapshot before = env.Scene();
+  const sam::sim::SceneSnapshot before = *env.Scene();
   const double cpu_start_ms = ProcessCpuMs();
   const auto wall_start = std::chrono::steady_clock::now();
   const sam::sim::StepResult& result = env.Step(action);
   const double wall_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count();
   const double cpu_ms = ProcessCpuMs() - cpu_start_ms;
-  const sam::sim::SceneSnapshot after = env.Scene();
+  const sam::sim::SceneSnapshot after = *env.Scene();
   double displacement_m = 0.0;
   Json cubes_after = Json::array();
   for (std::size_t c = 0; c < after.cubes.size(); ++c) {

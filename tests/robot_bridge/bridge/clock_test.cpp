@@ -1,4 +1,5 @@
-// The simulated clock moves only by sleeping, at once; the system clock follows wall time.
+// The simulated clock moves only by sleeping, at once; the system clock follows wall time; a
+// station beside others gets its own simulated timeline, and shares wall time.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -27,6 +28,20 @@ TEST(Clock, SystemTimeFollowsTheWall) {
   const double slept_s = clock.now_s() - before_s;
   EXPECT_GE(slept_s, 0.05);
   EXPECT_LT(slept_s, 1.0);
+}
+
+TEST(Clock, EachStationGetsItsOwnSimulatedTimeAndSharesWallTime) {
+  SimulatedClock shared(10.0);
+  std::unique_ptr<Clock> first = shared.ClockForOneStation();
+  std::unique_ptr<Clock> second = shared.ClockForOneStation();
+  ASSERT_NE(first, nullptr);
+  ASSERT_NE(second, nullptr);
+  EXPECT_DOUBLE_EQ(first->now_s(), 10.0);
+  first->SleepFor(2.0);
+  EXPECT_DOUBLE_EQ(first->now_s(), 12.0);
+  EXPECT_DOUBLE_EQ(second->now_s(), 10.0) << "one station's sleep moved another's time";
+  EXPECT_DOUBLE_EQ(shared.now_s(), 10.0);
+  EXPECT_EQ(SystemClock().ClockForOneStation(), nullptr);
 }
 
 }  // namespace

@@ -45,7 +45,7 @@ TEST(FakeWorld, EachFrameAdvancesTheClockAndTheRobotObeysItsWheels) {
   EXPECT_DOUBLE_EQ(frame.stamp_s, clock.now_s());
   EXPECT_EQ(frame.bgr.size(), world.station().intrinsics.image_size);
   // 1 s at 0.1 m/s, less the latency and the acceleration ramp.
-  EXPECT_NEAR(world.world().Scene().robot.x_m, -0.2 + 0.1 * (1.0 - 0.05 - 0.05), 0.01);
+  EXPECT_NEAR(world.world().Scene()->robot.x_m, -0.2 + 0.1 * (1.0 - 0.05 - 0.05), 0.01);
 }
 
 TEST(FakeWorld, CubesInTheReceptacleAreTakenAwayAfterTheAction) {
@@ -54,7 +54,7 @@ TEST(FakeWorld, CubesInTheReceptacleAreTakenAwayAfterTheAction) {
   world.SetNextTable(Table({-0.2, 0.0, 0.0}, {{0.43, 0.18, 0.0}, {0.0, 0.1, 0.0}}));
   world.BeginEpisode();
   world.EndAction();
-  const sim::SceneSnapshot scene = world.world().Scene();
+  const sim::SceneSnapshot scene = *world.world().Scene();
   EXPECT_TRUE(scene.cubes[0].removed);
   EXPECT_FALSE(scene.cubes[1].removed);
 }

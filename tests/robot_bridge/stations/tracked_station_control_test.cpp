@@ -91,7 +91,7 @@ TEST(TrackedStationControlTest, ARobotThatLosesAndRegainsControlFinishesItsNextE
       ASSERT_TRUE(Eventually([&] { return vector.driver().Fault().has_value(); }));
     }
   });
-  const int across = ActionTowards(mirror.config(), mirror.Scene().robot, {0.2, 0.0});
+  const int across = ActionTowards(mirror.config(), mirror.Scene()->robot, {0.2, 0.0});
   try {
     station.Step(mirror, across, stop);
     FAIL() << "a step went on after the robot took control back";
@@ -117,7 +117,7 @@ TEST(TrackedStationControlTest, ARobotThatLosesAndRegainsControlFinishesItsNextE
   const std::size_t drives_before_the_step = vector.gateway().record().drives.size();
 
   vector.world().SetBeforeEachFrame({});
-  const int push = ActionTowards(mirror.config(), mirror.Scene().robot, {0.44, 0.175});
+  const int push = ActionTowards(mirror.config(), mirror.Scene()->robot, {0.44, 0.175});
   const sim::StepInfo info = station.Step(mirror, push, stop).info;
   EXPECT_EQ(info.cubes, 1);
   EXPECT_TRUE(info.done);

@@ -42,7 +42,7 @@ class FakeStationTest : public ::testing::Test {
     world_->SetNextTable(testing::SmallEmptyTable(robot, std::move(cubes), extra));
   }
 
-  sim::Pose2 WorldRobot() const { return world_->world().Scene().robot; }
+  sim::Pose2 WorldRobot() const { return world_->world().Scene()->robot; }
 
   SimulatedClock clock_;
   FakeWorld* world_ = nullptr;  // owned by station_
@@ -53,8 +53,8 @@ class FakeStationTest : public ::testing::Test {
 
 TEST_F(FakeStationTest, ResetMirrorsTheTrackedTableWithinMillimetres) {
   station_->Reset(*mirror_, stop_);
-  const sim::SceneSnapshot truth = world_->world().Scene();
-  const sim::SceneSnapshot mirrored = mirror_->Scene();
+  const sim::SceneSnapshot truth = *world_->world().Scene();
+  const sim::SceneSnapshot mirrored = *mirror_->Scene();
   EXPECT_LT(sim::Distance(mirrored.robot.position(), truth.robot.position()), 0.003);
   EXPECT_LT(std::abs(sim::HeadingDifference(mirrored.robot.heading_rad, truth.robot.heading_rad)), 0.02);
   ASSERT_EQ(mirrored.cubes.size(), truth.cubes.size());
@@ -69,7 +69,7 @@ TEST_F(FakeStationTest, StepDrivesTheRobotAlongTheMirrorsPlanAndScoresLikeTheSim
   SetTable({-0.25, 0.0, 0.3}, {{0.3, -0.15, 0.0}, {-0.3, 0.15, 0.5}});
   station_->Reset(*mirror_, stop_);
   const sim::Vec2 target{0.05, -0.05};
-  const int action = ActionTowards(mirror_->config(), mirror_->Scene().robot, target);
+  const int action = ActionTowards(mirror_->config(), mirror_->Scene()->robot, target);
   const sim::ActionPlan plan = mirror_->PlanAction(action);
   double planned_m = 0.0;
   for (std::size_t k = 1; k < plan.waypoints_m.size(); ++k)
@@ -78,7 +78,7 @@ TEST_F(FakeStationTest, StepDrivesTheRobotAlongTheMirrorsPlanAndScoresLikeTheSim
   const sim::StepResult result = station_->Step(*mirror_, action, stop_);
   // The world's robot went where the mirror planned, and the mirror follows the world.
   EXPECT_LT(sim::Distance(WorldRobot().position(), plan.waypoints_m.back()), 0.015);
-  EXPECT_LT(sim::Distance(mirror_->Scene().robot.position(), WorldRobot().position()), 0.003);
+  EXPECT_LT(sim::Distance(mirror_->Scene()->robot.position(), WorldRobot().position()), 0.003);
   const sim::StepInfo& info = result.info;
   EXPECT_EQ(info.steps, 1);
   EXPECT_FALSE(info.collision);
@@ -95,7 +95,7 @@ TEST_F(FakeStationTest, StepDrivesTheRobotAlongTheMirrorsPlanAndScoresLikeTheSim
   EXPECT_EQ(result.observation.data, mirror_->observation().data);
 
   // A second step adds up.
-  const int back = ActionTowards(mirror_->config(), mirror_->Scene().robot, {-0.2, 0.05});
+  const int back = ActionTowards(mirror_->config(), mirror_->Scene()->robot, {-0.2, 0.05});
   const sim::StepInfo second = station_->Step(*mirror_, back, stop_).info;
   EXPECT_EQ(second.steps, 2);
   EXPECT_EQ(second.inactivity, 2);
@@ -108,7 +108,7 @@ TEST_F(FakeStationTest, ARobotBlockedByWhatTheMirrorDoesNotKnowIsACollision) {
   sim::Obstacle box{sim::ObstacleKind::kColumn, {0.0, 0.0, 0.0}, 0.1, 0.3};
   SetTable({-0.2, 0.0, 0.0}, {{0.3, -0.15, 0.0}}, {box});
   station_->Reset(*mirror_, stop_);
-  const int action = ActionTowards(mirror_->config(), mirror_->Scene().robot, {0.25, 0.0});
+  const int action = ActionTowards(mirror_->config(), mirror_->Scene()->robot, {0.25, 0.0});
   const sim::StepInfo info = station_->Step(*mirror_, action, stop_).info;
   EXPECT_TRUE(info.collision);
   EXPECT_LT(WorldRobot().x_m, -0.05 - sim::kRobotFrontEdge_m + 0.01);  // stopped at the box
@@ -129,16 +129,16 @@ TEST_F(FakeStationTest, StalePosesStopTheWheelsUntilTheRobotIsSeenAgain) {
     }
     if (hidden_at_s >= 0 && stopped_at_s < 0 && world.robot().stopped()) {
       stopped_at_s = now_s;
-      stopped_pose = world.world().Scene().robot;
+      stopped_pose = world.world().Scene()->robot;
     }
     // Latency and deceleration let it roll on a little; after that it stands.
     if (stopped_at_s >= 0 && now_s - stopped_at_s > 0.3 && now_s - hidden_at_s < 2.0) {
       moved_while_stopped_m = std::max(moved_while_stopped_m,
-                                       sim::Distance(world.world().Scene().robot.position(), stopped_pose.position()));
+                                       sim::Distance(world.world().Scene()->robot.position(), stopped_pose.position()));
     }
     if (hidden_at_s >= 0 && now_s - hidden_at_s > 2.0) world.SetRobotHidden(false);
   });
-  const int action = ActionTowards(mirror_->config(), mirror_->Scene().robot, {0.3, 0.0});
+  const int action = ActionTowards(mirror_->config(), mirror_->Scene()->robot, {0.3, 0.0});
   const sim::StepInfo info = station_->Step(*mirror_, action, stop_).info;
   ASSERT_GE(stopped_at_s, 0) << "the wheels never stopped";
   // The last pose was seen one frame before the hand came, and the wheels stopped at a frame
@@ -162,7 +162,7 @@ TEST_F(FakeStationTest, AStopDuringAStepHaltsTheRobotAndEndsTheEpisode) {
       station_->StopRobot("CloseEnv");  // what the station pool does, before raising the signal
     }
   });
-  const int action = ActionTowards(mirror_->config(), mirror_->Scene().robot, {0.3, 0.0});
+  const int action = ActionTowards(mirror_->config(), mirror_->Scene()->robot, {0.3, 0.0});
   EXPECT_THROW(station_->Step(*mirror_, action, stop_), sim::StepAbandonedError);
   EXPECT_TRUE(world_->robot().stopped());
   EXPECT_LT(clock_.now_s() - stopped_at_s, 0.15);  // within the frame after it
@@ -173,16 +173,16 @@ TEST_F(FakeStationTest, ACubePushedIntoTheReceptacleIsDeliveredOnce) {
   // The receptacle is at (0.425, 0.175); a cube between it and the robot.
   SetTable({0.1, 0.175, 0.0}, {{0.24, 0.175, 0.0}, {-0.3, -0.15, 0.0}});
   station_->Reset(*mirror_, stop_);
-  const int push = ActionTowards(mirror_->config(), mirror_->Scene().robot, {0.44, 0.175});
+  const int push = ActionTowards(mirror_->config(), mirror_->Scene()->robot, {0.44, 0.175});
   const sim::StepInfo info = station_->Step(*mirror_, push, stop_).info;
   EXPECT_EQ(info.cubes, 1);
   EXPECT_GT(info.reward, 1.0);  // delivered, and pushed nearer first
   EXPECT_EQ(info.inactivity, 0);
   EXPECT_FALSE(info.done);
-  EXPECT_TRUE(world_->world().Scene().cubes[0].removed);
-  EXPECT_TRUE(mirror_->Scene().cubes[station_->cube_index_by_tag().at(kSyntheticFirstCubeTagId)].removed);
+  EXPECT_TRUE(world_->world().Scene()->cubes[0].removed);
+  EXPECT_TRUE(mirror_->Scene()->cubes[station_->cube_index_by_tag().at(kSyntheticFirstCubeTagId)].removed);
   // The next step delivers nothing more.
-  const int away = ActionTowards(mirror_->config(), mirror_->Scene().robot, {0.0, 0.0});
+  const int away = ActionTowards(mirror_->config(), mirror_->Scene()->robot, {0.0, 0.0});
   const sim::StepInfo next = station_->Step(*mirror_, away, stop_).info;
   EXPECT_EQ(next.cubes, 0);
   EXPECT_EQ(next.cumulative_cubes, 1);
@@ -191,7 +191,7 @@ TEST_F(FakeStationTest, ACubePushedIntoTheReceptacleIsDeliveredOnce) {
 TEST_F(FakeStationTest, TheLastCubeDeliveredEndsTheEpisode) {
   SetTable({0.1, 0.175, 0.0}, {{0.24, 0.175, 0.0}});
   station_->Reset(*mirror_, stop_);
-  const int push = ActionTowards(mirror_->config(), mirror_->Scene().robot, {0.44, 0.175});
+  const int push = ActionTowards(mirror_->config(), mirror_->Scene()->robot, {0.44, 0.175});
   const sim::StepInfo info = station_->Step(*mirror_, push, stop_).info;
   EXPECT_EQ(info.cubes, 1);
   EXPECT_TRUE(info.done);
@@ -213,20 +213,20 @@ TEST_F(FakeStationTest, ACubeHiddenBrieflyStaysACubeGoneIsRemovedAndOneBackIsMir
     world.SetCubeHidden(first, t > 0.5 && t < 0.7);
     if (t > 0.5) world.SetCubeHidden(second, true);
   });
-  int action = ActionTowards(mirror_->config(), mirror_->Scene().robot, {-0.15, 0.0});
+  int action = ActionTowards(mirror_->config(), mirror_->Scene()->robot, {-0.15, 0.0});
   sim::StepInfo info = station_->Step(*mirror_, action, stop_).info;
-  EXPECT_FALSE(mirror_->Scene().cubes[index_first].removed);
-  EXPECT_TRUE(mirror_->Scene().cubes[index_second].removed);
+  EXPECT_FALSE(mirror_->Scene()->cubes[index_first].removed);
+  EXPECT_TRUE(mirror_->Scene()->cubes[index_second].removed);
   EXPECT_EQ(info.cubes_out_of_play, 1);
   EXPECT_FALSE(info.done);
 
   // The hand goes away: the second cube is mirrored again where it stands.
   world_->SetBeforeEachFrame({});
   world_->SetCubeHidden(second, false);
-  action = ActionTowards(mirror_->config(), mirror_->Scene().robot, {-0.3, 0.0});
+  action = ActionTowards(mirror_->config(), mirror_->Scene()->robot, {-0.3, 0.0});
   info = station_->Step(*mirror_, action, stop_).info;
-  EXPECT_FALSE(mirror_->Scene().cubes[index_second].removed);
-  EXPECT_LT(sim::Distance(mirror_->Scene().cubes[index_second].pose.position(), {0.2, 0.15}), 0.003);
+  EXPECT_FALSE(mirror_->Scene()->cubes[index_second].removed);
+  EXPECT_LT(sim::Distance(mirror_->Scene()->cubes[index_second].pose.position(), {0.2, 0.15}), 0.003);
   EXPECT_EQ(info.cubes_out_of_play, 0);
 }
 

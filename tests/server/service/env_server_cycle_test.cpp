@@ -122,7 +122,7 @@ TEST(EnvServerCycle, GetSceneIsTheSimulationsOwnScene) {
   remote.Reset(5);
   local.Step(4000);
   remote.Step(4000);
-  const sim::SceneSnapshot expected = local.Scene();
+  const sim::SceneSnapshot expected = *local.Scene();
   const sim::SceneSnapshot got = client->GetScene(remote.env_id());
   EXPECT_EQ(got.room_length_m, expected.room_length_m);
   EXPECT_EQ(got.room_width_m, expected.room_width_m);

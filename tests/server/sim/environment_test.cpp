@@ -133,7 +133,7 @@ TEST(Environment, DeliveringACubeGivesPlusOneAndRemovesIt) {
   EXPECT_GT(result.info.reward, 1.0) << "+1, and the push towards the receptacle earned partial reward";
   EXPECT_TRUE(result.info.done) << "the last cube was delivered";
   EXPECT_FALSE(result.info.truncated);
-  EXPECT_TRUE(env.Scene().cubes[0].removed);
+  EXPECT_TRUE(env.Scene()->cubes[0].removed);
   EXPECT_EQ(result.observation.data.size(), 4u * 96 * 96) << "the final observation is returned";
   EXPECT_THROW(env.Step(0), EpisodeStateError);
 }
@@ -169,11 +169,11 @@ TEST_P(PartialRewards, AMirrorMeasuringBothEndsGetsTheStepsPartialReward) {
   Arrange(mirror, robot, cubes);
   const double before_m = mirror.PartialRewardDistance_m(0);
   // In the open room the shortest path is the straight line, as the authors measure it.
-  EXPECT_NEAR(before_m, Distance({-0.15, 0.0}, mirror.Scene().receptacle_center_m), 1e-12);
+  EXPECT_NEAR(before_m, Distance({-0.15, 0.0}, mirror.Scene()->receptacle_center_m), 1e-12);
   const StepInfo info = simulated.Step(PixelAction(0.25, 0.0)).info;
   ASSERT_FALSE(info.collision || info.nonmovement || info.cubes > 0);
-  mirror.SetRobotPose(simulated.Scene().robot);
-  mirror.SetCubePose(0, simulated.Scene().cubes[0].pose);
+  mirror.SetRobotPose(simulated.Scene()->robot);
+  mirror.SetCubePose(0, simulated.Scene()->cubes[0].pose);
   const double after_m = mirror.PartialRewardDistance_m(0);
   EXPECT_NEAR(info.reward, config.partial_rewards_scale * (before_m - after_m), 1e-9);
   EXPECT_THROW(mirror.PartialRewardDistance_m(mirror.num_cubes()), EpisodeStateError);
@@ -304,7 +304,7 @@ TEST(Environment, PlanActionMovesNothing) {
   ASSERT_EQ(plan.waypoints_m.size(), 2u);
   EXPECT_NEAR(plan.waypoints_m[1].x_m, 0.05 - kRobotRadius_m, 1e-6);
   EXPECT_TRUE(plan.straight_line);
-  EXPECT_NEAR(env.Scene().robot.x_m, -0.2, 1e-6);
+  EXPECT_NEAR(env.Scene()->robot.x_m, -0.2, 1e-6);
 }
 
 struct Trace {

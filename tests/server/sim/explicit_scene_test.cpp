@@ -64,7 +64,7 @@ TEST(ExplicitScene, AnEnvironmentStartsInTheSceneWithoutSettling) {
       SceneOf(testing::EmptyRoom(Pose2{-0.2, 0.05, 1.0}, {Pose2{0.1, 0.1, 0.2}, Pose2{0.0, -0.15, 0.0}}));
   Environment env(config);
   env.ResetToScene(scene);
-  const SceneSnapshot snapshot = env.Scene();
+  const SceneSnapshot snapshot = *env.Scene();
   EXPECT_NEAR(snapshot.robot.x_m, -0.2, 1e-9);
   EXPECT_NEAR(snapshot.robot.heading_rad, 1.0, 1e-9);
   ASSERT_EQ(snapshot.cubes.size(), 2u);
@@ -83,12 +83,12 @@ TEST(Environment, DriveRobotWithVelocityMovesUnderPhysicsAndIsStoppedByWalls) {
   Environment env(PresetConfig("SmallEmpty"));
   env.ResetToScene(SceneOf(testing::EmptyRoom(Pose2{0.0, 0.0, 0.0}, {})));
   env.DriveRobotWithVelocity(0.1, 0.0, 1.0);
-  EXPECT_NEAR(env.Scene().robot.x_m, 0.1, 0.005) << "0.1 m/s for 1 s";
+  EXPECT_NEAR(env.Scene()->robot.x_m, 0.1, 0.005) << "0.1 m/s for 1 s";
   env.DriveRobotWithVelocity(0.0, 1.0, 0.5);
-  EXPECT_NEAR(env.Scene().robot.heading_rad, 0.5, 0.02) << "1 rad/s for 0.5 s";
+  EXPECT_NEAR(env.Scene()->robot.heading_rad, 0.5, 0.02) << "1 rad/s for 0.5 s";
   env.DriveRobotWithVelocity(0.0, -0.5, 1.0);
   env.DriveRobotWithVelocity(0.2, 0.0, 5.0);  // 1 m towards the wall at x = 0.5
-  EXPECT_LT(env.Scene().robot.x_m + kRobotFrontEdge_m, 0.5 + 0.003) << "the wall stops the robot";
+  EXPECT_LT(env.Scene()->robot.x_m + kRobotFrontEdge_m, 0.5 + 0.003) << "the wall stops the robot";
   EXPECT_THROW(env.DriveRobotWithVelocity(0.1, 0.0, 0.0), std::invalid_argument);
   EXPECT_THROW(env.DriveRobotWithVelocity(NAN, 0.0, 1.0), std::invalid_argument);
 }
