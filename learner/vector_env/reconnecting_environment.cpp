@@ -19,12 +19,14 @@ bool IsLoss(const client::EnvClientError& error) {
 }  // namespace
 
 ReconnectingEnvironment::ReconnectingEnvironment(std::unique_ptr<sim::EnvironmentInterface> first, Reconnect reconnect,
-                                                 std::string address, int slot, std::uint64_t retry_seed)
+                                                 std::string address, int slot, std::uint64_t retry_seed, SteadyNow now)
     : instance_(std::move(first)),
       reconnect_(std::move(reconnect)),
       address_(std::move(address)),
       slot_(slot),
       spec_(instance_->spec()),
+      now_(std::move(now)),
+      next_attempt_(now_()),
       delay_(kFirstRetryDelay) {
   std::seed_seq seed{static_cast<std::uint32_t>(retry_seed), static_cast<std::uint32_t>(retry_seed >> 32),
                      static_cast<std::uint32_t>(slot)};
@@ -34,7 +36,7 @@ ReconnectingEnvironment::ReconnectingEnvironment(std::unique_ptr<sim::Environmen
 const sim::Observation& ReconnectingEnvironment::Reset(std::optional<std::uint64_t> seed) {
   try {
     if (!instance_) {
-      if (Clock::now() < next_attempt_) throw InstanceLostError("waiting to reconnect to " + address_);
+      if (now_() < next_attempt_) throw InstanceLostError("waiting to reconnect to " + address_);
       instance_ = reconnect_();
     }
     const sim::Observation& observation = instance_->Reset(seed);
@@ -73,7 +75,7 @@ void ReconnectingEnvironment::Lose(const client::EnvClientError& error) {
       std::uniform_int_distribution<std::int64_t>(delay_.count() / 2, delay_.count())(jitter_));
   spdlog::warn("slot {}: {}; retrying in {} ms", slot_, error.what(), wait.count());
   instance_.reset();
-  next_attempt_ = Clock::now() + wait;
+  next_attempt_ = now_() + wait;
   delay_ = std::min(delay_ * 2, kMaxRetryDelay);
   throw InstanceLostError(error.what());
 }

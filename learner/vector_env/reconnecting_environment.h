@@ -16,6 +16,7 @@
 #include <string>
 
 #include "server/client/env_client.h"
+#include "server/concurrency/steady_now.h"
 #include "server/sim/environment_interface.h"
 
 namespace sam::learner {
@@ -28,7 +29,7 @@ class ReconnectingEnvironment : public sim::EnvironmentInterface {
   // `first`: the instance made at start (its spec is this one's). `slot` names the slot in log
   // lines and, with `retry_seed`, seeds the jitter.
   ReconnectingEnvironment(std::unique_ptr<sim::EnvironmentInterface> first, Reconnect reconnect, std::string address,
-                          int slot, std::uint64_t retry_seed);
+                          int slot, std::uint64_t retry_seed, SteadyNow now = SteadyClock::now);
 
   const sim::EnvSpec& spec() const override { return spec_; }
   // Throws InstanceLostError while lost; client::EnvClientError for a bad action
@@ -44,13 +45,13 @@ class ReconnectingEnvironment : public sim::EnvironmentInterface {
   // Drops the instance, schedules the next attempt; the error to throw.
   [[noreturn]] void Lose(const client::EnvClientError& error);
 
-  using Clock = std::chrono::steady_clock;
   std::unique_ptr<sim::EnvironmentInterface> instance_;  // null while lost
   Reconnect reconnect_;
   std::string address_;
   int slot_;
   sim::EnvSpec spec_;
-  Clock::time_point next_attempt_ = Clock::now();
+  SteadyNow now_;  // for the retry delays
+  SteadyClock::time_point next_attempt_;
   std::chrono::milliseconds delay_;
   std::mt19937_64 jitter_;
 };

@@ -131,14 +131,15 @@ void EnvServer::Shutdown(std::chrono::milliseconds grace, const std::string& cau
 }
 
 void EnvServer::Housekeeping() {
-  using Clock = std::chrono::steady_clock;
+  using Clock = SteadyClock;
+  const SteadyNow& clock_now = options_.service.now;
   const auto idle_timeout = options_.idle_timeout;
   // Wake often enough for both duties: a quarter of the idle timeout, the stats period.
   auto tick = std::chrono::milliseconds(1000);
   if (idle_timeout.count() > 0) tick = std::min(tick, idle_timeout / 4);
   if (options_.stats_interval.count() > 0) tick = std::min(tick, options_.stats_interval);
   tick = std::max(tick, std::chrono::milliseconds(10));
-  Clock::time_point last_stats = Clock::now();
+  Clock::time_point last_stats = clock_now();
   std::uint64_t last_steps = service_->steps_total();
   std::unique_lock lock(mutex_);
   while (!stopping_) {
@@ -146,7 +147,7 @@ void EnvServer::Housekeeping() {
     if (stopping_) break;
     lock.unlock();
     if (idle_timeout.count() > 0) service_->CloseIdle(idle_timeout);
-    const Clock::time_point now = Clock::now();
+    const Clock::time_point now = clock_now();
     if (options_.stats_interval.count() > 0 && now - last_stats >= options_.stats_interval) {
       const std::uint64_t steps = service_->steps_total();
       const double seconds = std::chrono::duration<double>(now - last_stats).count();

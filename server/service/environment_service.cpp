@@ -91,7 +91,7 @@ EnvironmentService::EnvironmentService(const EnvServiceOptions& options, std::sh
       factory_(std::move(factory)),
       tokens_(MakeTokens(options)),
       pool_(ResolveThreads(options.threads)),
-      registry_(options.max_envs, pool_.num_workers()),
+      registry_(options.max_envs, pool_.num_workers(), options.now),
       log_limiter_(10, std::chrono::seconds(10)) {
   assert(factory_);
   CheckDefaultEnvName(options_.default_env_name, *factory_);

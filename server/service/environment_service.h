@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "sam/v1/environment.grpc.pb.h"
+#include "server/concurrency/steady_now.h"
 #include "server/service/access_tokens.h"
 #include "server/service/hosted_instance.h"
 #include "server/service/instance_registry.h"
@@ -40,6 +41,8 @@ struct EnvServiceOptions {
   std::string token;
   std::vector<NamedToken> named_tokens;
   int max_streams = 256;  // StepStreams open at once; one more gets RESOURCE_EXHAUSTED
+  // The time the idle timeout and the throughput log go by: the steady clock, or a test's own.
+  SteadyNow now = SteadyClock::now;
 };
 
 class EnvironmentService final : public v1::Environment::WithRawCallbackMethod_StepStream<v1::Environment::Service> {

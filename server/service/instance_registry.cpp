@@ -28,7 +28,8 @@ std::string RandomEnvId() {
 
 }  // namespace
 
-InstanceRegistry::InstanceRegistry(int max_envs, int num_workers) : max_envs_(max_envs) {
+InstanceRegistry::InstanceRegistry(int max_envs, int num_workers, SteadyNow now)
+    : max_envs_(max_envs), now_(std::move(now)) {
   if (max_envs < 1) throw std::invalid_argument("max_envs must be >= 1; got " + std::to_string(max_envs));
   if (num_workers < 1) {
     throw std::invalid_argument("num_workers must be >= 1; got " + std::to_string(num_workers));
@@ -70,7 +71,7 @@ void InstanceRegistry::Insert(const std::shared_ptr<EnvInstance>& instance) {
   do {
     instance->env_id = RandomEnvId();
   } while (entries_.count(instance->env_id) != 0);
-  entries_[instance->env_id] = Entry{instance, Clock::now(), 0};
+  entries_[instance->env_id] = Entry{instance, now_(), 0};
 }
 
 InstanceRegistry::Lease::Lease(InstanceRegistry& registry, std::shared_ptr<EnvInstance> instance)
@@ -81,7 +82,7 @@ InstanceRegistry::Lease::~Lease() {
   auto found = registry_.entries_.find(instance_->env_id);
   if (found != registry_.entries_.end() && found->second.instance == instance_) {
     --found->second.calls_in_flight;
-    found->second.last_used = Clock::now();
+    found->second.last_used = registry_.now_();
   }
 }
 
@@ -107,7 +108,7 @@ std::unique_ptr<InstanceRegistry::Lease> InstanceRegistry::Acquire(const std::st
   std::lock_guard lock(mutex_);
   auto found = FindOwned(env_id, caller, "cannot use");
   ++found->second.calls_in_flight;
-  found->second.last_used = Clock::now();
+  found->second.last_used = now_();
   return std::make_unique<Lease>(*this, found->second.instance);
 }
 
@@ -122,7 +123,7 @@ std::shared_ptr<EnvInstance> InstanceRegistry::Remove(const std::string& env_id,
 
 std::vector<std::shared_ptr<EnvInstance>> InstanceRegistry::RemoveIdle(Clock::duration idle_timeout) {
   std::lock_guard lock(mutex_);
-  const Clock::time_point now = Clock::now();
+  const Clock::time_point now = now_();
   std::vector<std::shared_ptr<EnvInstance>> removed;
   for (auto it = entries_.begin(); it != entries_.end();) {
     if (it->second.calls_in_flight == 0 && now - it->second.last_used >= idle_timeout) {

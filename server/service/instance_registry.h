@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "server/concurrency/steady_now.h"
 #include "server/service/hosted_instance.h"
 
 namespace sam::service {
@@ -30,9 +31,10 @@ struct EnvInstance {
 
 class InstanceRegistry {
  public:
-  using Clock = std::chrono::steady_clock;
+  using Clock = SteadyClock;
 
-  InstanceRegistry(int max_envs, int num_workers);
+  // `now` tells the idle timeout's time.
+  InstanceRegistry(int max_envs, int num_workers, SteadyNow now = SteadyClock::now);
 
   int max_envs() const { return max_envs_; }
   int size() const;  // hosted plus reserved
@@ -83,6 +85,7 @@ class InstanceRegistry {
                                                    const char* doing);
 
   const int max_envs_;
+  const SteadyNow now_;
   mutable std::mutex mutex_;
   std::map<std::string, Entry> entries_;
   std::vector<int> instances_per_worker_;

@@ -1,10 +1,10 @@
 // The reconnect-with-backoff wrapper of remote instances, on fakes: a lost instance is dropped,
 // nothing is attempted before the jittered delay, the delay doubles while the server stays
 // away and starts again once it answers, and errors that retrying cannot cure pass through.
+// Time is the test's own: it moves a millisecond at a time, so the delays are checked exactly.
 #include <gtest/gtest.h>
 
 #include <chrono>
-#include <thread>
 
 #include "learner/vector_env/reconnecting_environment.h"
 #include "learner/vector_env/server_connection.h"
@@ -16,11 +16,12 @@ namespace {
 
 using testing::FakeEnvironment;
 using testing::FakeWorld;
-using Clock = std::chrono::steady_clock;
+using Clock = SteadyClock;
 
 struct Fixture {
   FakeWorld world;
   int attempts = 0;
+  Clock::time_point now{};
   ReconnectingEnvironment env{std::make_unique<FakeEnvironment>(world, 0),
                               [this]() -> std::unique_ptr<sim::EnvironmentInterface> {
                                 ++attempts;
@@ -30,20 +31,23 @@ struct Fixture {
                                 }
                                 return std::make_unique<FakeEnvironment>(world, 0);
                               },
-                              "fake:1", 0, 42};
+                              "fake:1",
+                              0,
+                              42,
+                              [this] { return now; }};
 
-  // Resets until the wrapper attempts to reconnect; how long that took.
+  // Resets each millisecond until the wrapper attempts to reconnect; how long that took.
   std::chrono::milliseconds TimeUntilNextAttempt() {
-    const auto start = Clock::now();
+    const Clock::time_point start = now;
     const int before = attempts;
     while (attempts == before) {
       try {
         env.Reset(1);
       } catch (const InstanceLostError&) {
       }
-      if (attempts == before) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      if (attempts == before) now += std::chrono::milliseconds(1);
     }
-    return std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - start);
+    return std::chrono::duration_cast<std::chrono::milliseconds>(now - start);
   }
 };
 
@@ -66,15 +70,19 @@ TEST(ReconnectingEnvironment, ALostInstanceIsRetriedAfterADelayThatDoublesUntilT
     EXPECT_STREQ(error.what(), "waiting to reconnect to fake:1");
   }
   EXPECT_EQ(f.attempts, 0);
-  // Delays are drawn from [d/2, d] with d = 250, 500, 1000, 1000 ms (the server stays away). The
-  // upper bounds leave a second for a loaded machine: they only show the delay does not grow
-  // past the next doubling.
+  // Delays are drawn from [d/2, d] with d = 250, 500, 1000, 1000 ms (the server stays away).
   const auto first = f.TimeUntilNextAttempt();
-  EXPECT_GE(first.count(), kFirstRetryDelay.count() / 2 - 5);
-  EXPECT_LE(first.count(), kFirstRetryDelay.count() + 1000);
+  EXPECT_GE(first.count(), kFirstRetryDelay.count() / 2);
+  EXPECT_LE(first.count(), kFirstRetryDelay.count());
   const auto second = f.TimeUntilNextAttempt();
-  EXPECT_GE(second.count(), kFirstRetryDelay.count() - 5);
-  EXPECT_LE(second.count(), 2 * kFirstRetryDelay.count() + 1000);
+  EXPECT_GE(second.count(), kFirstRetryDelay.count());
+  EXPECT_LE(second.count(), 2 * kFirstRetryDelay.count());
+  const auto third = f.TimeUntilNextAttempt();
+  EXPECT_GE(third.count(), 2 * kFirstRetryDelay.count());
+  EXPECT_LE(third.count(), kMaxRetryDelay.count());
+  const auto fourth = f.TimeUntilNextAttempt();
+  EXPECT_GE(fourth.count(), kMaxRetryDelay.count() / 2);
+  EXPECT_LE(fourth.count(), kMaxRetryDelay.count()) << "the delay stops growing at kMaxRetryDelay";
   // The server is back: the next attempt reconnects, and the delay starts again from the first.
   f.world.server_down = false;
   f.TimeUntilNextAttempt();
@@ -83,7 +91,7 @@ TEST(ReconnectingEnvironment, ALostInstanceIsRetriedAfterADelayThatDoublesUntilT
   f.world.server_down = true;
   EXPECT_THROW(f.env.Step(0), InstanceLostError);
   const auto after_recovery = f.TimeUntilNextAttempt();
-  EXPECT_LT(after_recovery.count(), 2 * kFirstRetryDelay.count()) << "the delay starts again from the first";
+  EXPECT_LE(after_recovery.count(), kFirstRetryDelay.count()) << "the delay starts again from the first";
 }
 
 TEST(ReconnectingEnvironment, ABadActionIsABugAndKeepsTheInstance) {

@@ -12,6 +12,7 @@
 #include "learner/vector_env/reconnecting_environment.h"
 #include "learner/vector_env/vector_env.h"
 #include "tests/learner/vector_env/fake_environment.h"
+#include "tests/server/test_time.h"
 
 namespace sam::learner {
 namespace {
@@ -116,6 +117,8 @@ TEST(VectorEnv, ALostRemoteSlotReconnectsOnItsNextResetWhileTheOthersRunOn) {
   FakeWorld world;
   FakeWorld lost_world;  // slot 0's server, which dies
   int reconnections = 0;
+  sam::testing::TestTime time;  // the slots' time, moved by the test
+  const SteadyNow now = time.now();
   VectorEnv env(
       2,
       [&](int slot) -> std::unique_ptr<sim::EnvironmentInterface> {
@@ -126,7 +129,7 @@ TEST(VectorEnv, ALostRemoteSlotReconnectsOnItsNextResetWhileTheOthersRunOn) {
           return std::make_unique<FakeEnvironment>(home, slot);
         };
         return std::make_unique<ReconnectingEnvironment>(std::make_unique<FakeEnvironment>(home, slot), reconnect,
-                                                         "fake:1", slot, 7);
+                                                         "fake:1", slot, 7, now);
       },
       "1 server(s) x 2 instance(s)");
   ASSERT_TRUE(env.Run({{0, Kind::kReset, 0, 1}, {1, Kind::kReset, 0, 2}})[0].ok);
@@ -141,7 +144,7 @@ TEST(VectorEnv, ALostRemoteSlotReconnectsOnItsNextResetWhileTheOthersRunOn) {
   EXPECT_EQ(outcomes[0].error, "waiting to reconnect to fake:1");
   EXPECT_TRUE(outcomes[1].ok);
   lost_world.server_down = false;
-  std::this_thread::sleep_for(kFirstRetryDelay);
+  time.Advance(kFirstRetryDelay);
   outcomes = env.Run({{0, Kind::kReset, 0, 5}});
   EXPECT_TRUE(outcomes[0].ok) << outcomes[0].error;
   EXPECT_EQ(reconnections, 1);

@@ -1,9 +1,8 @@
 // Capacity (RESOURCE_EXHAUSTED) and the idle timeout.
 #include <gtest/gtest.h>
 
-#include <thread>
-
 #include "tests/server/test_server.h"
+#include "tests/server/test_time.h"
 
 namespace sam::testing {
 namespace {
@@ -32,20 +31,22 @@ TEST(EnvServerLimits, CapacityReachedIsResourceExhaustedUntilAnInstanceCloses) {
   EXPECT_NE(c.env_id, b.env_id);
 }
 
+// On the test's time: the idle one unused for 1.2 s of a 1 s timeout, the busy one used 0.6 s ago.
 TEST(EnvServerLimits, IdleInstancesAreClosedAndBusyOnesKept) {
+  TestTime time;
   auto options = TestServerOptions();
   options.idle_timeout = std::chrono::milliseconds(1000);
+  options.service.now = time.now();
   auto server = StartServer(options);
   auto client = ClientFor(*server);
   const auto idle = client->CreateEnv({});
   const auto busy = client->CreateEnv({});
   client->Reset(busy.env_id, 0);
-  const auto start = std::chrono::steady_clock::now();
-  while (std::chrono::steady_clock::now() - start < std::chrono::milliseconds(2500)) {
-    sim::StepResult result = client->Step(busy.env_id, 4000);
-    if (result.info.done) client->Reset(busy.env_id);
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
+  time.Advance(std::chrono::milliseconds(600));
+  client->Step(busy.env_id, 4000);
+  time.Advance(std::chrono::milliseconds(600));
+  ASSERT_TRUE(PollUntil([&] { return client->GetServerInfo().envs_in_use == 1; }))
+      << "the idle instance was not closed";
   EXPECT_EQ(CodeOf([&] { client->Reset(idle.env_id); }), RpcCode::kNotFound);
   EXPECT_EQ(CodeOf([&] { client->Step(busy.env_id, 4000); }), RpcCode::kOk);
   EXPECT_EQ(client->GetServerInfo().envs_in_use, 1);

@@ -3,18 +3,19 @@
 #include <gtest/gtest.h>
 #include <spdlog/spdlog.h>
 
-#include <thread>
-
 #include "tests/server/captured_log.h"
 #include "tests/server/test_server.h"
+#include "tests/server/test_time.h"
 
 namespace sam::testing {
 namespace {
 
 TEST(EnvServerLogging, OneLinePerInstanceAndErrorAndAPeriodicThroughputLine) {
   CapturedLog log;
+  TestTime time;
   auto options = TestServerOptions();
   options.stats_interval = std::chrono::milliseconds(100);
+  options.service.now = time.now();
   auto server = StartServer(options);
   auto client = ClientFor(*server);
   {
@@ -22,7 +23,10 @@ TEST(EnvServerLogging, OneLinePerInstanceAndErrorAndAPeriodicThroughputLine) {
     env.Reset(1);
     env.Step(4000);
     EXPECT_EQ(CodeOf([&] { env.Step(-5); }), client::RpcCode::kInvalidArgument);
-    std::this_thread::sleep_for(std::chrono::milliseconds(350));
+    for (int period = 1; period <= 2; ++period) {
+      time.Advance(options.stats_interval);
+      ASSERT_TRUE(PollUntil([&] { return log.CountContaining("throughput: ") >= period; })) << "period " << period;
+    }
   }
   server->Shutdown();
   EXPECT_EQ(log.CountContaining("created env-"), 1);

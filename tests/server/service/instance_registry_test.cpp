@@ -1,7 +1,7 @@
 // Capacity, lookup, worker balance and idle selection of the instance registry.
 #include <gtest/gtest.h>
 
-#include <thread>
+#include <chrono>
 
 #include "server/service/instance_registry.h"
 #include "server/service/service_errors.h"
@@ -43,17 +43,21 @@ TEST(InstanceRegistry, UnknownIdsThrowNamingTheId) {
 }
 
 TEST(InstanceRegistry, IdleRemovalSkipsLeasedAndRecentlyUsedInstances) {
-  InstanceRegistry registry(4, 1);
+  SteadyClock::time_point now{};  // the registry's time, moved by the test
+  InstanceRegistry registry(4, 1, [&now] { return now; });
   auto leased = Add(registry);
   auto idle = Add(registry);
   auto lease = registry.Acquire(leased->env_id);
-  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  now += std::chrono::milliseconds(19);
+  EXPECT_TRUE(registry.RemoveIdle(std::chrono::milliseconds(20)).empty()) << "idle for 19 ms of 20";
+  now += std::chrono::milliseconds(1);
   auto removed = registry.RemoveIdle(std::chrono::milliseconds(20));
   ASSERT_EQ(removed.size(), 1u);
   EXPECT_EQ(removed[0], idle);
-  lease.reset();  // just used: not idle yet
+  now += std::chrono::hours(1);
+  lease.reset();  // just used: not idle yet, however long the call took
   EXPECT_TRUE(registry.RemoveIdle(std::chrono::milliseconds(20)).empty());
-  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  now += std::chrono::milliseconds(20);
   EXPECT_EQ(registry.RemoveIdle(std::chrono::milliseconds(20)).size(), 1u);
   EXPECT_EQ(registry.size(), 0);
 }
