@@ -21,6 +21,7 @@
 #include "learner/vector_env/vector_env.h"
 #include "server/harness/server_process.h"
 #include "tests/learner/training/tiny_run.h"
+#include "tests/server/test_time.h"
 
 namespace sam::learner {
 namespace {
@@ -150,7 +151,9 @@ TEST(RemoteTraining, AServerThatDiesAndRestartsIsSurvived) {
   while (CountLines(steps) < 1 + 6) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   const std::int64_t before_kill_lines = CountLines(steps);
   doomed->Kill();
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // The run goes on on the other server while the first is down: more rows, not a wait.
+  ASSERT_TRUE(sam::testing::PollUntil([&] { return CountLines(steps) >= before_kill_lines + 2; }, 12000))
+      << "no transitions while a server was down";
   doomed = std::make_unique<FixedPortServer>(port);  // same address: the lost slot reconnects
   const TrainerResult result = training.get();
   EXPECT_EQ(result.transitions, 300);  // every transition stored; the run went on
