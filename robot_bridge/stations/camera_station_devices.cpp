@@ -14,7 +14,7 @@ CameraStationDevices::CameraStationDevices(std::unique_ptr<CameraSource> camera,
     : camera_(std::move(camera)),
       robot_(std::move(robot)),
       clock_(clock),
-      pose_timeout_(pose_timeout_s),
+      pose_timeout_s_(pose_timeout_s),
       watchdog_([this] { Watch(); }) {}
 
 CameraStationDevices::~CameraStationDevices() {
@@ -30,12 +30,12 @@ void CameraStationDevices::Watch() {
   std::unique_lock lock(mutex_);
   while (!closing_) {
     changed_.wait_for(lock, kWatchInterval);
-    if (!reading_since_ || stalled_) continue;
-    const std::chrono::duration<double> waited = std::chrono::steady_clock::now() - *reading_since_;
-    if (waited > pose_timeout_) {
+    if (!reading_since_s_ || stalled_) continue;
+    const double waited_s = clock_.now_s() - *reading_since_s_;
+    if (waited_s > pose_timeout_s_) {
       stalled_ = true;
       lock.unlock();
-      robot_->Stop("camera " + camera_->Describe() + " gave no frame for " + sim::FormatDoubleText(waited.count()) +
+      robot_->Stop("camera " + camera_->Describe() + " gave no frame for " + sim::FormatDoubleText(waited_s) +
                    " s (timing.pose_timeout_s)");
       lock.lock();
     }
@@ -45,7 +45,7 @@ void CameraStationDevices::Watch() {
 CameraFrame CameraStationDevices::NextFrame() {
   {
     std::lock_guard lock(mutex_);
-    reading_since_ = std::chrono::steady_clock::now();
+    reading_since_s_ = clock_.now_s();
     stalled_ = false;
   }
   std::optional<CameraFrame> frame;
@@ -53,13 +53,13 @@ CameraFrame CameraStationDevices::NextFrame() {
     frame = camera_->Read();
   } catch (...) {
     std::lock_guard lock(mutex_);
-    reading_since_.reset();
+    reading_since_s_.reset();
     throw;
   }
   bool stalled = false;
   {
     std::lock_guard lock(mutex_);
-    reading_since_.reset();
+    reading_since_s_.reset();
     stalled = stalled_;
   }
   if (stalled) throw CameraError("camera " + camera_->Describe() + " stalled: the robot was stopped");

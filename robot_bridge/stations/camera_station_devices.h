@@ -18,7 +18,8 @@ namespace sam::bridge {
 
 class CameraStationDevices final : public StationDevices {
  public:
-  // `pose_timeout_s` is the longest a read may wait before the watchdog stops the robot.
+  // `pose_timeout_s` is the longest a read may wait, on `clock`, before the watchdog stops the
+  // robot.
   CameraStationDevices(std::unique_ptr<CameraSource> camera, std::unique_ptr<RobotDriver> robot, Clock& clock,
                        double pose_timeout_s);
   ~CameraStationDevices() override;
@@ -35,12 +36,12 @@ class CameraStationDevices final : public StationDevices {
   std::unique_ptr<CameraSource> camera_;
   std::unique_ptr<RobotDriver> robot_;
   Clock& clock_;
-  const std::chrono::duration<double> pose_timeout_;
+  const double pose_timeout_s_;
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::optional<std::chrono::steady_clock::time_point> reading_since_;  // guarded by mutex_
-  bool stalled_ = false;                                                // guarded by mutex_
-  bool closing_ = false;                                                // guarded by mutex_
+  std::optional<double> reading_since_s_;  // on clock_; guarded by mutex_
+  bool stalled_ = false;                   // guarded by mutex_
+  bool closing_ = false;                   // guarded by mutex_
   std::thread watchdog_;
 };
 

@@ -1,90 +1,116 @@
 // A real station's devices with a camera that stalls: the watchdog stops the wheels once a read
-// has waited the pose timeout, and the read then fails; frames are stamped with the station's clock.
+// has waited the pose timeout, and the read then fails; frames are stamped with the station's
+// clock. On simulated time: a stalled read moves the clock past (or not past) the timeout, then
+// waits for the watchdog, so nothing here depends on how fast the machine is.
 #include "robot_bridge/stations/camera_station_devices.h"
 
 #include <gtest/gtest.h>
 
-#include <chrono>
+#include <functional>
 #include <mutex>
 #include <optional>
-#include <thread>
 #include <vector>
 
 #include "robot_bridge/vision/vision_errors.h"
+#include "tests/server/test_time.h"
 
 namespace sam::bridge {
 namespace {
 
-using SteadyClock = std::chrono::steady_clock;
-
-// Frames at once, except the reads listed, which wait first.
-class StallingCamera final : public CameraSource {
- public:
-  StallingCamera(int stalled_read, std::chrono::milliseconds stall) : stalled_read_(stalled_read), stall_(stall) {}
-  std::optional<CameraFrame> Read() override {
-    if (++reads_ == stalled_read_) std::this_thread::sleep_for(stall_);
-    return CameraFrame{cv::Mat(4, 4, CV_8UC3, cv::Scalar(0, 0, 0)), 123.0};
-  }
-  std::string Describe() const override { return "stalling test camera"; }
-
- private:
-  int reads_ = 0;
-  const int stalled_read_;
-  const std::chrono::milliseconds stall_;
-};
-
+// Records the time of the first stop on the station's clock.
 class StopRecordingRobot final : public RobotDriver {
  public:
-  StopRecordingRobot() : RobotDriver("recording robot", RobotLimits{}) {}
-  std::optional<SteadyClock::time_point> first_stop() const {
+  explicit StopRecordingRobot(const Clock& clock) : RobotDriver("recording robot", RobotLimits{}), clock_(clock) {}
+  std::optional<double> first_stop_s() const {
     std::lock_guard lock(mutex_);
-    return first_stop_;
+    return first_stop_s_;
   }
 
  protected:
   void SendWheelSpeeds(const WheelSpeeds&) override {}
   void SendStop() override {
     std::lock_guard lock(mutex_);
-    if (!first_stop_) first_stop_ = SteadyClock::now();
+    if (!first_stop_s_) first_stop_s_ = clock_.now_s();
   }
 
  private:
+  const Clock& clock_;
   mutable std::mutex mutex_;
-  std::optional<SteadyClock::time_point> first_stop_;
+  std::optional<double> first_stop_s_;
+};
+
+// Frames at once, except read number `stalled_read`, which takes `stall_s` of the clock's time
+// and, when that passes the timeout, returns only once the watchdog has stopped the robot.
+class StallingCamera final : public CameraSource {
+ public:
+  StallingCamera(Clock& clock, int stalled_read, double stall_s, std::function<bool()> stopped)
+      : clock_(clock), stalled_read_(stalled_read), stall_s_(stall_s), stopped_(std::move(stopped)) {}
+  std::optional<CameraFrame> Read() override {
+    if (++reads_ == stalled_read_) {
+      clock_.SleepFor(stall_s_);
+      if (stall_s_ > kPoseTimeout_s) {
+        EXPECT_TRUE(sam::testing::PollUntil(stopped_)) << "the watchdog never stopped";
+      }
+    }
+    return CameraFrame{cv::Mat(4, 4, CV_8UC3, cv::Scalar(0, 0, 0)), 123.0};
+  }
+  std::string Describe() const override { return "stalling test camera"; }
+  static constexpr double kPoseTimeout_s = 0.5;
+
+ private:
+  Clock& clock_;
+  int reads_ = 0;
+  const int stalled_read_;
+  const double stall_s_;
+  std::function<bool()> stopped_;
+};
+
+struct Station {
+  Station(int stalled_read, double stall_s) {
+    auto robot = std::make_unique<StopRecordingRobot>(clock);
+    recorded = robot.get();
+    devices = std::make_unique<CameraStationDevices>(
+        std::make_unique<StallingCamera>(clock, stalled_read, stall_s,
+                                         [this] { return recorded->first_stop_s().has_value(); }),
+        std::move(robot), clock, StallingCamera::kPoseTimeout_s);
+  }
+  SimulatedClock clock{5.0};
+  const StopRecordingRobot* recorded = nullptr;
+  std::unique_ptr<CameraStationDevices> devices;
 };
 
 TEST(CameraStationDevices, FramesAreStampedWithTheStationsClock) {
-  SimulatedClock clock(5.0);
-  CameraStationDevices devices(std::make_unique<StallingCamera>(0, std::chrono::milliseconds(0)),
-                               std::make_unique<StopRecordingRobot>(), clock, 0.5);
-  EXPECT_DOUBLE_EQ(devices.NextFrame().stamp_s, 5.0);
-  clock.SleepFor(0.25);
-  EXPECT_DOUBLE_EQ(devices.NextFrame().stamp_s, 5.25);
-  EXPECT_FALSE(devices.robot().stopped());
+  Station station(0, 0.0);
+  EXPECT_DOUBLE_EQ(station.devices->NextFrame().stamp_s, 5.0);
+  station.clock.SleepFor(0.25);
+  EXPECT_DOUBLE_EQ(station.devices->NextFrame().stamp_s, 5.25);
+  EXPECT_FALSE(station.devices->robot().stopped());
 }
 
-TEST(CameraStationDevices, AStalledCameraStopsTheWheelsWithinThePoseTimeout) {
-  SystemClock clock;
-  auto robot = std::make_unique<StopRecordingRobot>();
-  const StopRecordingRobot* recorded = robot.get();
-  CameraStationDevices devices(std::make_unique<StallingCamera>(2, std::chrono::milliseconds(900)), std::move(robot),
-                               clock, 0.5);
-  devices.NextFrame();
-  const SteadyClock::time_point read_start = SteadyClock::now();
+TEST(CameraStationDevices, AReadWithinThePoseTimeoutKeepsTheWheels) {
+  Station station(2, 0.4);
+  station.devices->NextFrame();
+  EXPECT_DOUBLE_EQ(station.devices->NextFrame().stamp_s, 5.4);
+  EXPECT_FALSE(station.devices->robot().stopped());
+  EXPECT_FALSE(station.recorded->first_stop_s().has_value());
+}
+
+TEST(CameraStationDevices, AStalledCameraStopsTheWheelsOnceThePoseTimeoutHasPassed) {
+  Station station(2, 0.6);
+  station.devices->NextFrame();
+  const double read_start_s = station.clock.now_s();
   try {
-    devices.NextFrame();
+    station.devices->NextFrame();
     FAIL() << "a stalled read returned a frame";
   } catch (const CameraError& error) {
     EXPECT_NE(std::string(error.what()).find("stalled"), std::string::npos) << error.what();
   }
-  ASSERT_TRUE(recorded->first_stop().has_value());
-  const double stop_after_s = std::chrono::duration<double>(*recorded->first_stop() - read_start).count();
-  EXPECT_GE(stop_after_s, 0.5);
-  EXPECT_LT(stop_after_s, 0.7);  // the watchdog looks every 10 ms; a loaded machine may be late
+  ASSERT_TRUE(station.recorded->first_stop_s().has_value());
+  EXPECT_GT(*station.recorded->first_stop_s() - read_start_s, StallingCamera::kPoseTimeout_s);
   // The next read is on time again and the robot may drive once resumed.
-  devices.robot().Resume();
-  devices.NextFrame();
-  EXPECT_FALSE(devices.robot().stopped());
+  station.devices->robot().Resume();
+  station.devices->NextFrame();
+  EXPECT_FALSE(station.devices->robot().stopped());
 }
 
 }  // namespace
