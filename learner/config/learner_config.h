@@ -53,8 +53,8 @@ struct LearnerConfig {
   std::string checkpoints_dir = "checkpoints";
 
   // --- Ours -----------------------------------------------------------------------------------
-  std::string network = "paper";  // "paper" (ResNet-18 widths), "small" or "unet" (CPU-sized)
-  std::string optimizer = "sgd";  // "sgd" (the paper's) or "adam"
+  std::string network = "paper";             // "paper" (ResNet-18 widths), "small" or "unet" (CPU-sized)
+  std::string optimizer = "sgd";             // "sgd" (the paper's) or "adam"
   std::string memory_format = "contiguous";  // "contiguous" (the authors') or "channels_last"
   double momentum = 0.9;
   int updates_per_transition = 1;        // gradient steps per stored transition once learning
