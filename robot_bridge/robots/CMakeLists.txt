@@ -1,5 +1,5 @@
-# Robot drivers behind one interface (RobotDriver): the robot config, a simulated
-# differential-drive robot and the Anki Vector over its own gRPC API.
+# Robot drivers behind one interface (RobotDriver): the robot config and the Anki Vector over its
+# own gRPC API (the simulated robot is the fake world's, in fake_world/).
 find_package(yaml-cpp REQUIRED)
 
 # The Vector's API subset (vector_proto/), compiled to messages and gRPC stubs included as
@@ -20,10 +20,8 @@ protobuf_generate(TARGET sam_vector_proto LANGUAGE grpc APPEND_PATH
 add_library(sam_bridge_robots
   drive_failure_streak.cpp
   ini_file.cpp
-  kinematic_plant.cpp
   robot_config.cpp
   robot_driver.cpp
-  simulated_diff_drive_robot.cpp
   vector_driver.cpp
   vector_sdk_config.cpp
 )

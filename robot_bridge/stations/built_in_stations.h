@@ -8,7 +8,7 @@
 #include "robot_bridge/bridge/bridge_config.h"
 #include "robot_bridge/bridge/clock.h"
 #include "robot_bridge/bridge/robot_bridge_host.h"
-#include "robot_bridge/stations/fake_world.h"
+#include "robot_bridge/fake_world/fake_world.h"
 #include "robot_bridge/stations/tracked_station.h"
 
 namespace sam::bridge {

@@ -1,5 +1,5 @@
-# Camera sources, calibration, AprilTag detection, the room frame from floor tags, the scene tracker
-# and the synthetic tabletop camera.
+# Camera sources, calibration, AprilTag detection, the room frame from floor tags and the scene
+# tracker (the synthetic camera that renders the fake world is in fake_world/).
 find_package(apriltag REQUIRED)
 find_package(yaml-cpp REQUIRED)
 # aruco (ChArUco boards) comes from opencv_contrib: Debian's libopencv-contrib-dev.
@@ -13,13 +13,10 @@ add_library(sam_bridge_vision
   camera_pose.cpp
   camera_source.cpp
   corner_tag_average.cpp
-  distorted_camera_renderer.cpp
   lens_undistortion.cpp
   pose_filter.cpp
   room_frame.cpp
   scene_tracker.cpp
-  synthetic_station.cpp
-  synthetic_tabletop_camera.cpp
   tag_family.cpp
   tag_layout.cpp
   tracker_config.cpp

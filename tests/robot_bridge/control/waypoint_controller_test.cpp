@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "robot_bridge/robots/kinematic_plant.h"
-#include "robot_bridge/robots/simulated_diff_drive_robot.h"
+#include "robot_bridge/fake_world/kinematic_plant.h"
+#include "robot_bridge/fake_world/simulated_diff_drive_robot.h"
 #include "server/sim/random.h"
 
 namespace sam::bridge {

@@ -11,7 +11,6 @@ add_executable(sam_bridge_robots_tests
   drive_failure_streak_test.cpp
   robot_config_test.cpp
   robot_driver_test.cpp
-  simulated_diff_drive_robot_test.cpp
   vector_driver_test.cpp
   vector_sdk_config_test.cpp
 )

@@ -1,19 +1,18 @@
 # The stations: Reset/Step of a fake-world station in process (its robot simulated, or a Vector
 # behind the fake gateway), sam_robot_bridge --fake-world as a real process played by a scripted
-# gRPC client, and sam_robot_bridge with a real station whose Vector is the fake gateway.
-add_library(sam_bridge_stations_test_support STATIC push_script.cpp)
+# gRPC client, and sam_robot_bridge with a real station whose Vector is the fake gateway. The
+# support library's empty SmallEmpty table serves the fake world's tests too.
+add_library(sam_bridge_stations_test_support STATIC push_script.cpp small_empty_table.cpp)
 target_include_directories(sam_bridge_stations_test_support PUBLIC ${SAM_SOURCE_ROOT})
-target_link_libraries(sam_bridge_stations_test_support PUBLIC sam_sim)
+target_link_libraries(sam_bridge_stations_test_support PUBLIC sam_bridge_stations sam_sim)
 
 add_executable(sam_bridge_stations_tests
   camera_station_devices_test.cpp
   example_config_test.cpp
-  fake_world_test.cpp
   mirror_table_test.cpp
-  small_empty_table.cpp
   tracked_station_control_test.cpp
   tracked_station_test.cpp)
-target_link_libraries(sam_bridge_stations_tests PRIVATE sam_bridge_stations sam_bridge_stations_test_support
+target_link_libraries(sam_bridge_stations_tests PRIVATE sam_bridge_built_in_stations sam_bridge_stations_test_support
                                                 sam_fake_vector_gateway GTest::gtest_main)
 target_compile_definitions(sam_bridge_stations_tests PRIVATE
   SAM_BRIDGE_EXAMPLES="${SAM_SOURCE_ROOT}/robot_bridge/examples")

@@ -9,9 +9,9 @@
 #include <memory>
 #include <thread>
 
+#include "robot_bridge/fake_world/fake_world.h"
 #include "robot_bridge/robots/vector_driver.h"
 #include "robot_bridge/stations/built_in_stations.h"
-#include "robot_bridge/stations/fake_world.h"
 #include "robot_bridge/stations/tracked_station.h"
 #include "server/sim/environment.h"
 #include "tests/robot_bridge/robots/fake_vector_server.h"

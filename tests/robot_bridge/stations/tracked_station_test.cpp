@@ -9,8 +9,8 @@
 #include <cmath>
 #include <memory>
 
+#include "robot_bridge/fake_world/fake_world.h"
 #include "robot_bridge/stations/built_in_stations.h"
-#include "robot_bridge/stations/fake_world.h"
 #include "robot_bridge/stations/mirror_table.h"
 #include "server/sim/constants.h"
 #include "server/sim/environment.h"

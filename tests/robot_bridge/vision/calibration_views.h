@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "robot_bridge/fake_world/distorted_camera_renderer.h"
 #include "robot_bridge/vision/camera_calibration.h"
-#include "robot_bridge/vision/distorted_camera_renderer.h"
 
 namespace sam::bridge::testing_scene {
 

@@ -4,9 +4,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "robot_bridge/fake_world/synthetic_tabletop_camera.h"
 #include "robot_bridge/vision/camera_intrinsics.h"
 #include "robot_bridge/vision/camera_pose.h"
-#include "robot_bridge/vision/synthetic_tabletop_camera.h"
 #include "robot_bridge/vision/tag_layout.h"
 
 namespace sam::bridge::testing_scene {

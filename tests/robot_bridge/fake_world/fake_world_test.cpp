@@ -1,11 +1,11 @@
 // The fake world's parts: the physics plant drives the simulation's robot (walls stop it), frames
 // advance the world on its clock, and cubes in the receptacle are taken away after an action.
-#include "robot_bridge/stations/fake_world.h"
+#include "robot_bridge/fake_world/fake_world.h"
 
 #include <gtest/gtest.h>
 
+#include "robot_bridge/fake_world/physics_plant.h"
 #include "robot_bridge/stations/mirror_table.h"
-#include "robot_bridge/stations/physics_plant.h"
 #include "server/sim/constants.h"
 #include "tests/robot_bridge/stations/small_empty_table.h"
 

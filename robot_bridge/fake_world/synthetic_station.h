@@ -4,10 +4,10 @@
 // on the robot, one per cube). What the fake world renders with SyntheticTabletopCamera and tracks.
 #pragma once
 
+#include "robot_bridge/fake_world/synthetic_tabletop_camera.h"
 #include "robot_bridge/vision/camera_intrinsics.h"
 #include "robot_bridge/vision/camera_pose.h"
 #include "robot_bridge/vision/scene_tracker.h"
-#include "robot_bridge/vision/synthetic_tabletop_camera.h"
 #include "robot_bridge/vision/tag_layout.h"
 
 namespace sam::bridge {

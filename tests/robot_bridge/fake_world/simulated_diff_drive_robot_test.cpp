@@ -1,10 +1,10 @@
-#include "robot_bridge/robots/simulated_diff_drive_robot.h"
+#include "robot_bridge/fake_world/simulated_diff_drive_robot.h"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "robot_bridge/robots/kinematic_plant.h"
+#include "robot_bridge/fake_world/kinematic_plant.h"
 
 namespace sam::bridge {
 namespace {

@@ -6,7 +6,7 @@
 #include <deque>
 #include <mutex>
 
-#include "robot_bridge/robots/diff_drive_plant.h"
+#include "robot_bridge/fake_world/diff_drive_plant.h"
 #include "robot_bridge/robots/robot_config.h"
 #include "robot_bridge/robots/robot_driver.h"
 #include "server/sim/random.h"

@@ -3,7 +3,7 @@
 // in whole physics steps; time asked for in between is kept until a step's worth has gathered.
 #pragma once
 
-#include "robot_bridge/robots/diff_drive_plant.h"
+#include "robot_bridge/fake_world/diff_drive_plant.h"
 #include "server/sim/environment.h"
 
 namespace sam::bridge {

@@ -1,4 +1,4 @@
-#include "robot_bridge/robots/simulated_diff_drive_robot.h"
+#include "robot_bridge/fake_world/simulated_diff_drive_robot.h"
 
 #include <algorithm>
 #include <cassert>

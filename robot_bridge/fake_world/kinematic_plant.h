@@ -4,7 +4,7 @@
 
 #include <functional>
 
-#include "robot_bridge/robots/diff_drive_plant.h"
+#include "robot_bridge/fake_world/diff_drive_plant.h"
 
 namespace sam::bridge {
 

@@ -10,9 +10,9 @@
 #include <map>
 #include <optional>
 
+#include "robot_bridge/fake_world/distorted_camera_renderer.h"
 #include "robot_bridge/vision/camera_intrinsics.h"
 #include "robot_bridge/vision/camera_pose.h"
-#include "robot_bridge/vision/distorted_camera_renderer.h"
 #include "robot_bridge/vision/tag_family.h"
 #include "robot_bridge/vision/tag_layout.h"
 #include "server/sim/geometry.h"

@@ -1,4 +1,4 @@
-#include "robot_bridge/stations/physics_plant.h"
+#include "robot_bridge/fake_world/physics_plant.h"
 
 #include <algorithm>
 #include <cmath>

@@ -14,12 +14,12 @@
 #include <set>
 
 #include "robot_bridge/bridge/clock.h"
+#include "robot_bridge/fake_world/physics_plant.h"
+#include "robot_bridge/fake_world/simulated_diff_drive_robot.h"
+#include "robot_bridge/fake_world/synthetic_station.h"
+#include "robot_bridge/fake_world/synthetic_tabletop_camera.h"
 #include "robot_bridge/robots/robot_config.h"
-#include "robot_bridge/robots/simulated_diff_drive_robot.h"
-#include "robot_bridge/stations/physics_plant.h"
 #include "robot_bridge/stations/station_devices.h"
-#include "robot_bridge/vision/synthetic_station.h"
-#include "robot_bridge/vision/synthetic_tabletop_camera.h"
 #include "server/sim/config.h"
 #include "server/sim/environment.h"
 #include "server/sim/explicit_scene.h"

@@ -1,5 +1,5 @@
-// What moves a simulated differential-drive robot: a kinematic model here, a physics world in
-// the fake world (sim::Environment::DriveRobotWithVelocity behind this same interface).
+// What moves a simulated differential-drive robot: a kinematic model (KinematicPlant) or the fake
+// world's physics (PhysicsPlant: sim::Environment::DriveRobotWithVelocity behind this same interface).
 #pragma once
 
 #include "server/sim/geometry.h"

@@ -1,4 +1,4 @@
-#include "robot_bridge/vision/distorted_camera_renderer.h"
+#include "robot_bridge/fake_world/distorted_camera_renderer.h"
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>

@@ -1,4 +1,4 @@
-#include "robot_bridge/stations/fake_world.h"
+#include "robot_bridge/fake_world/fake_world.h"
 
 #include <spdlog/spdlog.h>
 

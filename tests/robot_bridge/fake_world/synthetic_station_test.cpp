@@ -1,4 +1,4 @@
-#include "robot_bridge/vision/synthetic_station.h"
+#include "robot_bridge/fake_world/synthetic_station.h"
 
 #include <gtest/gtest.h>
 

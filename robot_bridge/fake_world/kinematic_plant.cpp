@@ -1,4 +1,4 @@
-#include "robot_bridge/robots/kinematic_plant.h"
+#include "robot_bridge/fake_world/kinematic_plant.h"
 
 #include <algorithm>
 #include <cmath>

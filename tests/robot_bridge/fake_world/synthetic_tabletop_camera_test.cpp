@@ -1,4 +1,4 @@
-#include "robot_bridge/vision/synthetic_tabletop_camera.h"
+#include "robot_bridge/fake_world/synthetic_tabletop_camera.h"
 
 #include <gtest/gtest.h>
 
