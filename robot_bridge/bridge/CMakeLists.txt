@@ -1,6 +1,6 @@
 # sam_bridge: the host side of sam_robot_bridge: bridge config, clock, station pool, bridge
 # instances and their factory, and what its main() does. The stations' parts (vision, robots,
-# episode logic) come in through StationHardware and BuiltInStationAssembly().
+# episode logic) come in through Station and BuiltInStationAssembly().
 find_package(yaml-cpp REQUIRED)
 
 add_library(sam_bridge STATIC

@@ -12,7 +12,7 @@ BridgeInstance::~BridgeInstance() { claim_.Release(); }
 
 const sim::Observation& BridgeInstance::Reset(std::optional<std::uint64_t>) {
   reset_done_ = false;
-  const sim::Observation& observation = claim_.hardware().Reset(*mirror_, stop_);
+  const sim::Observation& observation = claim_.station().Reset(*mirror_, stop_);
   reset_done_ = true;
   return observation;
 }
@@ -22,7 +22,7 @@ const sim::StepResult& BridgeInstance::Step(int action) {
     throw sim::EpisodeStateError("Step at station '" + station().name +
                                  "' before a successful Reset: Reset first (it waits until the table is set)");
   }
-  return claim_.hardware().Step(*mirror_, action, stop_);
+  return claim_.station().Step(*mirror_, action, stop_);
 }
 
 std::optional<sim::SceneSnapshot> BridgeInstance::Scene() const {
@@ -30,7 +30,7 @@ std::optional<sim::SceneSnapshot> BridgeInstance::Scene() const {
   return mirror_->Scene();
 }
 
-std::string BridgeInstance::CameraViewPng() const { return claim_.hardware().CameraViewPng(); }
+std::string BridgeInstance::CameraViewPng() const { return claim_.station().CameraViewPng(); }
 
 void BridgeInstance::Stop(const std::string& cause) { claim_.StopRobot(cause); }
 

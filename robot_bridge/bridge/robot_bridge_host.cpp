@@ -57,9 +57,9 @@ int RunRobotBridge(int argc, char** argv, const StationAssembly& assembly) {
       simulated_time ? std::unique_ptr<Clock>(std::make_unique<SimulatedClock>()) : std::make_unique<SystemClock>();
   std::shared_ptr<StationPool> pool;
   try {
-    std::vector<Station> stations;
+    std::vector<ConfiguredStation> stations;
     for (const StationConfig& station : config.stations) {
-      stations.push_back(Station{station, assembly.make_hardware(station, run, *clock)});
+      stations.push_back(ConfiguredStation{station, assembly.make_station(station, run, *clock)});
     }
     pool = std::make_shared<StationPool>(std::move(stations));
   } catch (const std::exception& error) {

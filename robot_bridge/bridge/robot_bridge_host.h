@@ -1,4 +1,4 @@
-// What sam_robot_bridge's main() does, given how to make a station's hardware: the bridge
+// What sam_robot_bridge's main() does, given how to make a station: the bridge
 // flags (--config, --fake-world, --real-time) on top of the server flags every host shares
 // (service/host_main.h; --port defaults to 50052), the station pool, and serving until
 // SIGINT/SIGTERM, which stop every robot.
@@ -9,7 +9,7 @@
 
 #include "robot_bridge/bridge/bridge_config.h"
 #include "robot_bridge/bridge/clock.h"
-#include "robot_bridge/bridge/station_hardware.h"
+#include "robot_bridge/bridge/station.h"
 
 namespace sam::bridge {
 
@@ -19,11 +19,10 @@ struct StationRunOptions {
 };
 
 struct StationAssembly {
-  // Makes one station's hardware (camera, tracker, robot driver, episode logic), on `clock`;
+  // Makes one station (its hardware, tracker and episode logic), on `clock`;
   // throws BridgeConfigError, or its part's own error, naming what it cannot open.
-  std::function<std::unique_ptr<StationHardware>(const StationConfig& station, const StationRunOptions& options,
-                                                 Clock& clock)>
-      make_hardware;
+  std::function<std::unique_ptr<Station>(const StationConfig& station, const StationRunOptions& options, Clock& clock)>
+      make_station;
   // The stations --fake-world serves when no --config is given.
   std::function<BridgeConfig()> fake_world_config;
 };

@@ -31,9 +31,9 @@ const StationConfig& StationClaim::config() const {
   return pool_->stations_[index_].config;
 }
 
-StationHardware& StationClaim::hardware() const {
+Station& StationClaim::station() const {
   assert(pool_);
-  return *pool_->stations_[index_].hardware;
+  return *pool_->stations_[index_].station;
 }
 
 void StationClaim::StopRobot(const std::string& cause) const {
@@ -55,18 +55,18 @@ void StationClaim::Release() {
   pool_ = nullptr;
 }
 
-StationPool::StationPool(std::vector<Station> stations)
+StationPool::StationPool(std::vector<ConfiguredStation> stations)
     : stations_(std::move(stations)), claimed_(stations_.size(), false), stop_signals_(stations_.size(), nullptr) {
   assert(!stations_.empty());
-  for ([[maybe_unused]] const Station& station : stations_) assert(station.hardware);
+  for ([[maybe_unused]] const ConfiguredStation& configured : stations_) assert(configured.station);
 }
 
 void StationPool::RequireRoom(const std::string& room) const {
-  for (const Station& station : stations_) {
+  for (const ConfiguredStation& station : stations_) {
     if (station.config.room == room) return;
   }
   std::string all;
-  for (const Station& station : stations_) {
+  for (const ConfiguredStation& station : stations_) {
     all += (all.empty() ? "" : ", ") + station.config.name + " (room " + station.config.room + ")";
   }
   throw service::BadRequestError("no station of this bridge has room '" + sim::ExcerptForMessage(room) +
@@ -92,7 +92,7 @@ StationClaim StationPool::Claim(const std::string& room) {
 
 std::vector<std::string> StationPool::Rooms() const {
   std::vector<std::string> rooms;
-  for (const Station& station : stations_) {
+  for (const ConfiguredStation& station : stations_) {
     if (std::find(rooms.begin(), rooms.end(), station.config.room) == rooms.end()) {
       rooms.push_back(station.config.room);
     }
@@ -107,7 +107,7 @@ int StationPool::free_count() const {
 
 void StationPool::StopRobot(std::size_t index, const std::string& cause) const {
   spdlog::info("station {}: robot stopped: {}", stations_[index].config.name, cause);
-  stations_[index].hardware->StopRobot(cause);
+  stations_[index].station->StopRobot(cause);
   std::lock_guard lock(mutex_);
   if (stop_signals_[index] != nullptr) stop_signals_[index]->Raise(cause);
 }

@@ -11,14 +11,15 @@
 #include <vector>
 
 #include "robot_bridge/bridge/bridge_config.h"
-#include "robot_bridge/bridge/station_hardware.h"
+#include "robot_bridge/bridge/station.h"
 #include "robot_bridge/bridge/stop_signal.h"
 
 namespace sam::bridge {
 
-struct Station {
+// A station and the config it was made from.
+struct ConfiguredStation {
   StationConfig config;
-  std::unique_ptr<StationHardware> hardware;
+  std::unique_ptr<Station> station;
 };
 
 class StationPool;
@@ -33,7 +34,7 @@ class StationClaim {
   ~StationClaim();  // Release()
 
   const StationConfig& config() const;
-  StationHardware& hardware() const;
+  Station& station() const;
   // Stops the robot and logs `cause`; any thread.
   void StopRobot(const std::string& cause) const;
   // From now until Release, every stop of this station's robot raises `signal` (the instance's).
@@ -51,7 +52,7 @@ class StationClaim {
 class StationPool {
  public:
   // `stations` must not be empty (the config loader guarantees one at least).
-  explicit StationPool(std::vector<Station> stations);
+  explicit StationPool(std::vector<ConfiguredStation> stations);
   StationPool(const StationPool&) = delete;
   StationPool& operator=(const StationPool&) = delete;
 
@@ -76,7 +77,7 @@ class StationPool {
   friend class StationClaim;
   void Release(std::size_t index);
 
-  std::vector<Station> stations_;  // fixed after construction
+  std::vector<ConfiguredStation> stations_;  // fixed after construction
   mutable std::mutex mutex_;
   std::vector<bool> claimed_;                      // guarded by mutex_
   mutable std::vector<StopSignal*> stop_signals_;  // of the claims; guarded by mutex_

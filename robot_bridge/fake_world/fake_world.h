@@ -19,7 +19,7 @@
 #include "robot_bridge/fake_world/synthetic_station.h"
 #include "robot_bridge/fake_world/synthetic_tabletop_camera.h"
 #include "robot_bridge/robots/robot_config.h"
-#include "robot_bridge/stations/station_devices.h"
+#include "robot_bridge/stations/station_hardware.h"
 #include "server/sim/config.h"
 #include "server/sim/environment.h"
 #include "server/sim/explicit_scene.h"
@@ -37,7 +37,7 @@ struct FakeWorldOptions {
   SyntheticCameraOptions camera{.supersample = 1, .robot_length_m = 0.08, .robot_width_m = 0.06};
 };
 
-class FakeWorld final : public StationDevices {
+class FakeWorld final : public StationHardware {
  public:
   // `room` is the station's preset (its num_cubes is the table's). Throws sim::ConfigError for a
   // bad room, std::invalid_argument for frames_per_s outside (0, 1000].

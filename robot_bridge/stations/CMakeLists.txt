@@ -1,7 +1,7 @@
 # sam_bridge_stations: what a station runs (Reset/Step against the mirror from tracked poses) and
-# the real station's devices.
+# the real station's hardware.
 add_library(sam_bridge_stations
-  camera_station_devices.cpp
+  camera_station_hardware.cpp
   mirror_table.cpp
   stillness_watch.cpp
   tracked_station.cpp

@@ -3,7 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "robot_bridge/robots/vector_driver.h"
-#include "robot_bridge/stations/camera_station_devices.h"
+#include "robot_bridge/stations/camera_station_hardware.h"
 #include "robot_bridge/stations/mirror_table.h"
 #include "robot_bridge/vision/camera_config.h"
 #include "robot_bridge/vision/camera_intrinsics.h"
@@ -53,8 +53,8 @@ TrackedStationParts RealStationParts(const StationConfig& station, Clock& clock)
   }
   std::unique_ptr<RobotDriver> driver = ConnectVector(robot);
   std::unique_ptr<CameraSource> source = OpenCameraSource(camera, [&clock] { return clock.now_s(); });
-  parts.devices = std::make_unique<CameraStationDevices>(std::move(source), std::move(driver), clock,
-                                                         station.timing.pose_timeout_s);
+  parts.hardware = std::make_unique<CameraStationHardware>(std::move(source), std::move(driver), clock,
+                                                           station.timing.pose_timeout_s);
   return parts;
 }
 
@@ -72,7 +72,7 @@ TrackedStationParts FakeWorldStationParts(const StationConfig& station, const Fa
   parts.intrinsics = world->station().intrinsics;
   parts.tracking = ParseTrackerOptions(station.tracking);
   parts.tracking.receptacle = world->station().receptacle;
-  parts.devices = std::move(world);
+  parts.hardware = std::move(world);
   return parts;
 }
 
@@ -88,11 +88,11 @@ std::unique_ptr<TrackedStation> MakeTrackedStation(const StationConfig& station,
       TrackedStationParts parts = FakeWorldStationParts(station, world, station_clock);
       parts.own_clock = std::move(own_clock);
       auto made = std::make_unique<TrackedStation>(std::move(parts), clock);
-      spdlog::info("station {}: {}", station.name, made->devices().Describe());
+      spdlog::info("station {}: {}", station.name, made->hardware().Describe());
       return made;
     }
     auto made = std::make_unique<TrackedStation>(RealStationParts(station, clock), clock);
-    spdlog::info("station {}: {}", station.name, made->devices().Describe());
+    spdlog::info("station {}: {}", station.name, made->hardware().Describe());
     return made;
   } catch (const std::exception& error) {
     throw BridgeConfigError("station '" + station.name + "': " + error.what());
@@ -111,8 +111,8 @@ BridgeConfig FakeWorldBridgeConfig() {
 
 StationAssembly BuiltInStationAssembly() {
   StationAssembly assembly;
-  assembly.make_hardware = [](const StationConfig& station, const StationRunOptions& options,
-                              Clock& clock) -> std::unique_ptr<StationHardware> {
+  assembly.make_station = [](const StationConfig& station, const StationRunOptions& options,
+                             Clock& clock) -> std::unique_ptr<Station> {
     return MakeTrackedStation(station, options, clock);
   };
   assembly.fake_world_config = FakeWorldBridgeConfig;

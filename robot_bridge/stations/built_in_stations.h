@@ -22,7 +22,7 @@ std::unique_ptr<TrackedStation> MakeTrackedStation(const StationConfig& station,
                                                    Clock& clock);
 
 // The parts of a fake-world station of `station`'s room, for tests that tune them before
-// building the station: its FakeWorld is parts.devices.
+// building the station: its FakeWorld is parts.hardware.
 TrackedStationParts FakeWorldStationParts(const StationConfig& station, const FakeWorldOptions& options, Clock& clock);
 
 // One station, "fake-table", in room SmallEmpty with a simulated robot.

@@ -56,11 +56,11 @@ TrackedStation::TrackedStation(TrackedStationParts parts, Clock& clock)
       reset_confirm_frames_(parts.reset_confirm_frames),
       own_clock_(std::move(parts.own_clock)),
       clock_(own_clock_ ? *own_clock_ : clock),
-      devices_(std::move(parts.devices)),
+      hardware_(std::move(parts.hardware)),
       tracker_(parts.layout, parts.intrinsics, WithReceptacle(parts.tracking, parts.room)),
-      controller_(devices_->robot().limits(), WithTiming(parts.control, parts.timing, parts.frame_period_s)) {}
+      controller_(hardware_->robot().limits(), WithTiming(parts.control, parts.timing, parts.frame_period_s)) {}
 
-TrackedStation::~TrackedStation() { devices_->robot().Stop("station " + name_ + " shut down"); }
+TrackedStation::~TrackedStation() { hardware_->robot().Stop("station " + name_ + " shut down"); }
 
 void TrackedStation::StopRobot(const std::string& cause) {
   {
@@ -69,7 +69,7 @@ void TrackedStation::StopRobot(const std::string& cause) {
   }
   ++stop_count_;
   controller_.RequestStop();
-  devices_->robot().Stop(cause);
+  hardware_->robot().Stop(cause);
 }
 
 void TrackedStation::ThrowIfStopped(const StopSignal& stop, std::uint64_t stops_before, const char* call) {
@@ -87,16 +87,16 @@ void TrackedStation::ThrowIfStopped(const StopSignal& stop, std::uint64_t stops_
 
 void TrackedStation::StopWheels() {
   try {
-    devices_->robot().SetWheelSpeeds(0.0, 0.0);
+    hardware_->robot().SetWheelSpeeds(0.0, 0.0);
   } catch (const RobotError& error) {
-    devices_->robot().Stop(std::string("the robot cannot be driven: ") + error.what());
+    hardware_->robot().Stop(std::string("the robot cannot be driven: ") + error.what());
   }
 }
 
 const TrackedScene& TrackedStation::TrackNextFrame() {
   CameraFrame frame;
   try {
-    frame = devices_->NextFrame();
+    frame = hardware_->NextFrame();
   } catch (const CameraError& error) {
     episode_active_ = false;
     StopWheels();
@@ -133,7 +133,7 @@ std::string TrackedStation::WhatIsMissing(const TrackedScene& scene) const {
   }
   if (scene.cubes.empty())
     add("no cubes: none of the cube tags " + JoinIds(tracker_.layout().cubes.ids) + " is tracked");
-  if (const auto fault = devices_->robot().Fault()) {
+  if (const auto fault = hardware_->robot().Fault()) {
     add("the robot cannot be driven (" + *fault +
         "): put it down on the table, off its charger, and it gives control back");
   }
@@ -152,12 +152,12 @@ const sim::Observation& TrackedStation::Reset(sim::Environment& mirror, const St
                            " m (room_length, room_width cannot be changed at a real station)");
   }
   StopWheels();
-  devices_->BeginEpisode();
+  hardware_->BeginEpisode();
   tracker_.Reset();
   robot_pose_.reset();
   last_cube_poses_.clear();
   const double start_s = clock_.now_s();
-  if (const auto fault = devices_->robot().Fault()) {
+  if (const auto fault = hardware_->robot().Fault()) {
     // A robot picked up while the table is set gives control back once it is put down.
     spdlog::info("station {}: Reset waits for the robot to be drivable again: {}", name_, *fault);
   }
@@ -165,7 +165,7 @@ const sim::Observation& TrackedStation::Reset(sim::Environment& mirror, const St
   while (true) {
     ThrowIfStopped(stop, stops_before, "Reset");
     const TrackedScene& scene = TrackNextFrame();
-    const bool set = scene.has_room_frame && scene.robot && !scene.cubes.empty() && !devices_->robot().Fault();
+    const bool set = scene.has_room_frame && scene.robot && !scene.cubes.empty() && !hardware_->robot().Fault();
     set_frames = set ? set_frames + 1 : 0;
     if (set_frames >= reset_confirm_frames_) break;
     if (clock_.now_s() - start_s > timing_.reset_timeout_s) {
@@ -189,7 +189,7 @@ const sim::Observation& TrackedStation::Reset(sim::Environment& mirror, const St
 
 ControlOutcome TrackedStation::Drive(const sim::ActionPlan& plan, const StopSignal& stop, std::uint64_t stops_before,
                                      int& ticks) {
-  RobotDriver& robot = devices_->robot();
+  RobotDriver& robot = hardware_->robot();
   robot.Resume();
   controller_.Start(plan, clock_.now_s());
   views_along_the_way_.clear();
@@ -271,7 +271,7 @@ const sim::StepResult& TrackedStation::Step(sim::Environment& mirror, int action
   StopWheels();
   const double distance_m = controller_.distance_driven_m();
   WaitUntilStill(stop, stops_before, ticks);
-  devices_->EndAction();
+  hardware_->EndAction();
 
   // The table as tracked now, into the mirror; then the step scored as the simulator scores it.
   sim::StepInfo info;

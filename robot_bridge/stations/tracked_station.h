@@ -31,9 +31,9 @@
 
 #include "robot_bridge/bridge/bridge_config.h"
 #include "robot_bridge/bridge/clock.h"
-#include "robot_bridge/bridge/station_hardware.h"
+#include "robot_bridge/bridge/station.h"
 #include "robot_bridge/control/waypoint_controller.h"
-#include "robot_bridge/stations/station_devices.h"
+#include "robot_bridge/stations/station_hardware.h"
 #include "robot_bridge/vision/scene_tracker.h"
 #include "robot_bridge/vision/tag_layout.h"
 #include "server/sim/config.h"
@@ -48,7 +48,7 @@ struct TrackedStationParts {
   TagLayout layout;
   CameraIntrinsics intrinsics;
   TrackerOptions tracking;  // its receptacle is set from the room when unset
-  std::unique_ptr<StationDevices> devices;
+  std::unique_ptr<StationHardware> hardware;
   // The station's own clock, used instead of the one the constructor is given when set: each fake
   // world keeps its own simulated time, so stations advancing theirs do not age each other's poses.
   std::unique_ptr<Clock> own_clock;
@@ -62,7 +62,7 @@ struct TrackedStationParts {
   int reset_confirm_frames = 3;
 };
 
-class TrackedStation final : public StationHardware {
+class TrackedStation final : public Station {
  public:
   // Throws VisionConfigError for impossible tracking options.
   TrackedStation(TrackedStationParts parts, Clock& clock);
@@ -74,7 +74,7 @@ class TrackedStation final : public StationHardware {
   std::string CameraViewPng() const override;
 
   const std::string& name() const { return name_; }
-  StationDevices& devices() { return *devices_; }
+  StationHardware& hardware() { return *hardware_; }
   // The newest tracked robot pose and its stamp (for tests and the view).
   std::optional<sim::Pose2> robot_pose() const { return robot_pose_; }
   const std::map<int, int>& cube_index_by_tag() const { return cube_index_by_tag_; }
@@ -97,7 +97,7 @@ class TrackedStation final : public StationHardware {
   const int reset_confirm_frames_;
   std::unique_ptr<Clock> own_clock_;
   Clock& clock_;
-  std::unique_ptr<StationDevices> devices_;
+  std::unique_ptr<StationHardware> hardware_;
   SceneTracker tracker_;
   WaypointController controller_;
 

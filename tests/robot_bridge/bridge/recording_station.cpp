@@ -70,14 +70,14 @@ service::EnvServerOptions BridgeServerOptions() {
 BridgeUnderTest StartBridge(const std::vector<std::pair<std::string, std::string>>& stations,
                             service::EnvServerOptions options, double drive_s) {
   BridgeUnderTest bridge;
-  std::vector<bridge::Station> made;
+  std::vector<bridge::ConfiguredStation> made;
   for (const auto& [name, room] : stations) {
     bridge::StationConfig config;
     config.name = name;
     config.room = room;
-    auto hardware = std::make_unique<RecordingStation>(drive_s);
-    bridge.stations.push_back(hardware.get());
-    made.push_back(bridge::Station{config, std::move(hardware)});
+    auto station = std::make_unique<RecordingStation>(drive_s);
+    bridge.stations.push_back(station.get());
+    made.push_back(bridge::ConfiguredStation{config, std::move(station)});
   }
   bridge.pool = std::make_shared<bridge::StationPool>(std::move(made));
   options.service.default_env_name = stations.front().second;

@@ -1,4 +1,4 @@
-// A test double of a station's hardware: its "robot" records every stop with its cause and
+// A test double of a station: its "robot" records every stop with its cause and
 // time, Reset resets the mirror with seed 0 (the table as the simulation lays it), and Step
 // "drives" for a set time (or until stopped, then throws sim::StepAbandonedError) before the
 // mirror steps. Plus helpers to serve such stations over a real loopback server.
@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-#include "robot_bridge/bridge/station_hardware.h"
+#include "robot_bridge/bridge/station.h"
 #include "robot_bridge/bridge/station_pool.h"
 #include "server/client/env_client.h"
 #include "server/service/env_server.h"
@@ -41,7 +41,7 @@ class RobotLog {
   bool driving_ = false;
 };
 
-class RecordingStation final : public bridge::StationHardware {
+class RecordingStation final : public bridge::Station {
  public:
   RecordingStation(double drive_s, std::shared_ptr<RobotLog> log = std::make_shared<RobotLog>())
       : drive_s_(drive_s), log_(std::move(log)) {}

@@ -49,8 +49,8 @@ struct RecordingAssembly {
 
   bridge::StationAssembly Assembly() {
     bridge::StationAssembly assembly;
-    assembly.make_hardware = [this](const bridge::StationConfig&, const bridge::StationRunOptions& options,
-                                    bridge::Clock& clock) {
+    assembly.make_station = [this](const bridge::StationConfig&, const bridge::StationRunOptions& options,
+                                   bridge::Clock& clock) {
       auto station = std::make_unique<RecordingStation>(drive_s, robot);
       made = true;
       fake_world = options.fake_world;

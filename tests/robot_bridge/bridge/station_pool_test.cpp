@@ -16,16 +16,16 @@ struct TwoRooms {
 
 TwoRooms MakePool() {
   TwoRooms made;
-  std::vector<Station> stations;
+  std::vector<ConfiguredStation> stations;
   for (const auto& [name, room] : std::vector<std::pair<std::string, std::string>>{{"table-1", "SmallEmpty"},
                                                                                    {"table-2", "SmallEmpty"},
                                                                                    {"table-3", "LargeColumns"}}) {
     StationConfig config;
     config.name = name;
     config.room = room;
-    auto hardware = std::make_unique<testing::RecordingStation>(0.0);
-    made.robots.push_back(hardware.get());
-    stations.push_back(Station{config, std::move(hardware)});
+    auto station = std::make_unique<testing::RecordingStation>(0.0);
+    made.robots.push_back(station.get());
+    stations.push_back(ConfiguredStation{config, std::move(station)});
   }
   made.pool = std::make_unique<StationPool>(std::move(stations));
   return made;

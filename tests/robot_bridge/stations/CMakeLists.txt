@@ -7,7 +7,7 @@ target_include_directories(sam_bridge_stations_test_support PUBLIC ${SAM_SOURCE_
 target_link_libraries(sam_bridge_stations_test_support PUBLIC sam_bridge_stations sam_sim)
 
 add_executable(sam_bridge_stations_tests
-  camera_station_devices_test.cpp
+  camera_station_hardware_test.cpp
   example_config_test.cpp
   mirror_table_test.cpp
   tracked_station_control_test.cpp

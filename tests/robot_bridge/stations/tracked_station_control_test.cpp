@@ -30,7 +30,7 @@ constexpr char kName[] = "Vector-F4KE";
 constexpr char kGuid[] = "c3RhdGlvbi10ZXN0";
 
 // The fake world's camera and table, its robot driven through a Vector's gateway.
-class VectorInTheFakeWorld final : public StationDevices {
+class VectorInTheFakeWorld final : public StationHardware {
  public:
   explicit VectorInTheFakeWorld(std::unique_ptr<FakeWorld> world)
       : world_(std::move(world)),
@@ -73,10 +73,10 @@ TEST(TrackedStationControlTest, ARobotThatLosesAndRegainsControlFinishesItsNextE
   FakeWorldOptions options;
   options.frames_per_s = kFakeWorldFramesPerSecond;
   TrackedStationParts parts = FakeWorldStationParts(config, options, clock);
-  auto devices = std::make_unique<VectorInTheFakeWorld>(
-      std::unique_ptr<FakeWorld>(static_cast<FakeWorld*>(parts.devices.release())));
-  VectorInTheFakeWorld& vector = *devices;
-  parts.devices = std::move(devices);
+  auto hardware = std::make_unique<VectorInTheFakeWorld>(
+      std::unique_ptr<FakeWorld>(static_cast<FakeWorld*>(parts.hardware.release())));
+  VectorInTheFakeWorld& vector = *hardware;
+  parts.hardware = std::move(hardware);
   TrackedStation station(std::move(parts), clock);
   sim::Environment mirror(sim::PresetConfig("SmallEmpty"));
   StopSignal stop;

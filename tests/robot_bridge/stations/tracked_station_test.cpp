@@ -32,7 +32,7 @@ class FakeStationTest : public ::testing::Test {
     FakeWorldOptions options;
     options.frames_per_s = kFakeWorldFramesPerSecond;
     TrackedStationParts parts = FakeWorldStationParts(config, options, clock_);
-    world_ = static_cast<FakeWorld*>(parts.devices.get());
+    world_ = static_cast<FakeWorld*>(parts.hardware.get());
     station_ = std::make_unique<TrackedStation>(std::move(parts), clock_);
     mirror_ = std::make_unique<sim::Environment>(sim::PresetConfig("SmallEmpty"));
   }

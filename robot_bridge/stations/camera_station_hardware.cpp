@@ -1,4 +1,4 @@
-#include "robot_bridge/stations/camera_station_devices.h"
+#include "robot_bridge/stations/camera_station_hardware.h"
 
 #include "robot_bridge/vision/vision_errors.h"
 #include "server/sim/text_values.h"
@@ -9,15 +9,15 @@ namespace {
 constexpr std::chrono::milliseconds kWatchInterval{10};
 }  // namespace
 
-CameraStationDevices::CameraStationDevices(std::unique_ptr<CameraSource> camera, std::unique_ptr<RobotDriver> robot,
-                                           Clock& clock, double pose_timeout_s)
+CameraStationHardware::CameraStationHardware(std::unique_ptr<CameraSource> camera, std::unique_ptr<RobotDriver> robot,
+                                             Clock& clock, double pose_timeout_s)
     : camera_(std::move(camera)),
       robot_(std::move(robot)),
       clock_(clock),
       pose_timeout_s_(pose_timeout_s),
       watchdog_([this] { Watch(); }) {}
 
-CameraStationDevices::~CameraStationDevices() {
+CameraStationHardware::~CameraStationHardware() {
   {
     std::lock_guard lock(mutex_);
     closing_ = true;
@@ -26,7 +26,7 @@ CameraStationDevices::~CameraStationDevices() {
   watchdog_.join();
 }
 
-void CameraStationDevices::Watch() {
+void CameraStationHardware::Watch() {
   std::unique_lock lock(mutex_);
   while (!closing_) {
     changed_.wait_for(lock, kWatchInterval);
@@ -42,7 +42,7 @@ void CameraStationDevices::Watch() {
   }
 }
 
-CameraFrame CameraStationDevices::NextFrame() {
+CameraFrame CameraStationHardware::NextFrame() {
   {
     std::lock_guard lock(mutex_);
     reading_since_s_ = clock_.now_s();
@@ -68,7 +68,7 @@ CameraFrame CameraStationDevices::NextFrame() {
   return std::move(*frame);
 }
 
-std::string CameraStationDevices::Describe() const {
+std::string CameraStationHardware::Describe() const {
   return "camera " + camera_->Describe() + ", robot " + robot_->name();
 }
 

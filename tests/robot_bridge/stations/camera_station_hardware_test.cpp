@@ -1,8 +1,8 @@
-// A real station's devices with a camera that stalls: the watchdog stops the wheels once a read
+// A real station's hardware with a camera that stalls: the watchdog stops the wheels once a read
 // has waited the pose timeout, and the read then fails; frames are stamped with the station's
 // clock. On simulated time: a stalled read moves the clock past (or not past) the timeout, then
 // waits for the watchdog, so nothing here depends on how fast the machine is.
-#include "robot_bridge/stations/camera_station_devices.h"
+#include "robot_bridge/stations/camera_station_hardware.h"
 
 #include <gtest/gtest.h>
 
@@ -65,42 +65,42 @@ class StallingCamera final : public CameraSource {
   std::function<bool()> stopped_;
 };
 
-struct Station {
-  Station(int stalled_read, double stall_s) {
+struct StallingStation {
+  StallingStation(int stalled_read, double stall_s) {
     auto robot = std::make_unique<StopRecordingRobot>(clock);
     recorded = robot.get();
-    devices = std::make_unique<CameraStationDevices>(
+    hardware = std::make_unique<CameraStationHardware>(
         std::make_unique<StallingCamera>(clock, stalled_read, stall_s,
                                          [this] { return recorded->first_stop_s().has_value(); }),
         std::move(robot), clock, StallingCamera::kPoseTimeout_s);
   }
   SimulatedClock clock{5.0};
   const StopRecordingRobot* recorded = nullptr;
-  std::unique_ptr<CameraStationDevices> devices;
+  std::unique_ptr<CameraStationHardware> hardware;
 };
 
-TEST(CameraStationDevices, FramesAreStampedWithTheStationsClock) {
-  Station station(0, 0.0);
-  EXPECT_DOUBLE_EQ(station.devices->NextFrame().stamp_s, 5.0);
+TEST(CameraStationHardware, FramesAreStampedWithTheStationsClock) {
+  StallingStation station(0, 0.0);
+  EXPECT_DOUBLE_EQ(station.hardware->NextFrame().stamp_s, 5.0);
   station.clock.SleepFor(0.25);
-  EXPECT_DOUBLE_EQ(station.devices->NextFrame().stamp_s, 5.25);
-  EXPECT_FALSE(station.devices->robot().stopped());
+  EXPECT_DOUBLE_EQ(station.hardware->NextFrame().stamp_s, 5.25);
+  EXPECT_FALSE(station.hardware->robot().stopped());
 }
 
-TEST(CameraStationDevices, AReadWithinThePoseTimeoutKeepsTheWheels) {
-  Station station(2, 0.4);
-  station.devices->NextFrame();
-  EXPECT_DOUBLE_EQ(station.devices->NextFrame().stamp_s, 5.4);
-  EXPECT_FALSE(station.devices->robot().stopped());
+TEST(CameraStationHardware, AReadWithinThePoseTimeoutKeepsTheWheels) {
+  StallingStation station(2, 0.4);
+  station.hardware->NextFrame();
+  EXPECT_DOUBLE_EQ(station.hardware->NextFrame().stamp_s, 5.4);
+  EXPECT_FALSE(station.hardware->robot().stopped());
   EXPECT_FALSE(station.recorded->first_stop_s().has_value());
 }
 
-TEST(CameraStationDevices, AStalledCameraStopsTheWheelsOnceThePoseTimeoutHasPassed) {
-  Station station(2, 0.6);
-  station.devices->NextFrame();
+TEST(CameraStationHardware, AStalledCameraStopsTheWheelsOnceThePoseTimeoutHasPassed) {
+  StallingStation station(2, 0.6);
+  station.hardware->NextFrame();
   const double read_start_s = station.clock.now_s();
   try {
-    station.devices->NextFrame();
+    station.hardware->NextFrame();
     FAIL() << "a stalled read returned a frame";
   } catch (const CameraError& error) {
     EXPECT_NE(std::string(error.what()).find("stalled"), std::string::npos) << error.what();
@@ -108,9 +108,9 @@ TEST(CameraStationDevices, AStalledCameraStopsTheWheelsOnceThePoseTimeoutHasPass
   ASSERT_TRUE(station.recorded->first_stop_s().has_value());
   EXPECT_GT(*station.recorded->first_stop_s() - read_start_s, StallingCamera::kPoseTimeout_s);
   // The next read is on time again and the robot may drive once resumed.
-  station.devices->robot().Resume();
-  station.devices->NextFrame();
-  EXPECT_FALSE(station.devices->robot().stopped());
+  station.hardware->robot().Resume();
+  station.hardware->NextFrame();
+  EXPECT_FALSE(station.hardware->robot().stopped());
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
-// What a station brings besides its config: its camera, tag tracker and robot driver, and the
-// Reset/Step logic that runs them against the instance's mirror simulation. The vision, robot
-// and integration parts implement it; the bridge's host (station pool, instance, safety stops)
-// needs only this interface.
+// A station as the bridge's host sees it: the Reset/Step logic that runs the station's hardware
+// (camera, tag tracker, robot driver) against the instance's mirror simulation, and a stop for its
+// robot. The stations part implements it (TrackedStation); the bridge's host (station pool,
+// instance, safety stops) needs only this interface.
 #pragma once
 
 #include <memory>
@@ -12,9 +12,9 @@
 
 namespace sam::bridge {
 
-class StationHardware {
+class Station {
  public:
-  virtual ~StationHardware() = default;
+  virtual ~Station() = default;
 
   // Stops the robot's wheels now. Any thread, at any time (also while Reset or Step runs);
   // returns promptly. The caller logs `cause`; the driver may log it too.

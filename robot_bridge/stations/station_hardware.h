@@ -1,4 +1,4 @@
-// What a tracked station runs on: frames of its table and its robot. A real station reads a
+// A station's hardware, what a tracked station runs on: frames of its table and its robot. A real station reads a
 // camera and drives a Vector; the fake world renders a second simulation and drives a simulated
 // robot in it, advancing that world to each frame it hands out.
 #pragma once
@@ -10,9 +10,9 @@
 
 namespace sam::bridge {
 
-class StationDevices {
+class StationHardware {
  public:
-  virtual ~StationDevices() = default;
+  virtual ~StationHardware() = default;
 
   // The next frame of the table, stamped on the station's clock; waits until it comes. Throws
   // CameraError when the camera stops delivering.

@@ -1,4 +1,4 @@
-// A real station's devices: a camera source (live, file or folder) and a robot driver. Every
+// A real station's hardware: a camera source (live, file or folder) and a robot driver. Every
 // frame is stamped with the station's clock when it is read, so poses age on the same clock the
 // wheels are stopped by, whatever the source. A watchdog stops the wheels when a read waits longer
 // than the pose timeout (a stalled camera gives the control loop no frame to stop them on).
@@ -12,17 +12,17 @@
 #include <thread>
 
 #include "robot_bridge/bridge/clock.h"
-#include "robot_bridge/stations/station_devices.h"
+#include "robot_bridge/stations/station_hardware.h"
 
 namespace sam::bridge {
 
-class CameraStationDevices final : public StationDevices {
+class CameraStationHardware final : public StationHardware {
  public:
   // `pose_timeout_s` is the longest a read may wait, on `clock`, before the watchdog stops the
   // robot.
-  CameraStationDevices(std::unique_ptr<CameraSource> camera, std::unique_ptr<RobotDriver> robot, Clock& clock,
-                       double pose_timeout_s);
-  ~CameraStationDevices() override;
+  CameraStationHardware(std::unique_ptr<CameraSource> camera, std::unique_ptr<RobotDriver> robot, Clock& clock,
+                        double pose_timeout_s);
+  ~CameraStationHardware() override;
 
   // Throws CameraError when the source has no more frames (the end of a file or folder) and when
   // the read waited so long that the watchdog stopped the robot.
