@@ -13,6 +13,7 @@
 #include "robot_bridge/vision/vision_errors.h"
 #include "server/sim/constants.h"
 #include "server/sim/environment.h"
+#include "server/sim/rewards.h"
 #include "server/sim/step_bookkeeping.h"
 #include "server/sim/text_values.h"
 
@@ -258,11 +259,6 @@ const sim::StepResult& TrackedStation::Step(sim::Environment& mirror, int action
   ThrowIfStopped(stop, stops_before, "Step");
   const sim::EnvConfig& config = mirror.config();
   const sim::SceneSnapshot start = *mirror.Scene();
-  const bool partial_rewards = config.partial_rewards_scale != 0.0;
-  std::vector<std::optional<double>> initial_distances(start.cubes.size());
-  for (std::size_t c = 0; c < start.cubes.size() && partial_rewards; ++c) {
-    if (!start.cubes[c].removed) initial_distances[c] = mirror.PartialRewardDistance_m(static_cast<int>(c));
-  }
 
   int ticks = 0;
   const double start_s = clock_.now_s();
@@ -277,8 +273,11 @@ const sim::StepResult& TrackedStation::Step(sim::Environment& mirror, int action
   sim::StepInfo info;
   info.steps = last_result_.info.steps + 1;
   info.collision = outcome == ControlOutcome::kBlocked;
+  // Nothing in the mirror has moved since the step began: its cubes are measured at the step's start.
+  mirror.StartCubeRewards();
   mirror.SetRobotPose(ClampedIntoRoom(*robot_pose_, config.room_length, config.room_width));
-  std::vector<int> delivered;
+  std::vector<int> delivered_tags;
+  std::set<int> delivered;  // their mirror cube indices
   for (const auto& [tag_id, index] : cube_index_by_tag_) {
     if (counted_deliveries_.count(tag_id)) continue;
     const bool in_mirror = !start.cubes[index].removed;
@@ -287,7 +286,8 @@ const sim::StepResult& TrackedStation::Step(sim::Environment& mirror, int action
         mirror.SetCubePose(index, ClampedIntoRoom(last_cube_poses_.at(tag_id), config.room_length, config.room_width,
                                                   sim::kCubeWidth_m / 2));
       }
-      delivered.push_back(tag_id);
+      delivered_tags.push_back(tag_id);
+      delivered.insert(index);
     } else if (const auto tracked = scene_.cubes.find(tag_id); tracked != scene_.cubes.end()) {
       if (!in_mirror) spdlog::info("station {}: cube tag {} is back on the table; mirrored again", name_, tag_id);
       mirror.SetCubePose(index, ClampedIntoRoom(tracked->second, config.room_length, config.room_width,
@@ -298,19 +298,12 @@ const sim::StepResult& TrackedStation::Step(sim::Environment& mirror, int action
       ++info.cubes_out_of_play;
     }
   }
-  double reward = 0.0;
-  const sim::SceneSnapshot placed = *mirror.Scene();
-  for (std::size_t c = 0; c < initial_distances.size(); ++c) {
-    if (!initial_distances[c] || placed.cubes[c].removed) continue;
-    const std::optional<double> final_distance = mirror.PartialRewardDistance_m(static_cast<int>(c));
-    if (final_distance) reward += config.partial_rewards_scale * (*initial_distances[c] - *final_distance);
-  }
-  for (int tag_id : delivered) {
-    mirror.RemoveCube(cube_index_by_tag_.at(tag_id));
-    counted_deliveries_.insert(tag_id);
-    ++info.cubes;
-    reward += 1.0;
-  }
+  const sim::CubeStepOutcome cube_outcome = mirror.FinishCubeRewards(delivered);
+  for (int index : cube_outcome.out_of_play) mirror.RemoveCube(index);
+  for (int index : cube_outcome.delivered) mirror.RemoveCube(index);
+  counted_deliveries_.insert(delivered_tags.begin(), delivered_tags.end());
+  info.cubes_out_of_play += static_cast<int>(cube_outcome.out_of_play.size());
+  info.cubes = static_cast<int>(cube_outcome.delivered.size());
   // The views along the way, as the simulator observes every 250 physics steps while it drives;
   // the rewards above were measured over the step's start, before any of them.
   const sim::Pose2 final_pose = ClampedIntoRoom(*robot_pose_, config.room_length, config.room_width);
@@ -324,7 +317,7 @@ const sim::StepResult& TrackedStation::Step(sim::Environment& mirror, int action
 
   const sim::SceneSnapshot end = *mirror.Scene();
   sim::StepEnd step_end;
-  step_end.cube_reward = reward;
+  step_end.cube_reward = cube_outcome.reward;
   step_end.distance_m = distance_m;
   // A real robot has no waypoint bookkeeping of the simulator's kind: what it drove counts.
   step_end.completed_segments_m = distance_m;

@@ -213,6 +213,17 @@ class Environment::Impl {
                                       shortest_path ? &cspace_ : nullptr, &receptacle_field_);
   }
 
+  void StartCubeRewards() {
+    RequireWorld("StartCubeRewards");
+    if (config_.use_shortest_path_partial_rewards && config_.partial_rewards_scale != 0.0) EnsureReceptacleField();
+    cube_rewards_.Start(CubesInPlay(), cspace_, receptacle_field_);
+  }
+
+  CubeStepOutcome FinishCubeRewards(const std::set<int>& delivered) {
+    RequireWorld("FinishCubeRewards");
+    return cube_rewards_.Finish(CubesInPlay(), cspace_, receptacle_field_, delivered);
+  }
+
   const Observation& UpdateMapsFromCurrentPoses() {
     RequireWorld("UpdateMapsFromCurrentPoses");
     Observe();
@@ -454,5 +465,9 @@ void Environment::DriveRobotWithVelocity(double forward_m_per_s, double turn_rad
 }
 ActionPlan Environment::PlanAction(int action) const { return impl_->PlanAction(action); }
 double Environment::PartialRewardDistance_m(int cube_index) { return impl_->PartialRewardDistance_m(cube_index); }
+void Environment::StartCubeRewards() { impl_->StartCubeRewards(); }
+CubeStepOutcome Environment::FinishCubeRewards(const std::set<int>& delivered) {
+  return impl_->FinishCubeRewards(delivered);
+}
 
 }  // namespace sam::sim

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -21,6 +22,8 @@
 #include "server/sim/geometry.h"
 
 namespace sam::sim {
+
+struct CubeStepOutcome;  // rewards.h
 
 // An action index outside [0, num_actions).
 class InvalidActionError : public std::out_of_range {
@@ -112,10 +115,16 @@ class Environment : public EnvironmentInterface {
   // The target and waypoints `action` would use from the current state; moves nothing.
   ActionPlan PlanAction(int action) const;
   // The distance partial rewards measure from cube `cube_index` to the receptacle
-  // (CubeDistanceToReceptacle_m), over the current configuration space.
-  // A mirror measures a real step's both ends with it before UpdateMapsFromCurrentPoses, so over
-  // the step's start as Step does. Throws EpisodeStateError on a bad index.
+  // (CubeDistanceToReceptacle_m), over the current configuration space. Throws EpisodeStateError
+  // on a bad index.
   double PartialRewardDistance_m(int cube_index);
+  // A real step's cube bookkeeping, Step's own (StepCubeRewards, rewards.h): StartCubeRewards
+  // measures the cubes in play as the step starts; FinishCubeRewards, once the step's poses are
+  // set and before UpdateMapsFromCurrentPoses, scores them over the same configuration space, with
+  // `delivered` (cube indices) the cubes the station saw delivered. Neither removes a cube.
+  // Throw EpisodeStateError before the first Reset.
+  void StartCubeRewards();
+  CubeStepOutcome FinishCubeRewards(const std::set<int>& delivered);
 
  private:
   class Impl;

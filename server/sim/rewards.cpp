@@ -55,8 +55,9 @@ void StepCubeRewards::BeforeConfigurationSpaceChanges(const ConfigurationSpace& 
   start_cspace_kept_ = true;
 }
 
-CubeStepOutcome StepCubeRewards::Finish(const std::vector<CubeInPlay>& cubes, const ConfigurationSpace& cspace,
-                                        const ShortestPathField& receptacle_field) {
+template <typename IsDelivered>
+CubeStepOutcome StepCubeRewards::FinishWith(const std::vector<CubeInPlay>& cubes, const ConfigurationSpace& cspace,
+                                            const ShortestPathField& receptacle_field, IsDelivered is_delivered) {
   assert(measuring_);
   measuring_ = false;
   const ConfigurationSpace& start_cspace = start_cspace_kept_ ? *start_cspace_ : cspace;
@@ -80,12 +81,25 @@ CubeStepOutcome StepCubeRewards::Finish(const std::vector<CubeInPlay>& cubes, co
     }
   }
   for (const CubeInPlay* cube : staying) {
-    if (CubeInReceptacle(cube->position_m, config_.room_length, config_.room_width)) {
+    if (is_delivered(*cube)) {
       outcome.delivered.push_back(cube->index);
       outcome.reward += 1.0;
     }
   }
   return outcome;
+}
+
+CubeStepOutcome StepCubeRewards::Finish(const std::vector<CubeInPlay>& cubes, const ConfigurationSpace& cspace,
+                                        const ShortestPathField& receptacle_field) {
+  return FinishWith(cubes, cspace, receptacle_field, [this](const CubeInPlay& cube) {
+    return CubeInReceptacle(cube.position_m, config_.room_length, config_.room_width);
+  });
+}
+
+CubeStepOutcome StepCubeRewards::Finish(const std::vector<CubeInPlay>& cubes, const ConfigurationSpace& cspace,
+                                        const ShortestPathField& receptacle_field, const std::set<int>& delivered) {
+  return FinishWith(cubes, cspace, receptacle_field,
+                    [&delivered](const CubeInPlay& cube) { return delivered.count(cube.index) > 0; });
 }
 
 }  // namespace sam::sim

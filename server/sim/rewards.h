@@ -3,6 +3,7 @@
 #pragma once
 
 #include <optional>
+#include <set>
 #include <vector>
 
 #include "server/sim/config.h"
@@ -57,11 +58,19 @@ class StepCubeRewards {
   // `cubes` are those in play before any is removed, the same indices Start saw or fewer.
   CubeStepOutcome Finish(const std::vector<CubeInPlay>& cubes, const ConfigurationSpace& cspace,
                          const ShortestPathField& receptacle_field);
+  // The same, with the delivered cubes (by index) decided by the caller rather than by the
+  // receptacle's bounds: a real station's are those its camera saw in the receptacle.
+  CubeStepOutcome Finish(const std::vector<CubeInPlay>& cubes, const ConfigurationSpace& cspace,
+                         const ShortestPathField& receptacle_field, const std::set<int>& delivered);
   // A step abandoned between Start and Finish: nothing is scored, and nothing more is kept.
   void Abandon() { measuring_ = false; }
 
  private:
   bool UsesStartSpace() const;
+  // Both Finishes: `is_delivered(const CubeInPlay&)` says which of the cubes staying in play are delivered.
+  template <typename IsDelivered>
+  CubeStepOutcome FinishWith(const std::vector<CubeInPlay>& cubes, const ConfigurationSpace& cspace,
+                             const ShortestPathField& receptacle_field, IsDelivered is_delivered);
 
   const EnvConfig& config_;
   Vec2 receptacle_m_;

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 #include <vector>
 
 #include "server/sim/constants.h"
@@ -162,6 +163,32 @@ TEST(Rewards, WithoutPartialRewardsOnlyDeliveriesCount) {
   EXPECT_EQ(outcome.reward, 1.0);
   EXPECT_TRUE(outcome.out_of_play.empty());
   EXPECT_EQ(outcome.delivered, std::vector<int>{3});
+}
+
+// A real station's camera decides what is delivered: the cubes the caller names are, if still in
+// play, whether or not they are inside the receptacle's bounds; the others are not.
+TEST(Rewards, TheCallersDeliveredCubesAreScoredInsteadOfTheReceptaclesBounds) {
+  Room room;
+  room.config.use_shortest_path_partial_rewards = false;
+  StepCubeRewards rewards(room.config, room.receptacle);
+  const Vec2 named_start{-0.2, 0.0}, named_end{-0.1, 0.0};
+  const Vec2 unnamed_start{0.3, 0.1};
+  const Vec2 lost_start{0.0, 0.1};
+  rewards.Start({{0, named_start, kOnTheFloor_m}, {1, unnamed_start, kOnTheFloor_m}, {2, lost_start, kOnTheFloor_m}},
+                room.cspace, room.receptacle_field);
+  const CubeStepOutcome outcome = rewards.Finish({{0, named_end, kOnTheFloor_m},
+                                                  {1, room.receptacle, kOnTheFloor_m},
+                                                  {2, lost_start, kWallHeight_m + kCubeWidth_m}},
+                                                 room.cspace, room.receptacle_field, std::set<int>{0, 2});
+
+  const double scale = room.config.partial_rewards_scale;
+  double expected = 0.0;
+  expected += scale * (Distance(named_start, room.receptacle) - Distance(named_end, room.receptacle));
+  expected += scale * (Distance(unnamed_start, room.receptacle) - Distance(room.receptacle, room.receptacle));
+  expected += 1.0;
+  EXPECT_EQ(outcome.reward, expected);
+  EXPECT_EQ(outcome.delivered, std::vector<int>{0});
+  EXPECT_EQ(outcome.out_of_play, std::vector<int>{2});
 }
 
 // The step's views grow the configuration space with a wall between where the cube ends up and
