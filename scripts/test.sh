@@ -15,13 +15,15 @@ cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSAM_WERR
 cmake --build "$build_dir" -j "${SAM_BUILD_JOBS:-2}"
 ctest --test-dir "$build_dir" --output-on-failure -j "${SAM_TEST_JOBS:-2}" --timeout 600
 
-# ThreadSanitizer over the code with the most threads: the concurrency primitives and the server's
-# worker pool, instance registry and log limiter. Only what those tests need is built (no learner, no
-# bridge). The gRPC end-to-end tests are left out: under ThreadSanitizer a step is several times
-# slower, and their deadlines (idle timeouts of 1 s, 120 s per test) then fail on time, not on races
-# (EnvServerLimits.IdleInstancesAreClosedAndBusyOnesKept, EnvServerConcurrency, EnvServerShutdown on a
-# loaded 2-core machine); run them with scripts/sanitize.sh thread -L server on a quiet one.
+# ThreadSanitizer over the code with the most threads: the concurrency primitives, the server's
+# worker pool, instance registry and log limiter, and the idle timeout (the housekeeping thread
+# closing instances, on the test's own time). Only what those tests need is built (no learner, no
+# bridge). The other gRPC end-to-end tests are left out: under ThreadSanitizer a step is several
+# times slower, and their 120 s per test then fail on time, not on races (EnvServerConcurrency,
+# EnvServerShutdown on a loaded 2-core machine); run them with scripts/sanitize.sh thread -L server
+# on a quiet one.
 if [ "${SAM_SKIP_TSAN:-0}" != 1 ]; then
   SAM_BUILD_DIR=build-tsan SAM_SANITIZE_TARGETS="sam_server_concurrency_tests sam_server_service_tests" \
-    bash scripts/sanitize.sh thread '^(concurrency\.|PinnedWorkerPool\.|InstanceRegistry\.|LogRateLimiter\.)'
+    bash scripts/sanitize.sh thread \
+    '^(concurrency\.|PinnedWorkerPool\.|InstanceRegistry\.|LogRateLimiter\.|EnvServerLimits\.IdleInstances)'
 fi
