@@ -2,9 +2,11 @@
 # The main job on a fresh Debian 12 machine: set up, build, train a policy, evaluate it, and
 # write the pictures. Usage: scripts/run.sh
 #   SAM_EXPERIMENT  experiment YAML      (default config/experiments/base/small_empty.yml)
-#   SAM_NETWORK     paper | small        (default: small on a CPU machine, paper with CUDA)
+#   SAM_NETWORK     paper | unet | small (default: unet on a CPU machine, paper with CUDA). With
+#                   unet, the CPU recipe of docs/RESULTS.md: Adam at 2.5e-4, channels-last
+#                   memory, one LibTorch thread; paper and small train with the config's SGD.
 #   SAM_TRANSITIONS learning transitions after the random warm-up (total_timesteps, as in the
-#                   authors' files; default 10000 with the small network, else the config's).
+#                   authors' files; default 20000 with unet, 10000 with small, else the config's).
 #                   The run takes learning_starts (1000) random transitions more than this.
 #   SAM_RUN_DIR     output folder        (default runs/main-<experiment>)
 # Rerunning resumes an interrupted run; with another SAM_TRANSITIONS it continues the run to
@@ -20,11 +22,19 @@ experiment=${SAM_EXPERIMENT:-config/experiments/base/small_empty.yml}
 name=$(basename "$experiment" .yml)
 run_dir=${SAM_RUN_DIR:-runs/main-$name}
 if [ -z "${SAM_NETWORK:-}" ]; then
-  if command -v nvidia-smi >/dev/null 2>&1 && nvidia-smi >/dev/null 2>&1; then SAM_NETWORK=paper; else SAM_NETWORK=small; fi
+  if command -v nvidia-smi >/dev/null 2>&1 && nvidia-smi >/dev/null 2>&1; then SAM_NETWORK=paper; else SAM_NETWORK=unet; fi
 fi
 transitions=${SAM_TRANSITIONS:-}
-if [ -z "$transitions" ] && [ "$SAM_NETWORK" = small ]; then transitions=10000; fi
 overrides=(--set "network=$SAM_NETWORK")
+threads=()
+case "$SAM_NETWORK" in
+  unet)
+    [ -z "$transitions" ] && transitions=20000
+    overrides+=(--set optimizer=adam --set learning_rate=0.00025 --set memory_format=channels_last)
+    threads=(--threads 1)  # one thread updates faster than two on these cores (docs/BENCHMARKS.md)
+    ;;
+  small) [ -z "$transitions" ] && transitions=10000 ;;
+esac
 [ -n "$transitions" ] && overrides+=(--set "total_timesteps=$transitions")
 
 # A first look at the environment: one short episode with pictures of every step.
@@ -41,18 +51,18 @@ if [ -e "$run_dir/checkpoints/latest" ]; then
   fi
   if [ -n "$transitions" ] && [ "$run_transitions" != "$transitions" ]; then
     echo "run.sh: continuing $run_dir from its budget of $run_transitions learning transitions to $transitions" >&2
-    build/learner/sam_learner --resume "$run_dir" --set "total_timesteps=$transitions" >/dev/null
+    build/learner/sam_learner --resume "$run_dir" --set "total_timesteps=$transitions" "${threads[@]}" >/dev/null
   elif [ -e "$run_dir/success" ]; then
     echo "run.sh: $run_dir already finished its $run_transitions learning transitions; evaluating it again" >&2
   else
     echo "run.sh: resuming the interrupted run in $run_dir" >&2
-    build/learner/sam_learner --resume "$run_dir" >/dev/null
+    build/learner/sam_learner --resume "$run_dir" "${threads[@]}" >/dev/null
   fi
 else
-  build/learner/sam_learner --config "$experiment" "${overrides[@]}" --out "$run_dir" >/dev/null
+  build/learner/sam_learner --config "$experiment" "${overrides[@]}" "${threads[@]}" --out "$run_dir" >/dev/null
 fi
 # The evaluation of the paper's tables is 20 episodes; 100 (seeds 0-99) give a mean to about 0.1 cube.
-build/learner/sam_eval --model "$run_dir/policy.pt" --episodes 100 --seed 0 --video --pictures 5 >/dev/null
+build/learner/sam_eval --model "$run_dir/policy.pt" --episodes 100 --seed 0 --video --pictures 5 "${threads[@]}" >/dev/null
 /usr/bin/python3 scripts/plot_training.py "$run_dir" --out "$run_dir/training_curves.png" >/dev/null
 
 cat >&2 <<SUMMARY
