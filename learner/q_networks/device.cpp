@@ -1,5 +1,6 @@
 #include "learner/q_networks/device.h"
 
+#include <malloc.h>
 #include <torch/cuda.h>
 #include <torch/utils.h>
 
@@ -24,6 +25,12 @@ void SetComputeThreads(int threads) {
   if (threads < 0)
     throw std::invalid_argument("--threads " + std::to_string(threads) + ": give 0 (one per core) or more");
   if (threads > 0) torch::set_num_threads(threads);
+}
+
+void KeepFreedTensorMemory() {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum; setting it also stops its adjustment
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 64 << 20);
 }
 
 }  // namespace sam::learner

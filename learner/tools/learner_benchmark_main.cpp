@@ -30,6 +30,7 @@ int main(int argc, char** argv) try {
       ->check(CLI::NonNegativeNumber);
   if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   SetComputeThreads(threads);
+  KeepFreedTensorMemory();
   for (const std::string& size : sizes) {
     for (const std::string& format : formats) {
       DqnSettings settings;

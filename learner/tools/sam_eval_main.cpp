@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
   if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   try {
     SetComputeThreads(threads);
+    KeepFreedTensorMemory();
     if (model.empty() && !random_policy) throw std::invalid_argument("give --model policy.pt or --random");
     if (sources.config_path.empty() && !model.empty()) {
       const fs::path beside = fs::path(model).parent_path() / "config.yml";

@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
   if (const auto exit_code = sam::cli::ParseFlags(app, argc, argv)) return *exit_code;
   try {
     SetComputeThreads(threads);
+    KeepFreedTensorMemory();
     if (!resume_dir.empty()) {
       if (!sources.config_path.empty())
         throw std::invalid_argument("--resume uses the run's own config.yml; drop --config");
