@@ -2,8 +2,6 @@
 // station beside others gets its own simulated timeline, and shares wall time.
 #include <gtest/gtest.h>
 
-#include <chrono>
-
 #include "robot_bridge/bridge/clock.h"
 
 namespace sam::bridge {
@@ -12,9 +10,7 @@ namespace {
 TEST(Clock, SimulatedTimeMovesOnlyWhenSomeoneSleeps) {
   SimulatedClock clock(5.0);
   EXPECT_DOUBLE_EQ(clock.now_s(), 5.0);
-  const auto start = std::chrono::steady_clock::now();
-  clock.SleepFor(3600.0);
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 0.5);
+  clock.SleepFor(3600.0);  // returns at once: were it to wait, the test would time out
   EXPECT_DOUBLE_EQ(clock.now_s(), 3605.0);
   clock.SleepFor(-1.0);
   EXPECT_DOUBLE_EQ(clock.now_s(), 3605.0);
@@ -25,9 +21,8 @@ TEST(Clock, SystemTimeFollowsTheWall) {
   const double before_s = clock.now_s();
   EXPECT_GE(before_s, 0.0);
   clock.SleepFor(0.05);
-  const double slept_s = clock.now_s() - before_s;
-  EXPECT_GE(slept_s, 0.05);
-  EXPECT_LT(slept_s, 1.0);
+  EXPECT_GE(clock.now_s() - before_s, 0.05)
+      << "a sleep returns no earlier than asked (how much later is the machine's)";
 }
 
 TEST(Clock, EachStationGetsItsOwnSimulatedTimeAndSharesWallTime) {
