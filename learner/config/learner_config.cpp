@@ -51,8 +51,9 @@ const std::vector<sim::ConfigField<LearnerConfig>>& LearnerFields() {
                     "paper (ResNet-18 widths), small (its topology, CPU-sized) or unet (an encoder-decoder for CPUs)",
                     {"paper", "small", "unet"}),
         MemberField("optimizer", &C::optimizer,
-                    "sgd (the paper's, with momentum) or adam; both take learning_rate and weight_decay",
-                    {"sgd", "adam"}),
+                    "sgd (the paper's, with momentum), adam (weight_decay as L2 in the gradient) or adamw "
+                    "(weight_decay decoupled); all take learning_rate and weight_decay",
+                    {"sgd", "adam", "adamw"}),
         MemberField("memory_format", &C::memory_format,
                     "contiguous (the authors') or channels_last (faster convolutions on CPUs, same values to "
                     "float rounding)",

@@ -54,7 +54,7 @@ struct LearnerConfig {
 
   // --- Ours -----------------------------------------------------------------------------------
   std::string network = "paper";             // "paper" (ResNet-18 widths), "small" or "unet" (CPU-sized)
-  std::string optimizer = "sgd";             // "sgd" (the paper's) or "adam"
+  std::string optimizer = "sgd";             // "sgd" (the paper's), "adam" or "adamw"
   std::string memory_format = "contiguous";  // "contiguous" (the authors') or "channels_last"
   double momentum = 0.9;
   int updates_per_transition = 1;        // gradient steps per stored transition once learning

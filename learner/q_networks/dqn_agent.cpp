@@ -17,6 +17,10 @@ std::unique_ptr<torch::optim::Optimizer> MakeOptimizer(const DqnSettings& settin
     return std::make_unique<torch::optim::Adam>(
         parameters, torch::optim::AdamOptions(settings.learning_rate).weight_decay(settings.weight_decay));
   }
+  if (settings.optimizer == OptimizerKind::kAdamW) {
+    return std::make_unique<torch::optim::AdamW>(
+        parameters, torch::optim::AdamWOptions(settings.learning_rate).weight_decay(settings.weight_decay));
+  }
   return std::make_unique<torch::optim::SGD>(
       parameters,
       torch::optim::SGDOptions(settings.learning_rate).momentum(settings.momentum).weight_decay(settings.weight_decay));

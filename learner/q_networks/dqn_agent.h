@@ -1,5 +1,6 @@
 // The double-DQN learner (docs/LEARNER.md, "What a run does"): online and target Q-networks, SGD with momentum and
-// weight decay (the paper's) or Adam, gradient-norm clipping, one update per call. No LibTorch types in this header.
+// weight decay (the paper's), Adam or AdamW, gradient-norm clipping, one update per call. No LibTorch types in this
+// header.
 #pragma once
 
 #include <cstdint>
@@ -15,8 +16,9 @@
 namespace sam::learner {
 
 enum class OptimizerKind {
-  kSgd,   // the paper's: momentum, L2 weight decay
-  kAdam,  // betas 0.9 / 0.999, L2 weight decay; the learning rate is the same key
+  kSgd,    // the paper's: momentum, L2 weight decay
+  kAdam,   // betas 0.9 / 0.999, L2 weight decay inside the adaptive step; the learning rate is the same key
+  kAdamW,  // Adam with decoupled weight decay: each step scales the weights by (1 - learning_rate * weight_decay)
 };
 
 // How the networks hold their activations and 4-D weights. Channels-last lets oneDNN pick its

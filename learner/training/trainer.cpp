@@ -37,7 +37,9 @@ DqnSettings MakeDqnSettings(const LearnerConfig& config, const sim::EnvSpec& spe
                                       spec.channels, steering ? spec.num_actions : 1);
   settings.height = spec.height;
   settings.width = spec.width;
-  settings.optimizer = config.optimizer == "adam" ? OptimizerKind::kAdam : OptimizerKind::kSgd;
+  settings.optimizer = config.optimizer == "adam"    ? OptimizerKind::kAdam
+                       : config.optimizer == "adamw" ? OptimizerKind::kAdamW
+                                                     : OptimizerKind::kSgd;
   settings.memory_format =
       config.memory_format == "channels_last" ? MemoryFormat::kChannelsLast : MemoryFormat::kContiguous;
   settings.learning_rate = config.learning_rate;
@@ -97,6 +99,16 @@ class TrainingRun {
         "budget: {} random warm-up transitions (learning_starts) + {} learning transitions "
         "(total_timesteps, as in the authors' files) = {} transitions in all",
         config_.learning_starts, config_.total_timesteps, config_.total_timesteps_with_warm_up());
+    if (config_.optimizer == "adam" && config_.weight_decay > 0) {
+      // Adam divides the L2 term by the gradient's own scale, so a weight whose loss gradient is
+      // smaller than weight_decay * w moves learning_rate towards zero every step.
+      spdlog::warn(
+          "optimizer adam with weight_decay {}: the decay is L2 inside Adam's normalised step, which pulls "
+          "every weight with a small loss gradient learning_rate ({}) towards zero per update (SmallEmpty "
+          "runs lost 60-90% of their convolution weights this way, docs/RESULTS.md); set weight_decay 0 "
+          "or use optimizer adamw (decoupled decay)",
+          config_.weight_decay, config_.learning_rate);
+    }
   }
 
   TrainerResult Go() {

@@ -90,7 +90,7 @@ TEST(LearnerConfig, OverridesAndValidation) {
     LoadConfig(sources);
     FAIL() << "optimizer=rmsprop was accepted";
   } catch (const LearnerConfigError& error) {
-    EXPECT_NE(std::string(error.what()).find("(allowed: sgd, adam)"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("(allowed: sgd, adam, adamw)"), std::string::npos) << error.what();
   }
   sources.overrides = {"batch_size"};
   EXPECT_THROW(LoadConfig(sources), LearnerConfigError);

@@ -1,5 +1,5 @@
-// The agent: a train step on a fixed batch (SGD and Adam), seeded initialisation, the optimizer's
-// state through Save and Load, channels-last against contiguous.
+// The agent: a train step on a fixed batch (SGD, Adam, AdamW), what each does with weight decay,
+// seeded initialisation, the optimizer's state through Save and Load, channels-last against contiguous.
 #include "learner/q_networks/dqn_agent.h"
 
 #include <gtest/gtest.h>
@@ -37,7 +37,7 @@ class DqnAgentOptimizers : public ::testing::TestWithParam<OptimizerKind> {
     settings.device = "cpu";
     settings.init_seed = 1;
     settings.optimizer = GetParam();
-    if (GetParam() == OptimizerKind::kAdam) settings.learning_rate = 1e-3;
+    if (GetParam() != OptimizerKind::kSgd) settings.learning_rate = 1e-3;
     return settings;
   }
 };
@@ -68,7 +68,52 @@ TEST_P(DqnAgentOptimizers, SaveAndLoadKeepTheOptimizersState) {
   std::filesystem::remove_all(dir);
 }
 
-INSTANTIATE_TEST_SUITE_P(SgdAndAdam, DqnAgentOptimizers, ::testing::Values(OptimizerKind::kSgd, OptimizerKind::kAdam));
+INSTANTIATE_TEST_SUITE_P(SgdAdamAndAdamW, DqnAgentOptimizers,
+                         ::testing::Values(OptimizerKind::kSgd, OptimizerKind::kAdam, OptimizerKind::kAdamW));
+
+// On all-zero states the first convolution's weights get no gradient from the loss, only from the
+// weight decay, which shows what each optimizer does with it in one step: SGD and AdamW scale the
+// weights by (1 - lr * wd); Adam's coupled L2 is normalised like any gradient, so every weight
+// moves a whole learning rate towards zero (and one smaller than that crosses it). This is what
+// emptied most convolution weights of the SmallEmpty runs trained with adam and weight_decay 1e-4.
+class DqnAgentWeightDecay : public ::testing::TestWithParam<OptimizerKind> {};
+
+TEST_P(DqnAgentWeightDecay, AWeightWithoutALossGradient) {
+  DqnSettings settings;
+  settings.network = MakeNetworkShape("small", NetworkHead::kDenseActionMap, 4, 1);
+  settings.device = "cpu";
+  settings.init_seed = 2;
+  settings.optimizer = GetParam();
+  settings.learning_rate = 1e-3;
+  settings.weight_decay = 1e-2;
+  DqnAgent agent(settings);
+  TransitionBatch batch = FixedBatch();
+  std::fill(batch.states.begin(), batch.states.end(), 0.0f);
+  const std::vector<NamedParameter> before = agent.OnlineParameters();
+  ASSERT_EQ(before[0].shape.size(), 4u);
+  ASSERT_EQ(before[0].shape[1], 4) << before[0].name << " is not the first convolution";
+  agent.TrainStep(batch);
+  const std::vector<NamedParameter> after = agent.OnlineParameters();
+  const double lr = settings.learning_rate, wd = settings.weight_decay;
+  int crossed_zero = 0;
+  for (std::size_t i = 0; i < before[0].values.size(); ++i) {
+    const double w0 = before[0].values[i], w1 = after[0].values[i];
+    if (GetParam() == OptimizerKind::kAdam) {
+      if (std::abs(w0) > 1e-4) {
+        ASSERT_NEAR(std::abs(w1 - w0), lr, 0.01 * lr) << "weight " << i << " was " << w0;
+      }
+      if (std::abs(w0) < lr && w0 * w1 < 0) ++crossed_zero;
+    } else {
+      ASSERT_NEAR(w1, w0 * (1 - lr * wd), 1e-8) << "weight " << i;
+    }
+  }
+  if (GetParam() == OptimizerKind::kAdam) {
+    EXPECT_GT(crossed_zero, 0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(SgdAdamAndAdamW, DqnAgentWeightDecay,
+                         ::testing::Values(OptimizerKind::kSgd, OptimizerKind::kAdam, OptimizerKind::kAdamW));
 
 TEST(DqnAgent, SameSeedSameNetwork) {
   DqnSettings settings;
