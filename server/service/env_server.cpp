@@ -102,10 +102,11 @@ EnvServer::~EnvServer() { Shutdown(); }
 
 std::string EnvServer::address() const { return JoinHostPort(options_.host, port_); }
 
-void EnvServer::Shutdown(std::chrono::milliseconds grace, const std::string& cause) {
+EnvServer::ShutdownReport EnvServer::Shutdown(std::chrono::milliseconds grace, const std::string& cause) {
+  ShutdownReport report;
   {
     std::lock_guard lock(mutex_);
-    if (shut_down_) return;
+    if (shut_down_) return report;
     shut_down_ = true;
     stopping_ = true;
     wake_.notify_all();
@@ -114,11 +115,14 @@ void EnvServer::Shutdown(std::chrono::milliseconds grace, const std::string& cau
   if (housekeeping_.joinable()) housekeeping_.join();
   spdlog::info("shutting down ({}): no new work, finishing the steps in flight", cause);
   server_->GetHealthCheckService()->SetServingStatus(false);
-  if (!service_->DrainWork(grace)) {
+  report.finished_within_grace = service_->DrainWork(grace);
+  if (!report.finished_within_grace) {
     spdlog::warn("work still running after the {} ms grace period; abandoning it at its next physics step",
                  grace.count());
     service_->AbandonRunningWork();
-    if (!service_->DrainWork(options_.abandon_timeout)) {
+    report.abandoned_running_work = true;
+    report.stopped_after_abandoning = service_->DrainWork(options_.abandon_timeout);
+    if (!report.stopped_after_abandoning) {
       spdlog::error("work still running {} ms after it was abandoned", options_.abandon_timeout.count());
     }
   }
@@ -126,8 +130,9 @@ void EnvServer::Shutdown(std::chrono::milliseconds grace, const std::string& cau
   // connections and open streams are closed instead of waiting for their clients.
   server_->Shutdown(std::chrono::system_clock::now() + std::chrono::milliseconds(250));
   server_->Wait();
-  const int closed = service_->CloseAll(cause);
-  spdlog::info("shut down after {} steps; closed {} instances", service_->steps_total(), closed);
+  report.instances_closed = service_->CloseAll(cause);
+  spdlog::info("shut down after {} steps; closed {} instances", service_->steps_total(), report.instances_closed);
+  return report;
 }
 
 void EnvServer::Housekeeping() {

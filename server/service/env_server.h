@@ -55,9 +55,16 @@ class EnvServer {
   // refuses new work (UNAVAILABLE), lets the work in flight finish (at most `grace`), abandons
   // what is still running at its next physics step (its clients get UNAVAILABLE), stops the gRPC
   // server (closing idle connections and open streams), then closes every instance. Returns
-  // within about grace + 0.5 s. Idempotent and thread-safe.
-  void Shutdown(std::chrono::milliseconds grace = std::chrono::milliseconds(5000),
-                const std::string& cause = "shutdown");
+  // within about grace + abandon_timeout + 0.25 s. Idempotent and thread-safe: a second call
+  // returns at once with a default report.
+  struct ShutdownReport {
+    bool finished_within_grace = true;  // no work was left running when the grace had passed
+    bool abandoned_running_work = false;
+    bool stopped_after_abandoning = true;  // false: work still ran abandon_timeout after it was abandoned
+    int instances_closed = 0;
+  };
+  ShutdownReport Shutdown(std::chrono::milliseconds grace = std::chrono::milliseconds(5000),
+                          const std::string& cause = "shutdown");
 
  private:
   void Housekeeping();

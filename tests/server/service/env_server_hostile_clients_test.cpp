@@ -15,6 +15,7 @@
 #include "sam/v1/environment.grpc.pb.h"
 #include "tests/server/captured_log.h"
 #include "tests/server/test_server.h"
+#include "tests/server/test_time.h"
 
 namespace sam::testing {
 namespace {
@@ -113,14 +114,15 @@ TEST(EnvServerHostileClients, ACreateWhoseClientGaveUpIsAbandoned) {
   slow.mutable_config()->set_room_width(sim::kMaxRoomSide_m);
   std::vector<std::thread> slow_clients;
   for (int i = 0; i < 2; ++i) slow_clients.emplace_back([&] { EXPECT_TRUE(Create(*stub, slow).ok()); });
-  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  EXPECT_TRUE(PollUntil([&] { return server->service().work_running() == 2; }));
   // ...while the next one, queued behind them, gives up long before its turn.
   const auto start = std::chrono::steady_clock::now();
   const grpc::Status status = Create(*stub, v1::CreateEnvRequest(), nullptr, std::chrono::milliseconds(100));
   EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
   for (auto& thread : slow_clients) thread.join();
   const double slow_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // The abandoned create's turn comes after the slow ones; its handler then returns.
+  EXPECT_TRUE(PollUntil([&] { return server->service().work_running() == 0; }));
   EXPECT_EQ(server->service().instances_in_use(), 2)
       << "only the creates whose clients waited are kept (the slow ones took " << slow_s << " s)";
 }
@@ -252,11 +254,7 @@ TEST(EnvServerHostileClients, SilentStreamsHoldNoThreadsAndAreCapped) {
   const int threads_before = ThreadsOfThisProcess();
   {
     SilentStreams streams(*server, 300, 3);
-    const auto start = std::chrono::steady_clock::now();
-    while (server->service().streams_open() < 300 &&
-           std::chrono::steady_clock::now() - start < std::chrono::seconds(10)) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
+    PollUntil([&] { return server->service().streams_open() >= 300; });
     EXPECT_EQ(server->service().streams_open(), 300);
     EXPECT_LT(ThreadsOfThisProcess() - threads_before, 40) << "300 silent streams";
     // The server still serves everyone else.
@@ -264,10 +262,7 @@ TEST(EnvServerHostileClients, SilentStreamsHoldNoThreadsAndAreCapped) {
     env.Reset(1);
     EXPECT_EQ(env.Step(4000).info.steps, 1);
   }
-  const auto start = std::chrono::steady_clock::now();
-  while (server->service().streams_open() > 0 && std::chrono::steady_clock::now() - start < std::chrono::seconds(10)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  PollUntil([&] { return server->service().streams_open() == 0; });
   EXPECT_EQ(server->service().streams_open(), 0) << "closed streams give their slots back";
 }
 
@@ -307,11 +302,7 @@ TEST(EnvServerHostileClients, StreamsPastTheCapAreResourceExhausted) {
   env.Reset(1);
   {
     SilentStreams streams(*server, 3, 1);
-    const auto start = std::chrono::steady_clock::now();
-    while (server->service().streams_open() < 3 &&
-           std::chrono::steady_clock::now() - start < std::chrono::seconds(10)) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
+    EXPECT_TRUE(PollUntil([&] { return server->service().streams_open() >= 3; }));
     auto fourth = client->OpenStepStream(env.env_id());
     try {
       fourth->Step(4000);
@@ -322,10 +313,7 @@ TEST(EnvServerHostileClients, StreamsPastTheCapAreResourceExhausted) {
     }
     EXPECT_EQ(env.Step(4000).info.steps, 1);  // unary calls still work
   }
-  const auto start = std::chrono::steady_clock::now();
-  while (server->service().streams_open() > 0 && std::chrono::steady_clock::now() - start < std::chrono::seconds(10)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  EXPECT_TRUE(PollUntil([&] { return server->service().streams_open() == 0; }));
   auto again = client->OpenStepStream(env.env_id());
   EXPECT_EQ(again->Step(4000).info.steps, 2);
 }

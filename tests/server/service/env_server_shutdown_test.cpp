@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "tests/server/test_server.h"
+#include "tests/server/test_time.h"
 
 namespace sam::testing {
 namespace {
@@ -36,7 +37,7 @@ TEST(EnvServerShutdown, StepsInFlightFinishAndLaterCallsAreRefused) {
       }
     });
   }
-  while (steps_answered < 15) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  EXPECT_TRUE(PollUntil([&] { return steps_answered >= 15; }));
   server->Shutdown();
   for (auto& thread : steppers) thread.join();
   EXPECT_EQ(unexpected_errors, 0);
@@ -45,7 +46,9 @@ TEST(EnvServerShutdown, StepsInFlightFinishAndLaterCallsAreRefused) {
   EXPECT_EQ(server->service().instances_in_use(), 0);
 }
 
-TEST(EnvServerShutdown, ShutdownKeepsItsBoundWhileTheLongestStepsRun) {
+// Steps that would outlast the grace are abandoned at their next physics step: their clients are
+// told so, and the server reports that all work stopped within its abandon timeout.
+TEST(EnvServerShutdown, StepsPastTheGraceAreAbandonedAtTheirNextPhysicsStep) {
   auto options = TestServerOptions();
   options.abandon_timeout = std::chrono::milliseconds(1500);
   auto server = StartServer(options);
@@ -54,6 +57,7 @@ TEST(EnvServerShutdown, ShutdownKeepsItsBoundWhileTheLongestStepsRun) {
                                    {{"room_length", "20"}, {"room_width", "20"}, {"num_cubes", "200"}},
                                    1};
   std::atomic<int> answered{0};
+  std::atomic<int> told_abandoned{0};
   std::atomic<int> unexpected{0};
   std::vector<std::thread> steppers;
   for (int k = 0; k < 2; ++k) {
@@ -71,19 +75,19 @@ TEST(EnvServerShutdown, ShutdownKeepsItsBoundWhileTheLongestStepsRun) {
           ++unexpected;
           ADD_FAILURE() << error.what();
         }
+        if (error.server_message().find("abandoned") != std::string::npos) ++told_abandoned;
       }
     });
   }
-  while (answered < 2) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // steps in flight
-  const auto start = std::chrono::steady_clock::now();
-  server->Shutdown(std::chrono::milliseconds(1));
-  const double shutdown_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_TRUE(PollUntil([&] { return answered >= 2 && server->service().work_running() == 2; }))
+      << "both clients stepping";
+  const service::EnvServer::ShutdownReport report = server->Shutdown(std::chrono::milliseconds(1));
   for (auto& thread : steppers) thread.join();
   EXPECT_EQ(unexpected, 0);
-  // 1 ms of grace, then the running steps are abandoned at their next physics step; what is
-  // left of a step (its maps and paths) is bounded by the config limits.
-  EXPECT_LT(shutdown_s, 2.0);
+  EXPECT_FALSE(report.finished_within_grace);
+  EXPECT_TRUE(report.abandoned_running_work);
+  EXPECT_TRUE(report.stopped_after_abandoning);
+  EXPECT_GE(told_abandoned, 1) << "a step in flight was cut short, not run to its end";
   EXPECT_EQ(server->service().instances_in_use(), 0);
 }
 
