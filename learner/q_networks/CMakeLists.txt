@@ -6,6 +6,7 @@ add_library(sam_q_networks STATIC
   dqn_math.cpp
   dqn_agent.cpp
   torchscript_policy.cpp
+  weight_health.cpp
 )
 target_include_directories(sam_q_networks PUBLIC ${SAM_SOURCE_ROOT})
 target_include_directories(sam_q_networks SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})

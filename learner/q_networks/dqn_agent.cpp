@@ -159,13 +159,9 @@ void DqnAgent::Load(const std::string& directory) {
 void DqnAgent::ExportPolicy(const std::string& path) const { ExportTorchScript(impl_->online, path); }
 
 std::vector<NamedParameter> DqnAgent::OnlineParameters() const {
-  torch::NoGradGuard no_grad;
   std::vector<NamedParameter> parameters;
-  for (const auto& item : impl_->online->named_parameters()) {
-    torch::Tensor values = item.value().detach().to(torch::kCPU).contiguous();
-    parameters.push_back({item.key(), values.sizes().vec(),
-                          std::vector<float>(values.data_ptr<float>(), values.data_ptr<float>() + values.numel())});
-  }
+  for (const auto& item : impl_->online->named_parameters())
+    parameters.push_back(CopyParameter(item.key(), item.value()));
   return parameters;
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "learner/config/network_shape.h"
+#include "learner/q_networks/named_parameter.h"
 #include "learner/q_networks/q_function.h"
 #include "learner/replay/replay_buffer.h"
 
@@ -43,13 +44,6 @@ struct DqnSettings {
   bool use_double_dqn = true;
   std::uint64_t init_seed = 0;  // network initialisation
   std::string device = "auto";  // "auto", "cpu", "cuda"
-};
-
-// One tensor of a network, copied to the CPU: float32 values in row-major order.
-struct NamedParameter {
-  std::string name;  // as in the authors' state dicts: "resnet18.layer1.0.conv1.weight"
-  std::vector<std::int64_t> shape;
-  std::vector<float> values;
 };
 
 struct TrainStepStats {

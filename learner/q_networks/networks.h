@@ -11,6 +11,7 @@
 #include <string>
 
 #include "learner/config/network_shape.h"
+#include "learner/q_networks/named_parameter.h"
 
 namespace sam::learner {
 
@@ -72,5 +73,8 @@ TORCH_MODULE(QNetwork);
 // Writes a TorchScript module whose forward(x) equals network->forward(x), loadable by
 // torch::jit::load and Python's torch.jit.load. Written with files::WriteFileAtomically.
 void ExportTorchScript(QNetwork& network, const std::string& path);
+
+// A copy of `tensor` on the CPU, row-major float32, under `name`.
+NamedParameter CopyParameter(const std::string& name, const torch::Tensor& tensor);
 
 }  // namespace sam::learner

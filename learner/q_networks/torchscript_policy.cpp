@@ -113,6 +113,13 @@ void ExportTorchScript(QNetwork& network, const std::string& path) {
   files::WriteFileAtomically(path, bytes.str());
 }
 
+NamedParameter CopyParameter(const std::string& name, const torch::Tensor& tensor) {
+  torch::NoGradGuard no_grad;
+  const torch::Tensor values = tensor.detach().to(torch::kCPU, torch::kFloat32).contiguous();
+  return {name, values.sizes().vec(),
+          std::vector<float>(values.data_ptr<float>(), values.data_ptr<float>() + values.numel())};
+}
+
 class TorchScriptPolicy::Impl {
  public:
   torch::jit::Module module;
@@ -167,6 +174,12 @@ std::vector<float> TorchScriptPolicy::QValues(const float* states, int count) {
                    .to(impl_->device);
   torch::Tensor output = impl_->module.forward({input}).toTensor().reshape({count, -1}).to(torch::kCPU).contiguous();
   return std::vector<float>(output.data_ptr<float>(), output.data_ptr<float>() + output.numel());
+}
+
+std::vector<NamedParameter> TorchScriptPolicy::Parameters() const {
+  std::vector<NamedParameter> parameters;
+  for (const auto& item : impl_->module.named_parameters()) parameters.push_back(CopyParameter(item.name, item.value));
+  return parameters;
 }
 
 }  // namespace sam::learner

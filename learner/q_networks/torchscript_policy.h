@@ -3,7 +3,9 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "learner/q_networks/named_parameter.h"
 #include "learner/q_networks/q_function.h"
 
 namespace sam::learner {
@@ -16,6 +18,8 @@ class TorchScriptPolicy : public QFunction {
   ~TorchScriptPolicy() override;
   std::vector<float> QValues(const float* states, int count) override;
   int num_actions() const override { return num_actions_; }
+  // The module's parameters in its order, named as in the file ("encoder1_down_weight").
+  std::vector<NamedParameter> Parameters() const;
 
  private:
   class Impl;

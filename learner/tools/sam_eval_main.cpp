@@ -84,7 +84,8 @@ int main(int argc, char** argv) {
       options.pictures_dir = (fs::path(out_dir) / "q_maps").string();
       options.max_pictures = pictures;
     }
-    const EvaluationResult result = Evaluate(policy.get(), *env, options);
+    EvaluationResult result = Evaluate(policy.get(), *env, options);
+    if (policy) result.weights = MeasureWeightHealth(policy->Parameters());
     const std::string json = EvaluationJson(result);
     sam::files::WriteFileAtomically((fs::path(out_dir) / "eval.json").string(), json + "\n");
     WriteCurveCsv(result, (fs::path(out_dir) / "cubes_vs_distance.csv").string());
@@ -92,6 +93,12 @@ int main(int argc, char** argv) {
     std::cout << json << std::endl;
     const BehaviourCounts& b = result.behaviour;
     const double steps = std::max<std::int64_t>(1, b.steps);
+    if (result.weights) {
+      std::fprintf(stderr,
+                   "sam_eval: %.0f%% of the policy's %lld convolution weights are below %g (a fresh network: ~1%%)\n",
+                   100 * result.weights->share_near_zero, static_cast<long long>(result.weights->convolution_weights),
+                   result.weights->threshold);
+    }
     std::fprintf(stderr,
                  "sam_eval: %zu episodes, %.2f +- %.2f cubes per episode, %.2f m per episode; of %lld steps: "
                  "%.0f%% collisions, %.0f%% non-movements, %.0f%% repeated actions, %.0f%% pushes away; %s\n",

@@ -155,6 +155,17 @@ std::string EvaluationJson(const EvaluationResult& result) {
   json["seeds"] = seeds;
   json["episodes"] = result.episodes.size();
   json["behaviour"] = BehaviourJson(result.behaviour);
+  if (result.weights) {
+    nlohmann::json tensors = nlohmann::json::array();
+    for (const TensorWeightHealth& tensor : result.weights->tensors) {
+      tensors.push_back(
+          {{"name", tensor.name}, {"weights", tensor.weights}, {"share_near_zero", tensor.share_near_zero}});
+    }
+    json["weights"] = {{"threshold", result.weights->threshold},
+                       {"convolution_weights", result.weights->convolution_weights},
+                       {"share_near_zero", result.weights->share_near_zero},
+                       {"tensors", tensors}};
+  }
   if (!result.video.empty()) json["video"] = result.video;
   return json.dump(2);
 }

@@ -5,10 +5,12 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "learner/q_networks/q_function.h"
+#include "learner/q_networks/weight_health.h"
 #include "learner/training/policy_behaviour.h"
 #include "learner/vector_env/vector_env.h"
 
@@ -47,8 +49,9 @@ struct EvaluationResult {
   double std_cubes = 0.0;  // population standard deviation over episodes
   double mean_distance_m = 0.0;
   double mean_steps = 0.0;
-  std::string video;          // what was written, if anything
-  BehaviourCounts behaviour;  // over every step of every episode
+  std::string video;                    // what was written, if anything
+  BehaviourCounts behaviour;            // over every step of every episode
+  std::optional<WeightHealth> weights;  // the policy's, when the caller measured it (not for random actions)
 };
 
 // `policy` null: uniformly random actions.

@@ -13,6 +13,7 @@
 #include "learner/config/epsilon_schedule.h"
 #include "learner/outputs/q_map_picture.h"
 #include "learner/q_networks/dqn_agent.h"
+#include "learner/q_networks/weight_health.h"
 #include "learner/replay/replay_buffer.h"
 #include "learner/replay/training_state.h"
 #include "learner/training/actor_loop.h"
@@ -170,6 +171,9 @@ class TrainingRun {
                  out_.string(), 100 * result.acting_s / wall_s, 100 * result.sampling_s / wall_s,
                  100 * result.updating_s / wall_s,
                  100 * (wall_s - result.acting_s - result.sampling_s - result.updating_s) / wall_s);
+    const WeightHealth weights = MeasureWeightHealth(agent_->OnlineParameters());
+    spdlog::info("run {}: {:.0f}% of the {} convolution weights are below {} (a fresh network: about 1%)",
+                 out_.string(), 100 * weights.share_near_zero, weights.convolution_weights, weights.threshold);
     return result;
   }
 

@@ -5,6 +5,7 @@
 #include <torch/script.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "learner/q_networks/networks.h"
@@ -39,6 +40,20 @@ TEST_P(TorchScriptExport, ReloadsAndGivesTheSameQMap) {
     const auto flat = expected.reshape({-1});
     ASSERT_EQ(q.size(), static_cast<size_t>(flat.numel()));
     for (int i = 0; i < flat.numel(); i += 97) EXPECT_NEAR(q[i], flat[i].item<float>(), 1e-5);
+
+    // The loaded parameters are the network's, in its order, dots made underscores.
+    const std::vector<NamedParameter> parameters = policy.Parameters();
+    const auto originals = net->named_parameters();
+    ASSERT_EQ(parameters.size(), originals.size());
+    for (std::size_t t = 0; t < parameters.size(); ++t) {
+      std::string expected_name = originals[t].key();
+      std::replace(expected_name.begin(), expected_name.end(), '.', '_');
+      EXPECT_EQ(parameters[t].name, expected_name);
+      EXPECT_EQ(parameters[t].shape, originals[t].value().sizes().vec());
+      const torch::Tensor flat_original = originals[t].value().detach().reshape({-1});
+      ASSERT_EQ(parameters[t].values.size(), static_cast<std::size_t>(flat_original.numel()));
+      EXPECT_EQ(parameters[t].values.back(), flat_original[flat_original.numel() - 1].item<float>());
+    }
     std::filesystem::remove(path);
   }
 }

@@ -61,6 +61,12 @@ TEST(Evaluation, SameSeedsSameEpisodesAndTheJsonSummary) {
                           "\"steps_per_episode\"", "\"behaviour\"", "\"collision_share\"", "\"target_share\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   }
+  EXPECT_EQ(json.find("\"weights\""), std::string::npos) << "not measured, not written";
+  EvaluationResult measured = a;
+  measured.weights = MeasureWeightHealth({{"conv_weight", {1, 1, 1, 2}, {0.0f, 1.0f}}});
+  const std::string with_weights = EvaluationJson(measured);
+  EXPECT_NE(with_weights.find("\"share_near_zero\": 0.5"), std::string::npos) << with_weights;
+  EXPECT_NE(with_weights.find("\"conv_weight\""), std::string::npos) << with_weights;
   const std::string csv = (fs::path(options.out_dir) / "curve.csv").string();
   const std::string png = (fs::path(options.out_dir) / "curve.png").string();
   WriteCurveCsv(a, csv);
