@@ -1,4 +1,5 @@
 # sam_robot_bridge and its parts; one folder per part.
+add_subdirectory(config)
 add_subdirectory(bridge)
 add_subdirectory(robots)
 add_subdirectory(control)

@@ -12,4 +12,4 @@ add_library(sam_bridge STATIC
   station_pool.cpp
   stop_signal.cpp)
 target_include_directories(sam_bridge PUBLIC ${SAM_SOURCE_ROOT})
-target_link_libraries(sam_bridge PUBLIC sam_env_service sam_sim yaml-cpp spdlog::spdlog CLI11::CLI11)
+target_link_libraries(sam_bridge PUBLIC sam_bridge_config sam_env_service sam_sim yaml-cpp spdlog::spdlog CLI11::CLI11)

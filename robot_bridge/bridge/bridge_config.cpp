@@ -22,7 +22,7 @@ struct Place {
   [[noreturn]] void Fail(const std::string& key, const std::string& problem) const {
     std::string where = "bridge config '" + origin + "'";
     if (!station.empty()) where += ": station " + station;
-    throw BridgeConfigError(where + ": key '" + key + "': " + problem);
+    throw ConfigError(where + ": key '" + key + "': " + problem);
   }
 };
 
@@ -163,9 +163,8 @@ BridgeConfig ParseBridgeConfig(const std::string& yaml_text, const std::string& 
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& error) {
-    throw BridgeConfigError("bridge config '" + origin + "': not valid YAML at line " +
-                            std::to_string(error.mark.line + 1) + ", column " + std::to_string(error.mark.column + 1) +
-                            ": " + error.msg);
+    throw ConfigError("bridge config '" + origin + "': not valid YAML at line " + std::to_string(error.mark.line + 1) +
+                      ", column " + std::to_string(error.mark.column + 1) + ": " + error.msg);
   }
   if (!root.IsMap()) top.Fail("stations", "the file must be a map with a 'stations' list, got " + Quoted(root));
   RequireOnlyKeys(root, {"stations"}, top, "");
@@ -188,7 +187,7 @@ BridgeConfig ParseBridgeConfig(const std::string& yaml_text, const std::string& 
 
 BridgeConfig LoadBridgeConfig(const std::filesystem::path& path) {
   std::ifstream file(path);
-  if (!file) throw BridgeConfigError("bridge config '" + path.string() + "': cannot be read");
+  if (!file) throw ConfigError("bridge config '" + path.string() + "': cannot be read");
   std::ostringstream text;
   text << file.rdbuf();
   const std::filesystem::path absolute = std::filesystem::absolute(path);

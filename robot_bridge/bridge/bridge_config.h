@@ -16,19 +16,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "robot_bridge/config/config_error.h"
 #include "server/sim/layout.h"
 
 namespace sam::bridge {
-
-// A config that cannot be used; the message names the file, the station and the key.
-class BridgeConfigError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
 
 struct StationTiming {
   double pose_timeout_s = 0.5;     // wheels stop when the newest pose is older than this
@@ -59,7 +53,7 @@ struct BridgeConfig {
   std::vector<StationConfig> stations;  // at least one; names unique
 };
 
-// Throws BridgeConfigError for an unreadable file, bad YAML (with its line), an unknown or
+// Throws ConfigError for an unreadable file, bad YAML (with its line), an unknown or
 // missing key, a bad value, a room that is no preset (did you mean) or a repeated station name.
 BridgeConfig LoadBridgeConfig(const std::filesystem::path& path);
 // The same for YAML text; `origin` names it in messages and relative paths resolve against `base_dir`.

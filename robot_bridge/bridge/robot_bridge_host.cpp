@@ -5,6 +5,7 @@
 
 #include "robot_bridge/bridge/bridge_instance_factory.h"
 #include "robot_bridge/bridge/station_pool.h"
+#include "robot_bridge/config/config_error.h"
 #include "server/cli/exit_codes.h"
 #include "server/service/host_main.h"
 
@@ -40,7 +41,7 @@ int RunRobotBridge(int argc, char** argv, const StationAssembly& assembly) {
     } else if (run.fake_world) {
       config = assembly.fake_world_config();
     } else {
-      throw BridgeConfigError("sam_robot_bridge needs --config FILE (the stations) or --fake-world");
+      throw ConfigError("sam_robot_bridge needs --config FILE (the stations) or --fake-world");
     }
   } catch (const std::exception& error) {
     spdlog::critical("cannot start: {}", error.what());

@@ -20,7 +20,7 @@ struct StationRunOptions {
 
 struct StationAssembly {
   // Makes one station (its hardware, tracker and episode logic), on `clock`;
-  // throws BridgeConfigError, or its part's own error, naming what it cannot open.
+  // throws ConfigError, or its part's own error, naming what it cannot open.
   std::function<std::unique_ptr<Station>(const StationConfig& station, const StationRunOptions& options, Clock& clock)>
       make_station;
   // The stations --fake-world serves when no --config is given.

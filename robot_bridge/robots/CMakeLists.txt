@@ -26,5 +26,6 @@ add_library(sam_bridge_robots
   vector_sdk_config.cpp
 )
 target_include_directories(sam_bridge_robots PUBLIC ${SAM_SOURCE_ROOT})
-target_link_libraries(sam_bridge_robots PUBLIC sam_sim yaml-cpp spdlog::spdlog PRIVATE sam_vector_proto sam_tls)
+target_link_libraries(sam_bridge_robots PUBLIC sam_bridge_config sam_sim yaml-cpp spdlog::spdlog
+                                        PRIVATE sam_vector_proto sam_tls)
 set_target_properties(sam_bridge_robots PROPERTIES POSITION_INDEPENDENT_CODE ON)

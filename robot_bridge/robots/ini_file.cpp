@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "server/sim/config.h"
+#include "robot_bridge/config/config_error.h"
 #include "server/sim/text_values.h"
 
 namespace sam::bridge {
@@ -44,18 +44,17 @@ IniSections ParseIni(const std::string& text, const std::string& source_name) {
     }
     if (trimmed.front() == '[') {
       if (trimmed.back() != ']')
-        throw sim::ConfigError(where + ": section header '" + sim::ExcerptForMessage(trimmed) + "' lacks its ']'");
+        throw ConfigError(where + ": section header '" + sim::ExcerptForMessage(trimmed) + "' lacks its ']'");
       section = &sections[Trim(trimmed.substr(1, trimmed.size() - 2))];
       last_value = nullptr;
       continue;
     }
     const auto separator = trimmed.find_first_of("=:");
     if (separator == std::string::npos) {
-      throw sim::ConfigError(where + ": '" + sim::ExcerptForMessage(trimmed) +
-                             "' is neither [section] nor key = value");
+      throw ConfigError(where + ": '" + sim::ExcerptForMessage(trimmed) + "' is neither [section] nor key = value");
     }
     if (section == nullptr)
-      throw sim::ConfigError(where + ": key '" + sim::ExcerptForMessage(trimmed) + "' comes before any [section]");
+      throw ConfigError(where + ": key '" + sim::ExcerptForMessage(trimmed) + "' comes before any [section]");
     last_value = &((*section)[Lower(Trim(trimmed.substr(0, separator)))] = Trim(trimmed.substr(separator + 1)));
   }
   return sections;
@@ -63,7 +62,7 @@ IniSections ParseIni(const std::string& text, const std::string& source_name) {
 
 IniSections ReadIniFile(const std::filesystem::path& path) {
   std::ifstream file(path);
-  if (!file) throw sim::ConfigError("cannot read " + path.string() + ": no such file or no permission");
+  if (!file) throw ConfigError("cannot read " + path.string() + ": no such file or no permission");
   std::ostringstream text;
   text << file.rdbuf();
   return ParseIni(text.str(), path.string());

@@ -11,10 +11,10 @@ namespace sam::bridge {
 
 using IniSections = std::map<std::string, std::map<std::string, std::string>>;
 
-// Throws sim::ConfigError naming the line for a line that is none of the above, or a key
+// Throws ConfigError naming the line for a line that is none of the above, or a key
 // before the first section.
 IniSections ParseIni(const std::string& text, const std::string& source_name);
-// Throws sim::ConfigError naming the file when it cannot be read.
+// Throws ConfigError naming the file when it cannot be read.
 IniSections ReadIniFile(const std::filesystem::path& path);
 
 }  // namespace sam::bridge

@@ -5,6 +5,7 @@
 #include <optional>
 #include <vector>
 
+#include "robot_bridge/config/config_error.h"
 #include "server/sim/config.h"
 #include "server/sim/constants.h"
 #include "server/sim/text_values.h"
@@ -12,8 +13,6 @@
 namespace sam::bridge {
 
 namespace {
-
-using sim::ConfigError;
 
 // The Vector's own firmware clamps wheel speeds to 220 mm/s (the SDK's drive_wheels says so).
 constexpr double kVectorTopWheelSpeed_m_per_s = 0.22;

@@ -39,7 +39,7 @@ struct RobotConfig {
 // path is relative to `base_dir`), max_wheel_speed_m_per_s, max_turn_rate_rad_per_s,
 // max_wheel_acceleration_m_per_s2, track_width_m, port, connect_timeout_s, control_grant_timeout_s,
 // drive_failure_tolerance_s (vector), command_latency_s, wheel_speed_noise_m_per_s, seed (simulated). Throws
-// sim::ConfigError naming the key ("robot.max_wheel_speed_m_per_s"), the value and what is allowed.
+// ConfigError naming the key ("robot.max_wheel_speed_m_per_s"), the value and what is allowed.
 RobotConfig ParseRobotConfig(const YAML::Node& robot, const std::filesystem::path& base_dir);
 
 }  // namespace sam::bridge

@@ -7,7 +7,7 @@
 #include <grpcpp/grpcpp.h>
 #include <spdlog/spdlog.h>
 
-#include "server/sim/config.h"
+#include "robot_bridge/config/config_error.h"
 #include "server/sim/text_values.h"
 #include "server/tls/openssl_lifetime.h"
 #include "vector_external_interface.grpc.pb.h"
@@ -54,8 +54,8 @@ grpc::Status CallDriveWheels(vector::ExternalInterface::Stub& stub, const WheelS
 VectorEndpoint EndpointFromSdkEntry(const VectorSdkEntry& entry, int port) {
   std::ifstream file(entry.cert_path);
   if (!file) {
-    throw sim::ConfigError("cannot read the certificate of Vector '" + entry.name + "' at " + entry.cert_path.string() +
-                           " (the cert field of its sdk_config.ini entry [" + entry.serial + "])");
+    throw ConfigError("cannot read the certificate of Vector '" + entry.name + "' at " + entry.cert_path.string() +
+                      " (the cert field of its sdk_config.ini entry [" + entry.serial + "])");
   }
   std::ostringstream pem;
   pem << file.rdbuf();

@@ -30,7 +30,7 @@ struct VectorEndpoint {
 };
 
 // The endpoint of an sdk_config.ini entry: its ip with `port`, its certificate file read.
-// Throws sim::ConfigError naming the certificate file when it cannot be read.
+// Throws ConfigError naming the certificate file when it cannot be read.
 VectorEndpoint EndpointFromSdkEntry(const VectorSdkEntry& entry, int port = 443);
 
 struct VectorDriverOptions {

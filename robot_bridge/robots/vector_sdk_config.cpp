@@ -4,8 +4,8 @@
 
 #include <vector>
 
+#include "robot_bridge/config/config_error.h"
 #include "robot_bridge/robots/ini_file.h"
-#include "server/sim/config.h"
 #include "server/sim/text_values.h"
 
 namespace sam::bridge {
@@ -40,15 +40,15 @@ VectorSdkEntry LoadVectorSdkEntry(const std::filesystem::path& sdk_config_path, 
       const auto name = fields.find("name");
       robots.push_back((name == fields.end() ? "(no name)" : name->second) + " [" + serial + "]");
     }
-    throw sim::ConfigError(sdk_config_path.string() + " has no robot named '" + sim::ExcerptForMessage(robot_name) +
-                           "'; it lists: " + (robots.empty() ? "none" : sim::JoinNames(robots)) +
-                           " (run `python3 -m anki_vector.configure` to add one)");
+    throw ConfigError(sdk_config_path.string() + " has no robot named '" + sim::ExcerptForMessage(robot_name) +
+                      "'; it lists: " + (robots.empty() ? "none" : sim::JoinNames(robots)) +
+                      " (run `python3 -m anki_vector.configure` to add one)");
   }
   const auto field = [&](const std::string& key) {
     const auto found = robot->second.find(key);
     if (found == robot->second.end() || found->second.empty()) {
-      throw sim::ConfigError(sdk_config_path.string() + " [" + robot->first + "] has no '" + key +
-                             "'; each robot needs cert, ip, name and guid");
+      throw ConfigError(sdk_config_path.string() + " [" + robot->first + "] has no '" + key +
+                        "'; each robot needs cert, ip, name and guid");
     }
     return found->second;
   };

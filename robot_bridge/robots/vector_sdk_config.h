@@ -17,7 +17,7 @@ struct VectorSdkEntry {
 
 // The entry whose name is `robot_name` (exactly, else ignoring case, as the SDK matches), or whose
 // serial is `robot_name`. A relative cert path is relative to the ini file's folder. Throws
-// sim::ConfigError naming the file, the name and the robots it lists, or the missing field.
+// ConfigError naming the file, the name and the robots it lists, or the missing field.
 VectorSdkEntry LoadVectorSdkEntry(const std::filesystem::path& sdk_config_path, const std::string& robot_name);
 
 }  // namespace sam::bridge

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "robot_bridge/config/config_error.h"
 #include "robot_bridge/robots/vector_driver.h"
 #include "robot_bridge/stations/camera_station_hardware.h"
 #include "robot_bridge/stations/mirror_table.h"
@@ -38,7 +39,7 @@ TrackedStationParts RealStationParts(const StationConfig& station, Clock& clock)
   parts.timing = station.timing;
   const CameraConfig camera = ParseCameraConfig(station.camera, kResolvedPaths);
   if (camera.calibration_path.empty()) {
-    throw BridgeConfigError(
+    throw ConfigError(
         "key 'camera.calibration': missing; a real station needs the camera's calibration file "
         "(sam_bridge_tool calibrate writes one)");
   }
@@ -48,8 +49,8 @@ TrackedStationParts RealStationParts(const StationConfig& station, Clock& clock)
   parts.tracking = ParseTrackerOptions(station.tracking);
   const RobotConfig robot = ParseRobotConfig(station.robot, kResolvedPaths);
   if (robot.driver != RobotDriverKind::kVector) {
-    throw BridgeConfigError("key 'robot.driver': '" + std::string(RobotDriverKindName(robot.driver)) +
-                            "' drives no robot the camera can see; use 'vector', or run with --fake-world");
+    throw ConfigError("key 'robot.driver': '" + std::string(RobotDriverKindName(robot.driver)) +
+                      "' drives no robot the camera can see; use 'vector', or run with --fake-world");
   }
   std::unique_ptr<RobotDriver> driver = ConnectVector(robot);
   std::unique_ptr<CameraSource> source = OpenCameraSource(camera, [&clock] { return clock.now_s(); });
@@ -95,7 +96,7 @@ std::unique_ptr<TrackedStation> MakeTrackedStation(const StationConfig& station,
     spdlog::info("station {}: {}", station.name, made->hardware().Describe());
     return made;
   } catch (const std::exception& error) {
-    throw BridgeConfigError("station '" + station.name + "': " + error.what());
+    throw ConfigError("station '" + station.name + "': " + error.what());
   }
 }
 

@@ -16,7 +16,7 @@ namespace sam::bridge {
 // Frames per second of the fake world's camera (of its clock's time): one control tick each.
 inline constexpr double kFakeWorldFramesPerSecond = 5.0;
 
-// Throws BridgeConfigError naming the station and what it cannot open or use (a camera, a file,
+// Throws ConfigError naming the station and what it cannot open or use (a camera, a file,
 // a robot that does not answer, a simulated robot without --fake-world).
 std::unique_ptr<TrackedStation> MakeTrackedStation(const StationConfig& station, const StationRunOptions& options,
                                                    Clock& clock);

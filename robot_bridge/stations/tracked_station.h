@@ -64,7 +64,7 @@ struct TrackedStationParts {
 
 class TrackedStation final : public Station {
  public:
-  // Throws VisionConfigError for impossible tracking options.
+  // Throws ConfigError for impossible tracking options.
   TrackedStation(TrackedStationParts parts, Clock& clock);
   ~TrackedStation() override;
 

@@ -196,7 +196,7 @@ int main(int argc, char** argv) {
   } catch (const CameraError& error) {  // an image or video the user named that cannot be read
     std::cerr << "sam_bridge_tool: " << error.what() << std::endl;
     return sam::cli::kExitBadInput;
-  } catch (const std::exception& error) {  // InputError and VisionConfigError are std::invalid_argument
+  } catch (const std::exception& error) {  // InputError and ConfigError are std::invalid_argument
     std::cerr << "sam_bridge_tool: " << error.what() << std::endl;
     return sam::cli::ExitCodeFor(error);
   }

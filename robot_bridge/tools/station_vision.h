@@ -23,7 +23,7 @@ struct StationVision {
   TrackerOptions tracking;  // receptacle filled in from the room
 };
 
-// `station_name` empty: the first station. Throws VisionConfigError naming the file, the station
+// `station_name` empty: the first station. Throws ConfigError naming the file, the station
 // and the entry (an unknown station lists the known ones; an unknown room preset lists the presets).
 StationVision LoadStationVision(const std::filesystem::path& config_path, const std::string& station_name);
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "robot_bridge/vision/vision_errors.h"
+#include "robot_bridge/config/config_error.h"
 #include "server/sim/text_values.h"
 
 namespace sam::bridge {
@@ -45,7 +45,7 @@ std::vector<TagSheetItem> TagSheetItems(const TagLayout& layout) {
 std::vector<cv::Mat> RenderTagSheets(const std::vector<TagSheetItem>& items, const TagFamily& family,
                                      const SheetSpec& spec) {
   if (!(spec.dots_per_inch >= 72 && spec.dots_per_inch <= 1200)) {
-    throw VisionConfigError("tag sheet dpi must be in [72, 1200], got " + sim::FormatDoubleText(spec.dots_per_inch));
+    throw ConfigError("tag sheet dpi must be in [72, 1200], got " + sim::FormatDoubleText(spec.dots_per_inch));
   }
   const double px_per_m = spec.dots_per_inch / kMetresPerInch;
   auto px = [&](double metres) { return static_cast<int>(std::lround(metres * px_per_m)); };
@@ -86,9 +86,9 @@ std::vector<cv::Mat> RenderTagSheets(const std::vector<TagSheetItem>& items, con
     const int line_step = label * 3 / 2;
     const int height = pattern + gap / 2 + label + line_step * static_cast<int>(lines.size() - 1);
     if (width > page_size.width - 2 * margin || height > page_size.height - 2 * margin - scale_bar_band) {
-      throw VisionConfigError("tag " + std::to_string(item.id) + " (" + Millimetres(item.size_m) +
-                              ") does not fit a page of " + Millimetres(spec.page_width_m) + " x " +
-                              Millimetres(spec.page_height_m) + " with its label and margins");
+      throw ConfigError("tag " + std::to_string(item.id) + " (" + Millimetres(item.size_m) +
+                        ") does not fit a page of " + Millimetres(spec.page_width_m) + " x " +
+                        Millimetres(spec.page_height_m) + " with its label and margins");
     }
     if (x + width > page_size.width - margin) {
       x = margin;

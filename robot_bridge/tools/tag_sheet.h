@@ -29,7 +29,7 @@ struct SheetSpec {
 };
 
 // One CV_8UC1 image per page, page_size x dpi pixels. A tag's black square measures its size to
-// within one pixel (0.085 mm at 300 dpi). Throws VisionConfigError when a tag does not fit a page
+// within one pixel (0.085 mm at 300 dpi). Throws ConfigError when a tag does not fit a page
 // or the spec is impossible.
 std::vector<cv::Mat> RenderTagSheets(const std::vector<TagSheetItem>& items, const TagFamily& family,
                                      const SheetSpec& spec);

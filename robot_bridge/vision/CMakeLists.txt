@@ -21,10 +21,10 @@ add_library(sam_bridge_vision
   tag_layout.cpp
   tracker_config.cpp
   tracking_view.cpp
-  yaml_fields.cpp
 )
 target_include_directories(sam_bridge_vision PUBLIC ${SAM_SOURCE_ROOT})
 target_link_libraries(sam_bridge_vision
-  PUBLIC opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d yaml-cpp Eigen3::Eigen
+  PUBLIC sam_bridge_config opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_calib3d yaml-cpp
+         Eigen3::Eigen
   PRIVATE apriltag::apriltag opencv_aruco sam_files)
 set_target_properties(sam_bridge_vision PROPERTIES POSITION_INDEPENDENT_CODE ON)

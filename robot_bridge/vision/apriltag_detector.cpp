@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "robot_bridge/vision/vision_errors.h"
+#include "robot_bridge/config/config_error.h"
 #include "server/sim/text_values.h"
 
 namespace sam::bridge {
@@ -18,17 +18,16 @@ constexpr double kLibraryPixelOffset_px = 0.5;
 
 DetectorOptions Checked(const DetectorOptions& options) {
   if (!(options.decimate >= 1.0) || !std::isfinite(options.decimate)) {
-    throw VisionConfigError("detector decimate must be a number >= 1, got " + sim::FormatDoubleText(options.decimate));
+    throw ConfigError("detector decimate must be a number >= 1, got " + sim::FormatDoubleText(options.decimate));
   }
   if (!(options.blur_sigma_px >= 0.0) || !std::isfinite(options.blur_sigma_px)) {
-    throw VisionConfigError("detector blur_sigma_px must be >= 0, got " + sim::FormatDoubleText(options.blur_sigma_px));
+    throw ConfigError("detector blur_sigma_px must be >= 0, got " + sim::FormatDoubleText(options.blur_sigma_px));
   }
   if (options.threads < 1 || options.threads > 64) {
-    throw VisionConfigError("detector threads must be in [1, 64], got " + std::to_string(options.threads));
+    throw ConfigError("detector threads must be in [1, 64], got " + std::to_string(options.threads));
   }
   if (options.max_hamming_bits < 0 || options.max_hamming_bits > 3) {
-    throw VisionConfigError("detector max_hamming_bits must be in [0, 3], got " +
-                            std::to_string(options.max_hamming_bits));
+    throw ConfigError("detector max_hamming_bits must be in [0, 3], got " + std::to_string(options.max_hamming_bits));
   }
   return options;
 }

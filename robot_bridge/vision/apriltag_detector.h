@@ -39,7 +39,7 @@ struct DetectorOptions {
 
 class AprilTagDetector {
  public:
-  // Throws VisionConfigError naming the option and what is allowed.
+  // Throws ConfigError naming the option and what is allowed.
   explicit AprilTagDetector(const DetectorOptions& options);
   ~AprilTagDetector();
   AprilTagDetector(const AprilTagDetector&) = delete;

@@ -6,7 +6,7 @@
 
 #include <map>
 
-#include "robot_bridge/vision/vision_errors.h"
+#include "robot_bridge/config/config_error.h"
 #include "server/sim/text_values.h"
 
 namespace sam::bridge {
@@ -27,23 +27,21 @@ const std::map<std::string, cv::aruco::PREDEFINED_DICTIONARY_NAME>& Dictionaries
 
 void CheckBoard(const CalibrationBoard& board) {
   if (board.squares_x < 3 || board.squares_y < 3 || board.squares_x > 100 || board.squares_y > 100) {
-    throw VisionConfigError("calibration board must have 3 to 100 squares each way, got " +
-                            std::to_string(board.squares_x) + " x " + std::to_string(board.squares_y));
+    throw ConfigError("calibration board must have 3 to 100 squares each way, got " + std::to_string(board.squares_x) +
+                      " x " + std::to_string(board.squares_y));
   }
   if (!(board.square_m > 0)) {
-    throw VisionConfigError("calibration board square size must be > 0 m, got " +
-                            sim::FormatDoubleText(board.square_m));
+    throw ConfigError("calibration board square size must be > 0 m, got " + sim::FormatDoubleText(board.square_m));
   }
   if (board.kind == CalibrationBoardKind::kCharuco) {
     if (!(board.marker_m > 0) || board.marker_m >= board.square_m) {
-      throw VisionConfigError("ChArUco marker size must be > 0 and smaller than the square (" +
-                              sim::FormatDoubleText(board.square_m) + " m), got " +
-                              sim::FormatDoubleText(board.marker_m));
+      throw ConfigError("ChArUco marker size must be > 0 and smaller than the square (" +
+                        sim::FormatDoubleText(board.square_m) + " m), got " + sim::FormatDoubleText(board.marker_m));
     }
     if (!Dictionaries().count(board.dictionary)) {
-      throw VisionConfigError("unknown ArUco dictionary '" + sim::ExcerptForMessage(board.dictionary) + "'" +
-                              sim::DidYouMean(board.dictionary, CharucoDictionaryNames()) +
-                              "; allowed: " + sim::JoinNames(CharucoDictionaryNames()));
+      throw ConfigError("unknown ArUco dictionary '" + sim::ExcerptForMessage(board.dictionary) + "'" +
+                        sim::DidYouMean(board.dictionary, CharucoDictionaryNames()) +
+                        "; allowed: " + sim::JoinNames(CharucoDictionaryNames()));
     }
   }
 }
@@ -116,9 +114,9 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationImage>& images, c
   for (const CalibrationImage& view : images) {
     if (image_size.empty()) image_size = view.image.size();
     if (view.image.size() != image_size) {
-      throw VisionConfigError("calibration image '" + view.name + "' is " + std::to_string(view.image.cols) + "x" +
-                              std::to_string(view.image.rows) + " but the first was " +
-                              std::to_string(image_size.width) + "x" + std::to_string(image_size.height));
+      throw ConfigError("calibration image '" + view.name + "' is " + std::to_string(view.image.cols) + "x" +
+                        std::to_string(view.image.rows) + " but the first was " + std::to_string(image_size.width) +
+                        "x" + std::to_string(image_size.height));
     }
     const cv::Mat gray = Gray(view.image);
     if (charuco) {
@@ -150,10 +148,9 @@ CalibrationResult CalibrateCamera(const std::vector<CalibrationImage>& images, c
     result.used.push_back(view.name);
   }
   if (static_cast<int>(result.used.size()) < min_views) {
-    throw VisionConfigError("calibration found the board in " + std::to_string(result.used.size()) + " of " +
-                            std::to_string(images.size()) + " images, at least " + std::to_string(min_views) +
-                            " needed" +
-                            (result.rejected.empty() ? "" : "; not found in: " + sim::JoinNames(result.rejected)));
+    throw ConfigError("calibration found the board in " + std::to_string(result.used.size()) + " of " +
+                      std::to_string(images.size()) + " images, at least " + std::to_string(min_views) + " needed" +
+                      (result.rejected.empty() ? "" : "; not found in: " + sim::JoinNames(result.rejected)));
   }
   cv::Mat matrix, distortion;
   if (charuco) {

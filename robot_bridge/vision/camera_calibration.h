@@ -40,7 +40,7 @@ struct CalibrationResult {
   std::vector<std::string> rejected;  // the board was not found (enough) in these
 };
 
-// Throws VisionConfigError for an impossible board, images of different sizes, or fewer than
+// Throws ConfigError for an impossible board, images of different sizes, or fewer than
 // `min_views` images in which the board was found (naming the rejected ones).
 CalibrationResult CalibrateCamera(const std::vector<CalibrationImage>& images, const CalibrationBoard& board,
                                   int min_views = 4);

@@ -2,8 +2,8 @@
 
 #include <cstdlib>
 
-#include "robot_bridge/vision/vision_errors.h"
-#include "robot_bridge/vision/yaml_fields.h"
+#include "robot_bridge/config/config_error.h"
+#include "robot_bridge/config/yaml_fields.h"
 #include "server/sim/text_values.h"
 
 namespace sam::bridge {
@@ -14,7 +14,7 @@ constexpr int kMaxImageSide_px = 16384;
 std::filesystem::path ResolvePath(const std::string& text, const std::filesystem::path& base_dir) {
   if (text.rfind("~/", 0) == 0) {
     const char* home = std::getenv("HOME");
-    if (home == nullptr) throw VisionConfigError("camera path '" + text + "' starts with '~/' but HOME is not set");
+    if (home == nullptr) throw ConfigError("camera path '" + text + "' starts with '~/' but HOME is not set");
     return std::filesystem::path(home) / text.substr(2);
   }
   const std::filesystem::path path(text);
@@ -25,8 +25,8 @@ std::optional<int> ReadSide_px(const YamlFields& fields, const std::string& key)
   if (!fields.Has(key)) return std::nullopt;
   const int value = fields.RequiredInt(key);
   if (value < 1 || value > kMaxImageSide_px) {
-    throw VisionConfigError(fields.where() + "." + key + " must be in [1, " + std::to_string(kMaxImageSide_px) +
-                            "], got " + std::to_string(value));
+    throw ConfigError(fields.where() + "." + key + " must be in [1, " + std::to_string(kMaxImageSide_px) + "], got " +
+                      std::to_string(value));
   }
   return value;
 }
@@ -41,8 +41,7 @@ CameraConfig ParseCameraConfig(const YAML::Node& camera, const std::filesystem::
   const bool all_digits = source.find_first_not_of("0123456789") == std::string::npos;
   if (all_digits) {
     const std::optional<int> index = sim::ParseIntegerText<int>(source);
-    if (!index)
-      throw VisionConfigError("camera.source device index '" + sim::ExcerptForMessage(source) + "' is too large");
+    if (!index) throw ConfigError("camera.source device index '" + sim::ExcerptForMessage(source) + "' is too large");
     config.kind = CameraSourceKind::kDeviceIndex;
     config.device_index = *index;
   } else if (source.rfind("/dev/", 0) == 0) {
@@ -58,7 +57,7 @@ CameraConfig ParseCameraConfig(const YAML::Node& camera, const std::filesystem::
   config.width_px = ReadSide_px(fields, "width_px");
   config.height_px = ReadSide_px(fields, "height_px");
   if (config.width_px.has_value() != config.height_px.has_value()) {
-    throw VisionConfigError("camera: give both width_px and height_px, or neither");
+    throw ConfigError("camera: give both width_px and height_px, or neither");
   }
   return config;
 }

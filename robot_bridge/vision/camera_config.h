@@ -30,7 +30,7 @@ struct CameraConfig {
 };
 
 // Relative paths resolve against `base_dir` (the config file's folder); '~/' against $HOME.
-// Throws VisionConfigError naming the key, the value and what is allowed.
+// Throws ConfigError naming the key, the value and what is allowed.
 CameraConfig ParseCameraConfig(const YAML::Node& camera, const std::filesystem::path& base_dir);
 
 std::string DescribeCameraSource(const CameraConfig& config);

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "robot_bridge/vision/vision_errors.h"
+#include "robot_bridge/config/config_error.h"
 #include "server/files/atomic_file.h"
 
 namespace sam::bridge {
@@ -25,17 +25,17 @@ CameraIntrinsics LoadCameraIntrinsics(const std::filesystem::path& path) {
   cv::FileStorage storage;
   try {
     if (!storage.open(name, cv::FileStorage::READ)) {
-      throw VisionConfigError("cannot read camera calibration file '" + name + "'");
+      throw ConfigError("cannot read camera calibration file '" + name + "'");
     }
   } catch (const cv::Exception& error) {
-    throw VisionConfigError("camera calibration file '" + name + "' is not OpenCV FileStorage: " + error.msg);
+    throw ConfigError("camera calibration file '" + name + "' is not OpenCV FileStorage: " + error.msg);
   }
   auto require = [&](const char* key) {
     cv::FileNode node = storage[key];
     if (node.empty()) {
-      throw VisionConfigError(name + ": missing '" + key +
-                              "' (an OpenCV calibration file has camera_matrix, distortion_coefficients, "
-                              "image_width and image_height)");
+      throw ConfigError(name + ": missing '" + key +
+                        "' (an OpenCV calibration file has camera_matrix, distortion_coefficients, "
+                        "image_width and image_height)");
     }
     return node;
   };
@@ -48,28 +48,28 @@ CameraIntrinsics LoadCameraIntrinsics(const std::filesystem::path& path) {
     require("image_width") >> width;
     require("image_height") >> height;
   } catch (const cv::Exception& error) {
-    throw VisionConfigError(name + ": unreadable entry: " + error.msg);
+    throw ConfigError(name + ": unreadable entry: " + error.msg);
   }
   if (matrix.rows != 3 || matrix.cols != 3) {
-    throw VisionConfigError(name + ": camera_matrix must be 3x3, got " + std::to_string(matrix.rows) + "x" +
-                            std::to_string(matrix.cols));
+    throw ConfigError(name + ": camera_matrix must be 3x3, got " + std::to_string(matrix.rows) + "x" +
+                      std::to_string(matrix.cols));
   }
   matrix.convertTo(matrix, CV_64F);
   intrinsics.camera_matrix = cv::Matx33d(matrix);
   const double fx = intrinsics.camera_matrix(0, 0), fy = intrinsics.camera_matrix(1, 1);
   if (!(fx > 0) || !(fy > 0) || !std::isfinite(fx) || !std::isfinite(fy)) {
-    throw VisionConfigError(name + ": camera_matrix focal lengths must be positive, got fx " + std::to_string(fx) +
-                            ", fy " + std::to_string(fy));
+    throw ConfigError(name + ": camera_matrix focal lengths must be positive, got fx " + std::to_string(fx) + ", fy " +
+                      std::to_string(fy));
   }
   const int count = static_cast<int>(distortion.total());
   if (!IsDistortionCount(count) || (distortion.rows != 1 && distortion.cols != 1)) {
-    throw VisionConfigError(name + ": distortion_coefficients must be a vector of 4, 5, 8, 12 or 14 values, got " +
-                            std::to_string(distortion.rows) + "x" + std::to_string(distortion.cols));
+    throw ConfigError(name + ": distortion_coefficients must be a vector of 4, 5, 8, 12 or 14 values, got " +
+                      std::to_string(distortion.rows) + "x" + std::to_string(distortion.cols));
   }
   distortion.reshape(1, 1).convertTo(intrinsics.distortion_coefficients, CV_64F);
   if (width <= 0 || height <= 0) {
-    throw VisionConfigError(name + ": image_width and image_height must be positive, got " + std::to_string(width) +
-                            " x " + std::to_string(height));
+    throw ConfigError(name + ": image_width and image_height must be positive, got " + std::to_string(width) + " x " +
+                      std::to_string(height));
   }
   intrinsics.image_size = {width, height};
   return intrinsics;

@@ -17,7 +17,7 @@ struct CameraIntrinsics {
   static CameraIntrinsics Pinhole(double focal_px, cv::Size image_size);
 };
 
-// Throws VisionConfigError naming the file and the entry: unreadable file, missing entry, a matrix
+// Throws ConfigError naming the file and the entry: unreadable file, missing entry, a matrix
 // of the wrong shape, non-positive focal lengths, a coefficient count OpenCV does not use.
 CameraIntrinsics LoadCameraIntrinsics(const std::filesystem::path& path);
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "robot_bridge/vision/vision_errors.h"
+#include "robot_bridge/config/config_error.h"
 #include "server/sim/text_values.h"
 
 namespace sam::bridge {
@@ -17,8 +17,8 @@ constexpr double kMinElapsed_s = 1e-3;
 void CheckPoseFilterOptions(const PoseFilterOptions& options, const char* which) {
   auto require = [&](bool ok, const char* name, double value, const char* allowed) {
     if (!ok) {
-      throw VisionConfigError(std::string(which) + "." + name + " must be " + allowed + ", got " +
-                              sim::FormatDoubleText(value));
+      throw ConfigError(std::string(which) + "." + name + " must be " + allowed + ", got " +
+                        sim::FormatDoubleText(value));
     }
   };
   require(options.deadband_m >= 0, "deadband_m", options.deadband_m, ">= 0");

@@ -20,7 +20,7 @@ struct PoseFilterOptions {
   int confirm_jump_frames = 3;  // a jump seen this many frames in a row is taken
 };
 
-// Throws VisionConfigError naming the option and what is allowed.
+// Throws ConfigError naming the option and what is allowed.
 void CheckPoseFilterOptions(const PoseFilterOptions& options, const char* which);
 
 class PoseFilter {

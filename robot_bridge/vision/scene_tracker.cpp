@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "robot_bridge/config/config_error.h"
 #include "robot_bridge/vision/vision_errors.h"
 #include "server/sim/text_values.h"
 
@@ -12,26 +13,24 @@ TrackerOptions Checked(const TrackerOptions& options) {
   CheckPoseFilterOptions(options.robot_filter, "tracker.robot_filter");
   CheckPoseFilterOptions(options.cube_filter, "tracker.cube_filter");
   if (options.cube_missing_frames < 1) {
-    throw VisionConfigError("tracker.cube_missing_frames must be >= 1, got " +
-                            std::to_string(options.cube_missing_frames));
+    throw ConfigError("tracker.cube_missing_frames must be >= 1, got " + std::to_string(options.cube_missing_frames));
   }
   if (options.receptacle_frames < 1) {
-    throw VisionConfigError("tracker.receptacle_frames must be >= 1, got " + std::to_string(options.receptacle_frames));
+    throw ConfigError("tracker.receptacle_frames must be >= 1, got " + std::to_string(options.receptacle_frames));
   }
   if (options.room_frame.min_corner_tags < 2) {
-    throw VisionConfigError("tracker.room_frame.min_corner_tags must be >= 2, got " +
-                            std::to_string(options.room_frame.min_corner_tags));
+    throw ConfigError("tracker.room_frame.min_corner_tags must be >= 2, got " +
+                      std::to_string(options.room_frame.min_corner_tags));
   }
   if (options.corner_average_frames < 1) {
-    throw VisionConfigError("tracker.corner_average_frames must be >= 1, got " +
-                            std::to_string(options.corner_average_frames));
+    throw ConfigError("tracker.corner_average_frames must be >= 1, got " +
+                      std::to_string(options.corner_average_frames));
   }
   if (!(options.corner_restart_px > 0)) {
-    throw VisionConfigError("tracker.corner_restart_px must be > 0, got " +
-                            sim::FormatDoubleText(options.corner_restart_px));
+    throw ConfigError("tracker.corner_restart_px must be > 0, got " + sim::FormatDoubleText(options.corner_restart_px));
   }
   if (!(options.max_size_error > 0)) {
-    throw VisionConfigError("tracker.max_size_error must be > 0, got " + sim::FormatDoubleText(options.max_size_error));
+    throw ConfigError("tracker.max_size_error must be > 0, got " + sim::FormatDoubleText(options.max_size_error));
   }
   return options;
 }
@@ -68,8 +67,8 @@ TrackedScene SceneTracker::Update(const cv::Mat& bgr, double stamp_s) {
 
 TrackedScene SceneTracker::UpdateFromDetections(const std::vector<TagDetection>& detections, double stamp_s) {
   if (stamp_s < last_stamp_s_) {
-    throw VisionConfigError("SceneTracker::Update: stamp " + sim::FormatDoubleText(stamp_s) +
-                            " s is before the last, " + sim::FormatDoubleText(last_stamp_s_) + " s");
+    throw CameraError("SceneTracker::Update: stamp " + sim::FormatDoubleText(stamp_s) + " s is before the last, " +
+                      sim::FormatDoubleText(last_stamp_s_) + " s");
   }
   last_stamp_s_ = stamp_s;
   TrackedScene scene;

@@ -61,10 +61,11 @@ struct TrackedScene {
 
 class SceneTracker {
  public:
-  // Throws VisionConfigError for impossible options.
+  // Throws ConfigError for impossible options.
   SceneTracker(const TagLayout& layout, const CameraIntrinsics& intrinsics, const TrackerOptions& options = {});
 
-  // Stamps must not decrease. The image must have the calibration's size (CameraError otherwise).
+  // Stamps must not decrease and the image must have the calibration's size: CameraError otherwise
+  // (a camera's fault, not a config's).
   TrackedScene Update(const cv::Mat& bgr, double stamp_s);
   // The same from detections already made (camera image pixels).
   TrackedScene UpdateFromDetections(const std::vector<TagDetection>& detections, double stamp_s);

@@ -15,7 +15,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "robot_bridge/vision/vision_errors.h"
+#include "robot_bridge/config/config_error.h"
 #include "server/sim/text_values.h"
 
 namespace sam::bridge {
@@ -58,8 +58,8 @@ TagFamily::TagFamily(const std::string& name) : name_(name) {
       return;
     }
   }
-  throw VisionConfigError("unknown tag family '" + sim::ExcerptForMessage(name) + "'" + sim::DidYouMean(name, Names()) +
-                          "; allowed: " + sim::JoinNames(Names()));
+  throw ConfigError("unknown tag family '" + sim::ExcerptForMessage(name) + "'" + sim::DidYouMean(name, Names()) +
+                    "; allowed: " + sim::JoinNames(Names()));
 }
 
 TagFamily::~TagFamily() { destroy_(family_); }

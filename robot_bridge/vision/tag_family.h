@@ -12,7 +12,7 @@ namespace sam::bridge {
 
 class TagFamily {
  public:
-  // Throws VisionConfigError for an unknown name, listing the known ones.
+  // Throws ConfigError for an unknown name, listing the known ones.
   explicit TagFamily(const std::string& name);
   ~TagFamily();
   TagFamily(const TagFamily&) = delete;

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <map>
 
+#include "robot_bridge/config/config_error.h"
+#include "robot_bridge/config/yaml_fields.h"
 #include "robot_bridge/vision/tag_family.h"
-#include "robot_bridge/vision/vision_errors.h"
-#include "robot_bridge/vision/yaml_fields.h"
 #include "server/sim/text_values.h"
 
 namespace sam::bridge {
@@ -21,8 +21,8 @@ double ReadRotation_rad(const YamlFields& fields) {
 double ReadHeight_m(const YamlFields& fields) {
   const double height_m = fields.RequiredDouble("height_m");
   if (height_m < 0.0) {
-    throw VisionConfigError(fields.where() + ".height_m must be >= 0 (above the floor), got " +
-                            sim::FormatDoubleText(height_m));
+    throw ConfigError(fields.where() + ".height_m must be >= 0 (above the floor), got " +
+                      sim::FormatDoubleText(height_m));
   }
   return height_m;
 }
@@ -31,19 +31,19 @@ CubeTags ReadCubes(const YamlFields& fields) {
   fields.RejectUnknownKeys({"ids", "id_range", "size_m", "height_m"});
   CubeTags cubes;
   if (fields.Has("ids") == fields.Has("id_range")) {
-    throw VisionConfigError(fields.where() + " needs exactly one of 'ids' (a list) or 'id_range' ([first, last])");
+    throw ConfigError(fields.where() + " needs exactly one of 'ids' (a list) or 'id_range' ([first, last])");
   }
   if (fields.Has("ids")) {
     cubes.ids = fields.RequiredIntList("ids");
   } else {
     const std::vector<int> range = fields.RequiredIntList("id_range");
     if (range.size() != 2 || range[0] > range[1] || range[1] - range[0] >= kMaxCubeTags) {
-      throw VisionConfigError(fields.where() + ".id_range must be [first, last] with first <= last and at most " +
-                              std::to_string(kMaxCubeTags) + " ids");
+      throw ConfigError(fields.where() + ".id_range must be [first, last] with first <= last and at most " +
+                        std::to_string(kMaxCubeTags) + " ids");
     }
     for (int id = range[0]; id <= range[1]; ++id) cubes.ids.push_back(id);
   }
-  if (cubes.ids.empty()) throw VisionConfigError(fields.where() + " lists no cube ids");
+  if (cubes.ids.empty()) throw ConfigError(fields.where() + " lists no cube ids");
   cubes.size_m = fields.RequiredDouble("size_m", 0.0);
   cubes.height_m = ReadHeight_m(fields);
   return cubes;
@@ -67,8 +67,8 @@ TagLayout ParseTagLayout(const YAML::Node& root, const std::string& source_name)
   if (const auto family = top.OptionalString("family")) {
     try {
       TagFamily check(*family);
-    } catch (const VisionConfigError& error) {
-      throw VisionConfigError(source_name + ": family: " + error.what());
+    } catch (const ConfigError& error) {
+      throw ConfigError(source_name + ": family: " + error.what());
     }
     layout.family = *family;
   }
@@ -76,7 +76,7 @@ TagLayout ParseTagLayout(const YAML::Node& root, const std::string& source_name)
 
   const YAML::Node corners = root["corners"];
   if (!corners || !corners.IsSequence()) {
-    throw VisionConfigError(source_name + ": 'corners' must be a list of corner tags {id, size_m, x_m, y_m}");
+    throw ConfigError(source_name + ": 'corners' must be a list of corner tags {id, size_m, x_m, y_m}");
   }
   for (std::size_t i = 0; i < corners.size(); ++i) {
     const YamlFields fields(corners[i], source_name + ": corners[" + std::to_string(i) + "]");
@@ -89,11 +89,11 @@ TagLayout ParseTagLayout(const YAML::Node& root, const std::string& source_name)
     layout.corners.push_back(corner);
   }
   if (static_cast<int>(layout.corners.size()) < kMinCornerTags) {
-    throw VisionConfigError(source_name + ": 'corners' lists " + std::to_string(layout.corners.size()) +
-                            " tags; the room frame needs at least " + std::to_string(kMinCornerTags));
+    throw ConfigError(source_name + ": 'corners' lists " + std::to_string(layout.corners.size()) +
+                      " tags; the room frame needs at least " + std::to_string(kMinCornerTags));
   }
 
-  if (!root["robot"]) throw VisionConfigError(source_name + ": missing required key 'robot'");
+  if (!root["robot"]) throw ConfigError(source_name + ": missing required key 'robot'");
   const YamlFields robot(root["robot"], source_name + ": robot");
   robot.RejectUnknownKeys({"id", "size_m", "height_m", "offset_x_m", "offset_y_m", "rotation_deg"});
   layout.robot.id = robot.RequiredInt("id");
@@ -102,19 +102,19 @@ TagLayout ParseTagLayout(const YAML::Node& root, const std::string& source_name)
   layout.robot.offset_m = {robot.OptionalDouble("offset_x_m", 0.0), robot.OptionalDouble("offset_y_m", 0.0)};
   layout.robot.rotation_rad = ReadRotation_rad(robot);
 
-  if (!root["cubes"]) throw VisionConfigError(source_name + ": missing required key 'cubes'");
+  if (!root["cubes"]) throw ConfigError(source_name + ": missing required key 'cubes'");
   layout.cubes = ReadCubes(YamlFields(root["cubes"], source_name + ": cubes"));
 
   std::map<int, std::string> users;
   auto claim = [&](int id, const std::string& user) {
     if (id < 0 || id >= family.num_codes()) {
-      throw VisionConfigError(source_name + ": " + user + " has id " + std::to_string(id) + "; " + layout.family +
-                              " has ids 0 to " + std::to_string(family.num_codes() - 1));
+      throw ConfigError(source_name + ": " + user + " has id " + std::to_string(id) + "; " + layout.family +
+                        " has ids 0 to " + std::to_string(family.num_codes() - 1));
     }
     const auto [it, inserted] = users.emplace(id, user);
     if (!inserted) {
-      throw VisionConfigError(source_name + ": tag id " + std::to_string(id) + " is used twice (" + it->second +
-                              " and " + user + "); every tag needs its own id");
+      throw ConfigError(source_name + ": tag id " + std::to_string(id) + " is used twice (" + it->second + " and " +
+                        user + "); every tag needs its own id");
     }
   };
   for (std::size_t i = 0; i < layout.corners.size(); ++i) {
@@ -130,9 +130,9 @@ TagLayout LoadTagLayout(const std::filesystem::path& path) {
   try {
     root = YAML::LoadFile(path.string());
   } catch (const YAML::BadFile&) {
-    throw VisionConfigError("cannot read tag layout file '" + path.string() + "'");
+    throw ConfigError("cannot read tag layout file '" + path.string() + "'");
   } catch (const YAML::Exception& error) {
-    throw VisionConfigError("tag layout file '" + path.string() + "' is not valid YAML: " + error.what());
+    throw ConfigError("tag layout file '" + path.string() + "' is not valid YAML: " + error.what());
   }
   return ParseTagLayout(root, path.string());
 }

@@ -55,7 +55,7 @@ struct TagLayout {
   bool IsCube(int id) const;
 };
 
-// Throws VisionConfigError naming the file, the entry and what is allowed: unknown keys, missing
+// Throws ConfigError naming the file, the entry and what is allowed: unknown keys, missing
 // or impossible values, fewer than four corner tags, repeated ids, ids outside the family.
 TagLayout LoadTagLayout(const std::filesystem::path& path);
 // `source_name` names the origin in messages (a file name).

@@ -1,8 +1,8 @@
 #include "robot_bridge/vision/tracker_config.h"
 
+#include "robot_bridge/config/config_error.h"
+#include "robot_bridge/config/yaml_fields.h"
 #include "robot_bridge/vision/apriltag_detector.h"
-#include "robot_bridge/vision/vision_errors.h"
-#include "robot_bridge/vision/yaml_fields.h"
 
 namespace sam::bridge {
 
@@ -21,15 +21,15 @@ TrackerOptions ParseTrackerOptions(const YAML::Node& tracking) {
   options.min_decision_margin = fields.OptionalDouble("min_decision_margin", options.min_decision_margin);
   options.max_hamming = integer("max_hamming", options.max_hamming);
   if (options.max_hamming < 0 || options.max_hamming > 3) {
-    throw VisionConfigError("tracking.max_hamming must be in [0, 3], got " + std::to_string(options.max_hamming));
+    throw ConfigError("tracking.max_hamming must be in [0, 3], got " + std::to_string(options.max_hamming));
   }
   options.detector.max_hamming_bits = std::max(options.detector.max_hamming_bits, options.max_hamming);
   options.room_frame.min_corner_tags = integer("min_corner_tags", options.room_frame.min_corner_tags);
   options.cube_missing_frames = integer("cube_missing_frames", options.cube_missing_frames);
   options.corner_average_frames = integer("corner_average_frames", options.corner_average_frames);
   if (options.corner_average_frames < 1) {
-    throw VisionConfigError("tracking.corner_average_frames must be >= 1, got " +
-                            std::to_string(options.corner_average_frames));
+    throw ConfigError("tracking.corner_average_frames must be >= 1, got " +
+                      std::to_string(options.corner_average_frames));
   }
   options.receptacle_frames = integer("receptacle_frames", options.receptacle_frames);
   for (PoseFilterOptions* filter : {&options.robot_filter, &options.cube_filter}) {

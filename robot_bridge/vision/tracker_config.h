@@ -14,7 +14,7 @@
 
 namespace sam::bridge {
 
-// Throws VisionConfigError naming the key, the value and what is allowed.
+// Throws ConfigError naming the key, the value and what is allowed.
 TrackerOptions ParseTrackerOptions(const YAML::Node& tracking);
 
 }  // namespace sam::bridge

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "robot_bridge/bridge/bridge_config.h"
+#include "robot_bridge/config/config_error.h"
 #include "server/sim/explicit_scene.h"
 #include "tests/server/sim/scenes.h"
 
@@ -28,11 +29,11 @@ stations:
     robot: {driver: simulated, sdk_config: robots/sdk_config.ini}
 )";
 
-// The message of the BridgeConfigError that parsing `yaml` throws ("" when it does not).
+// The message of the ConfigError that parsing `yaml` throws ("" when it does not).
 std::string ErrorOf(const std::string& yaml) {
   try {
     ParseBridgeConfig(yaml, "stations.yaml", "/srv/bridge");
-  } catch (const BridgeConfigError& error) {
+  } catch (const ConfigError& error) {
     return error.what();
   }
   return "";
@@ -84,7 +85,7 @@ TEST(BridgeConfig, LoadReadsAFileAndResolvesAgainstItsFolder) {
   try {
     LoadBridgeConfig(folder + "/no_such_bridge.yaml");
     FAIL();
-  } catch (const BridgeConfigError& error) {
+  } catch (const ConfigError& error) {
     EXPECT_NE(std::string(error.what()).find("no_such_bridge.yaml"), std::string::npos) << error.what();
   }
 }

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "server/sim/config.h"
+#include "robot_bridge/config/config_error.h"
 
 namespace sam::bridge {
 namespace {
@@ -14,7 +14,7 @@ RobotConfig Parse(const std::string& yaml, const std::filesystem::path& base_dir
 std::string ErrorOf(const std::string& yaml) {
   try {
     Parse(yaml);
-  } catch (const sim::ConfigError& error) {
+  } catch (const ConfigError& error) {
     return error.what();
   }
   return "no error";

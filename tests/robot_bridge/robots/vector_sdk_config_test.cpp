@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include "robot_bridge/config/config_error.h"
 #include "robot_bridge/robots/ini_file.h"
 #include "robot_bridge/robots/vector_driver.h"
-#include "server/sim/config.h"
 #include "tests/robot_bridge/robots/fake_vector_server.h"
 
 namespace sam::bridge {
@@ -51,14 +51,14 @@ TEST(IniFileTest, ErrorsNameTheLine) {
       {
         try {
           ParseIni("[a]\nno separator here\n", "x.ini");
-        } catch (const sim::ConfigError& e) {
+        } catch (const ConfigError& e) {
           EXPECT_STREQ(e.what(), "x.ini line 2: 'no separator here' is neither [section] nor key = value");
           throw;
         }
       },
-      sim::ConfigError);
-  EXPECT_THROW(ParseIni("key = 1\n", "x.ini"), sim::ConfigError);
-  EXPECT_THROW(ParseIni("[open\n", "x.ini"), sim::ConfigError);
+      ConfigError);
+  EXPECT_THROW(ParseIni("key = 1\n", "x.ini"), ConfigError);
+  EXPECT_THROW(ParseIni("[open\n", "x.ini"), ConfigError);
 }
 
 TEST(VectorSdkConfigTest, FindsTheRobotByNameAsTheSdkDoes) {
@@ -80,7 +80,7 @@ TEST(VectorSdkConfigTest, ErrorsNameTheFileTheRobotAndWhatIsThere) {
   try {
     LoadVectorSdkEntry(dir / "sdk_config.ini", "Vector-ZZZZ");
     FAIL();
-  } catch (const sim::ConfigError& e) {
+  } catch (const ConfigError& e) {
     EXPECT_EQ(std::string(e.what()), (dir / "sdk_config.ini").string() +
                                          " has no robot named 'Vector-ZZZZ'; it lists: Vector-A1B2 [00e20100], "
                                          "Vector-C3D4 [00e20199] (run `python3 -m anki_vector.configure` to add one)");
@@ -89,11 +89,11 @@ TEST(VectorSdkConfigTest, ErrorsNameTheFileTheRobotAndWhatIsThere) {
   try {
     LoadVectorSdkEntry(dir / "no_guid.ini", "Vector-A1B2");
     FAIL();
-  } catch (const sim::ConfigError& e) {
+  } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("[00e2] has no 'guid'"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(LoadVectorSdkEntry(dir / "missing.ini", "Vector-A1B2"), sim::ConfigError);
-  EXPECT_THROW(EndpointFromSdkEntry(LoadVectorSdkEntry(dir / "sdk_config.ini", "Vector-A1B2")), sim::ConfigError);
+  EXPECT_THROW(LoadVectorSdkEntry(dir / "missing.ini", "Vector-A1B2"), ConfigError);
+  EXPECT_THROW(EndpointFromSdkEntry(LoadVectorSdkEntry(dir / "sdk_config.ini", "Vector-A1B2")), ConfigError);
 }
 
 TEST(VectorSdkConfigTest, AnSdkEntryConnectsToTheRobotItNames) {

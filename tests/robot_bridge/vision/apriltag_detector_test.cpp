@@ -7,8 +7,8 @@
 #include <fstream>
 #include <regex>
 
+#include "robot_bridge/config/config_error.h"
 #include "robot_bridge/vision/room_frame.h"
-#include "robot_bridge/vision/vision_errors.h"
 #include "tests/robot_bridge/vision/synthetic_scene.h"
 
 namespace sam::bridge {
@@ -137,7 +137,7 @@ TEST(AprilTagDetectorTest, RefusesImpossibleOptionsNamingThem) {
   auto error_of = [](DetectorOptions options) -> std::string {
     try {
       AprilTagDetector detector(options);
-    } catch (const VisionConfigError& error) {
+    } catch (const ConfigError& error) {
       return error.what();
     }
     return "";

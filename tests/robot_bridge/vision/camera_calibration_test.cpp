@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
 
-#include "robot_bridge/vision/vision_errors.h"
+#include "robot_bridge/config/config_error.h"
 #include "tests/robot_bridge/vision/calibration_views.h"
 
 namespace sam::bridge {
@@ -57,17 +57,17 @@ TEST(CameraCalibrationTest, TooFewViewsOrABadBoardAreRefusedNamingThem) {
   try {
     CalibrateCamera(images, board);
     FAIL();
-  } catch (const VisionConfigError& error) {
+  } catch (const ConfigError& error) {
     EXPECT_STREQ(error.what(), "calibration found the board in 3 of 4 images, at least 4 needed; not found in: blank");
   }
   images.push_back({"small", cv::Mat(100, 100, CV_8UC3, cv::Scalar(0))});
-  EXPECT_THROW(CalibrateCamera(images, board), VisionConfigError);
+  EXPECT_THROW(CalibrateCamera(images, board), ConfigError);
   board.kind = CalibrationBoardKind::kCharuco;
   board.dictionary = "DICT_5X5_10";
   try {
     CalibrateCamera(images, board);
     FAIL();
-  } catch (const VisionConfigError& error) {
+  } catch (const ConfigError& error) {
     EXPECT_NE(std::string(error.what()).find("unknown ArUco dictionary 'DICT_5X5_10' (did you mean"), std::string::npos)
         << error.what();
   }

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "robot_bridge/vision/vision_errors.h"
+#include "robot_bridge/config/config_error.h"
 
 namespace sam::bridge {
 namespace {
@@ -14,7 +14,7 @@ CameraConfig Parse(const std::string& text, const std::filesystem::path& base = 
 std::string ErrorOf(const std::string& text) {
   try {
     Parse(text);
-  } catch (const VisionConfigError& error) {
+  } catch (const ConfigError& error) {
     return error.what();
   }
   return "";

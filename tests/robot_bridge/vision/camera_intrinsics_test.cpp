@@ -6,8 +6,8 @@
 #include <fstream>
 #include <opencv2/imgproc.hpp>
 
+#include "robot_bridge/config/config_error.h"
 #include "robot_bridge/vision/lens_undistortion.h"
-#include "robot_bridge/vision/vision_errors.h"
 #include "tests/robot_bridge/vision/synthetic_scene.h"
 
 namespace sam::bridge {
@@ -20,7 +20,7 @@ std::string LoadError(const std::string& text) {
   std::ofstream(path) << text;
   try {
     LoadCameraIntrinsics(path);
-  } catch (const VisionConfigError& error) {
+  } catch (const ConfigError& error) {
     return error.what();
   }
   return "";
@@ -99,7 +99,7 @@ TEST(CameraIntrinsicsTest, BadFilesAreNamedWithTheEntryAndWhatIsAllowed) {
   try {
     LoadCameraIntrinsics(TempFile("no_such_calibration.yaml"));
     FAIL();
-  } catch (const VisionConfigError& error) {
+  } catch (const ConfigError& error) {
     EXPECT_NE(std::string(error.what()).find("no_such_calibration.yaml"), std::string::npos);
   }
 }

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "robot_bridge/vision/vision_errors.h"
+#include "robot_bridge/config/config_error.h"
 
 namespace sam::bridge {
 namespace {
@@ -43,10 +43,10 @@ TEST(PoseFilterTest, ImpossibleOptionsAreNamed) {
   try {
     CheckPoseFilterOptions(PoseFilterOptions{.max_speed_m_per_s = 0}, "robot_filter");
     FAIL();
-  } catch (const VisionConfigError& error) {
+  } catch (const ConfigError& error) {
     EXPECT_STREQ(error.what(), "robot_filter.max_speed_m_per_s must be > 0, got 0");
   }
-  EXPECT_THROW(CheckPoseFilterOptions(PoseFilterOptions{.confirm_jump_frames = 0}, "f"), VisionConfigError);
+  EXPECT_THROW(CheckPoseFilterOptions(PoseFilterOptions{.confirm_jump_frames = 0}, "f"), ConfigError);
 }
 
 }  // namespace

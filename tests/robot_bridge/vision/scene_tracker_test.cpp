@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "robot_bridge/config/config_error.h"
 #include "robot_bridge/vision/vision_errors.h"
 #include "tests/robot_bridge/vision/synthetic_scene.h"
 
@@ -163,13 +164,13 @@ TEST_F(SceneTrackerTest, RefusesAnImageOfTheWrongSizeAndStampsGoingBack) {
   SceneTracker tracker(layout_, intrinsics_, Options());
   EXPECT_THROW(tracker.Update(cv::Mat(480, 640, CV_8UC3, cv::Scalar(0)), 0.0), CameraError);
   tracker.UpdateFromDetections({}, 5.0);
-  EXPECT_THROW(tracker.UpdateFromDetections({}, 4.0), VisionConfigError);
+  EXPECT_THROW(tracker.UpdateFromDetections({}, 4.0), CameraError);
   TrackerOptions bad = Options();
   bad.cube_filter.smoothing = 0;
   try {
     SceneTracker refused(layout_, intrinsics_, bad);
     FAIL();
-  } catch (const VisionConfigError& error) {
+  } catch (const ConfigError& error) {
     EXPECT_STREQ(error.what(), "tracker.cube_filter.smoothing must be in (0, 1], got 0");
   }
 }

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <numbers>
 
-#include "robot_bridge/vision/vision_errors.h"
+#include "robot_bridge/config/config_error.h"
 
 namespace sam::bridge {
 namespace {
@@ -24,7 +24,7 @@ cubes: {id_range: [20, 24], size_m: 0.035, height_m: 0.044}
 std::string ErrorOf(const std::string& text) {
   try {
     ParseTagLayout(YAML::Load(text), "tags.yaml");
-  } catch (const VisionConfigError& error) {
+  } catch (const ConfigError& error) {
     return error.what();
   }
   return "";
@@ -93,7 +93,7 @@ TEST(TagLayoutTest, LoadNamesAMissingOrBrokenFile) {
   try {
     LoadTagLayout(dir / "no_such_tags.yaml");
     FAIL() << "no error";
-  } catch (const VisionConfigError& error) {
+  } catch (const ConfigError& error) {
     EXPECT_NE(std::string(error.what()).find("no_such_tags.yaml"), std::string::npos) << error.what();
   }
   const auto path = dir / "tags_layout_test.yaml";
@@ -103,7 +103,7 @@ TEST(TagLayoutTest, LoadNamesAMissingOrBrokenFile) {
   try {
     LoadTagLayout(path);
     FAIL() << "no error";
-  } catch (const VisionConfigError& error) {
+  } catch (const ConfigError& error) {
     EXPECT_NE(std::string(error.what()).find("is not valid YAML"), std::string::npos) << error.what();
   }
 }

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "robot_bridge/vision/vision_errors.h"
+#include "robot_bridge/config/config_error.h"
 
 namespace sam::bridge {
 namespace {
@@ -10,7 +10,7 @@ namespace {
 std::string ErrorOf(const std::string& text) {
   try {
     ParseTrackerOptions(YAML::Load(text));
-  } catch (const VisionConfigError& error) {
+  } catch (const ConfigError& error) {
     return error.what();
   }
   return "";

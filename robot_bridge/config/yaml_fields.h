@@ -15,7 +15,7 @@ class YamlFields {
  public:
   YamlFields(const YAML::Node& node, std::string where);
 
-  // Throws VisionConfigError naming the first key not in `known` (with "did you mean").
+  // Throws ConfigError naming the first key not in `known` (with "did you mean").
   void RejectUnknownKeys(const std::vector<std::string>& known) const;
 
   bool Has(const std::string& key) const;
