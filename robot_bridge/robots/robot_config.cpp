@@ -2,13 +2,11 @@
 
 #include <cstdlib>
 #include <map>
-#include <optional>
 #include <vector>
 
 #include "robot_bridge/config/config_error.h"
-#include "server/sim/config.h"
+#include "robot_bridge/config/yaml_fields.h"
 #include "server/sim/constants.h"
-#include "server/sim/text_values.h"
 
 namespace sam::bridge {
 
@@ -48,29 +46,6 @@ std::vector<std::string> KeyNames() {
   return names;
 }
 
-std::string ScalarText(const YAML::Node& node, const std::string& key) {
-  if (!node.IsScalar())
-    throw ConfigError("robot." + key + " must be a single value, got a " +
-                      (node.IsMap()        ? "mapping"
-                       : node.IsSequence() ? "list"
-                                           : "null"));
-  return node.Scalar();
-}
-
-// A number within [low, high] (or (low, high] when `low_open`).
-std::optional<double> Number(const YAML::Node& robot, const std::string& key, double low, double high, bool low_open) {
-  const YAML::Node node = robot[key];
-  if (!node) return std::nullopt;
-  const std::string text = ScalarText(node, key);
-  const std::optional<double> value = sim::ParseFiniteText(text);
-  const bool in_range = value && (low_open ? *value > low : *value >= low) && *value <= high;
-  if (!in_range) {
-    throw ConfigError("robot." + key + " must be a number in " + (low_open ? "(" : "[") + sim::FormatDoubleText(low) +
-                      ", " + sim::FormatDoubleText(high) + "], got '" + sim::ExcerptForMessage(text) + "'");
-  }
-  return value;
-}
-
 std::filesystem::path ResolvePath(const std::string& text, const std::filesystem::path& base_dir) {
   std::filesystem::path path = text;
   if (text == "~" || text.starts_with("~/")) {
@@ -92,77 +67,54 @@ RobotConfig ParseRobotConfig(const YAML::Node& robot, const std::filesystem::pat
   if (!robot || !robot.IsMap()) {
     throw ConfigError("robot must be a mapping with at least 'driver: vector' or 'driver: simulated'");
   }
+  const YamlFields fields(robot, "robot");
+  fields.RejectUnknownKeys(KeyNames());
   RobotConfig config;
-  const YAML::Node driver = robot["driver"];
-  if (!driver) throw ConfigError("robot.driver is missing; allowed: vector, simulated");
-  const std::string driver_text = ScalarText(driver, "driver");
-  if (driver_text == "vector") {
-    config.driver = RobotDriverKind::kVector;
-  } else if (driver_text == "simulated") {
-    config.driver = RobotDriverKind::kSimulated;
-  } else {
-    throw ConfigError("robot.driver '" + sim::ExcerptForMessage(driver_text) +
-                      "' is not a driver; allowed: vector, simulated" +
-                      sim::DidYouMean(driver_text, {"vector", "simulated"}));
-  }
+  const std::string driver = fields.RequiredChoice("driver", {"vector", "simulated"});
+  config.driver = driver == "vector" ? RobotDriverKind::kVector : RobotDriverKind::kSimulated;
   const bool vector = config.driver == RobotDriverKind::kVector;
-
-  for (const auto& entry : robot) {
-    const std::string key = entry.first.Scalar();
-    const auto found = Keys().find(key);
-    if (found == Keys().end()) {
-      throw ConfigError("robot." + sim::ExcerptForMessage(key) + " is not a robot key" +
-                        sim::DidYouMean(key, KeyNames()) + "; allowed: " + sim::JoinNames(KeyNames()));
-    }
-    if ((found->second == Applies::kVector && !vector) || (found->second == Applies::kSimulated && vector)) {
-      throw ConfigError("robot." + key +
-                        " applies only to driver: " + (found->second == Applies::kVector ? "vector" : "simulated") +
-                        ", this robot's driver is " + driver_text);
+  for (const auto& [key, applies] : Keys()) {
+    if (fields.Has(key) && ((applies == Applies::kVector && !vector) || (applies == Applies::kSimulated && vector))) {
+      fields.Fail(key, std::string("applies only to driver: ") +
+                           (applies == Applies::kVector ? "vector" : "simulated") + ", this robot's driver is " +
+                           driver);
     }
   }
 
-  if (const YAML::Node name = robot["name"]) config.name = ScalarText(name, "name");
+  config.name = fields.OptionalString("name").value_or("");
   if (vector && config.name.empty()) {
-    throw ConfigError(
-        "robot.name is required for driver: vector: the robot's name as in sdk_config.ini, e.g. Vector-A1B2");
+    fields.Fail("name", "is required for driver: vector: the robot's name as in sdk_config.ini, e.g. Vector-A1B2");
   }
   if (config.name.empty()) config.name = "simulated";
 
   config.limits.track_width_m = vector ? kVectorTrackWidth_m : 2 * sim::kRobotHalfWidth_m;
   const double top_speed_m_per_s = vector ? kVectorTopWheelSpeed_m_per_s : 1.0;
-  if (auto v = Number(robot, "max_wheel_speed_m_per_s", 0.0, top_speed_m_per_s, true))
-    config.limits.max_wheel_speed_m_per_s = *v;
-  if (auto v = Number(robot, "max_turn_rate_rad_per_s", 0.0, 20.0, true)) config.limits.max_turn_rate_rad_per_s = *v;
-  if (auto v = Number(robot, "max_wheel_acceleration_m_per_s2", 0.0, 10.0, true)) {
-    config.limits.max_wheel_acceleration_m_per_s2 = *v;
-  }
-  if (auto v = Number(robot, "track_width_m", 0.0, 1.0, true)) config.limits.track_width_m = *v;
+  RobotLimits& limits = config.limits;
+  limits.max_wheel_speed_m_per_s = fields.OptionalDoubleIn("max_wheel_speed_m_per_s", {0.0, top_speed_m_per_s, true})
+                                       .value_or(limits.max_wheel_speed_m_per_s);
+  limits.max_turn_rate_rad_per_s =
+      fields.OptionalDoubleIn("max_turn_rate_rad_per_s", {0.0, 20.0, true}).value_or(limits.max_turn_rate_rad_per_s);
+  limits.max_wheel_acceleration_m_per_s2 = fields.OptionalDoubleIn("max_wheel_acceleration_m_per_s2", {0.0, 10.0, true})
+                                               .value_or(limits.max_wheel_acceleration_m_per_s2);
+  limits.track_width_m = fields.OptionalDoubleIn("track_width_m", {0.0, 1.0, true}).value_or(limits.track_width_m);
 
   if (vector) {
-    const YAML::Node sdk_config = robot["sdk_config"];
     config.sdk_config_path =
-        ResolvePath(sdk_config ? ScalarText(sdk_config, "sdk_config") : "~/.anki_vector/sdk_config.ini", base_dir);
-    if (const YAML::Node port = robot["port"]) {
-      const std::string text = ScalarText(port, "port");
-      const std::optional<int> value = sim::ParseIntegerText<int>(text);
-      if (!value || *value < 1 || *value > 65535)
-        throw ConfigError("robot.port must be an integer in [1, 65535], got '" + sim::ExcerptForMessage(text) + "'");
-      config.port = *value;
-    }
-    if (auto v = Number(robot, "connect_timeout_s", 0.0, 600.0, true)) config.connect_timeout_s = *v;
-    if (auto v = Number(robot, "control_grant_timeout_s", 0.0, 600.0, true)) config.control_grant_timeout_s = *v;
-    if (auto v = Number(robot, "drive_failure_tolerance_s", 0.0, 10.0, false)) config.drive_failure_tolerance_s = *v;
+        ResolvePath(fields.OptionalString("sdk_config").value_or("~/.anki_vector/sdk_config.ini"), base_dir);
+    config.port = fields.OptionalIntIn("port", 1, 65535).value_or(config.port);
+    config.connect_timeout_s =
+        fields.OptionalDoubleIn("connect_timeout_s", {0.0, 600.0, true}).value_or(config.connect_timeout_s);
+    config.control_grant_timeout_s =
+        fields.OptionalDoubleIn("control_grant_timeout_s", {0.0, 600.0, true}).value_or(config.control_grant_timeout_s);
+    config.drive_failure_tolerance_s =
+        fields.OptionalDoubleIn("drive_failure_tolerance_s", {0.0, 10.0}).value_or(config.drive_failure_tolerance_s);
   } else {
-    if (auto v = Number(robot, "command_latency_s", 0.0, 1.0, false)) config.simulated.command_latency_s = *v;
-    if (auto v = Number(robot, "wheel_speed_noise_m_per_s", 0.0, 0.1, false))
-      config.simulated.wheel_speed_noise_m_per_s = *v;
-    if (const YAML::Node seed = robot["seed"]) {
-      const std::string text = ScalarText(seed, "seed");
-      const std::optional<std::uint64_t> value = sim::ParseIntegerText<std::uint64_t>(text);
-      if (!value)
-        throw ConfigError("robot.seed must be an integer in [0, 2^64), got '" + sim::ExcerptForMessage(text) + "'");
-      config.simulated.seed = *value;
-    }
+    SimulatedRobotOptions& simulated = config.simulated;
+    simulated.command_latency_s =
+        fields.OptionalDoubleIn("command_latency_s", {0.0, 1.0}).value_or(simulated.command_latency_s);
+    simulated.wheel_speed_noise_m_per_s =
+        fields.OptionalDoubleIn("wheel_speed_noise_m_per_s", {0.0, 0.1}).value_or(simulated.wheel_speed_noise_m_per_s);
+    simulated.seed = fields.OptionalUInt64("seed").value_or(simulated.seed);
   }
   return config;
 }

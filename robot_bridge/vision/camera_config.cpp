@@ -21,16 +21,6 @@ std::filesystem::path ResolvePath(const std::string& text, const std::filesystem
   return path.is_absolute() ? path : base_dir / path;
 }
 
-std::optional<int> ReadSide_px(const YamlFields& fields, const std::string& key) {
-  if (!fields.Has(key)) return std::nullopt;
-  const int value = fields.RequiredInt(key);
-  if (value < 1 || value > kMaxImageSide_px) {
-    throw ConfigError(fields.where() + "." + key + " must be in [1, " + std::to_string(kMaxImageSide_px) + "], got " +
-                      std::to_string(value));
-  }
-  return value;
-}
-
 }  // namespace
 
 CameraConfig ParseCameraConfig(const YAML::Node& camera, const std::filesystem::path& base_dir) {
@@ -41,7 +31,7 @@ CameraConfig ParseCameraConfig(const YAML::Node& camera, const std::filesystem::
   const bool all_digits = source.find_first_not_of("0123456789") == std::string::npos;
   if (all_digits) {
     const std::optional<int> index = sim::ParseIntegerText<int>(source);
-    if (!index) throw ConfigError("camera.source device index '" + sim::ExcerptForMessage(source) + "' is too large");
+    if (!index) fields.Fail("source", "device index '" + sim::ExcerptForMessage(source) + "' is too large");
     config.kind = CameraSourceKind::kDeviceIndex;
     config.device_index = *index;
   } else if (source.rfind("/dev/", 0) == 0) {
@@ -54,10 +44,10 @@ CameraConfig ParseCameraConfig(const YAML::Node& camera, const std::filesystem::
   }
   config.calibration_path = ResolvePath(fields.RequiredString("calibration"), base_dir);
   config.frames_per_s = fields.Has("frames_per_s") ? fields.RequiredDouble("frames_per_s", 0.0) : 30.0;
-  config.width_px = ReadSide_px(fields, "width_px");
-  config.height_px = ReadSide_px(fields, "height_px");
+  config.width_px = fields.OptionalIntIn("width_px", 1, kMaxImageSide_px);
+  config.height_px = fields.OptionalIntIn("height_px", 1, kMaxImageSide_px);
   if (config.width_px.has_value() != config.height_px.has_value()) {
-    throw ConfigError("camera: give both width_px and height_px, or neither");
+    throw ConfigError(fields.where() + ": give both width_px and height_px, or neither");
   }
   return config;
 }

@@ -21,8 +21,7 @@ double ReadRotation_rad(const YamlFields& fields) {
 double ReadHeight_m(const YamlFields& fields) {
   const double height_m = fields.RequiredDouble("height_m");
   if (height_m < 0.0) {
-    throw ConfigError(fields.where() + ".height_m must be >= 0 (above the floor), got " +
-                      sim::FormatDoubleText(height_m));
+    fields.Fail("height_m", "must be >= 0 (above the floor), got " + sim::FormatDoubleText(height_m));
   }
   return height_m;
 }
@@ -38,8 +37,8 @@ CubeTags ReadCubes(const YamlFields& fields) {
   } else {
     const std::vector<int> range = fields.RequiredIntList("id_range");
     if (range.size() != 2 || range[0] > range[1] || range[1] - range[0] >= kMaxCubeTags) {
-      throw ConfigError(fields.where() + ".id_range must be [first, last] with first <= last and at most " +
-                        std::to_string(kMaxCubeTags) + " ids");
+      fields.Fail("id_range",
+                  "must be [first, last] with first <= last and at most " + std::to_string(kMaxCubeTags) + " ids");
     }
     for (int id = range[0]; id <= range[1]; ++id) cubes.ids.push_back(id);
   }
@@ -61,7 +60,7 @@ const CornerTag* TagLayout::FindCorner(int id) const {
 bool TagLayout::IsCube(int id) const { return std::find(cubes.ids.begin(), cubes.ids.end(), id) != cubes.ids.end(); }
 
 TagLayout ParseTagLayout(const YAML::Node& root, const std::string& source_name) {
-  const YamlFields top(root, source_name);
+  const YamlFields top(root, source_name, "");
   top.RejectUnknownKeys({"family", "corners", "robot", "cubes"});
   TagLayout layout;
   if (const auto family = top.OptionalString("family")) {
@@ -79,7 +78,7 @@ TagLayout ParseTagLayout(const YAML::Node& root, const std::string& source_name)
     throw ConfigError(source_name + ": 'corners' must be a list of corner tags {id, size_m, x_m, y_m}");
   }
   for (std::size_t i = 0; i < corners.size(); ++i) {
-    const YamlFields fields(corners[i], source_name + ": corners[" + std::to_string(i) + "]");
+    const YamlFields fields(corners[i], source_name, "corners[" + std::to_string(i) + "]");
     fields.RejectUnknownKeys({"id", "size_m", "x_m", "y_m", "rotation_deg"});
     CornerTag corner;
     corner.id = fields.RequiredInt("id");
@@ -93,8 +92,7 @@ TagLayout ParseTagLayout(const YAML::Node& root, const std::string& source_name)
                       " tags; the room frame needs at least " + std::to_string(kMinCornerTags));
   }
 
-  if (!root["robot"]) throw ConfigError(source_name + ": missing required key 'robot'");
-  const YamlFields robot(root["robot"], source_name + ": robot");
+  const YamlFields robot = top.RequiredMap("robot");
   robot.RejectUnknownKeys({"id", "size_m", "height_m", "offset_x_m", "offset_y_m", "rotation_deg"});
   layout.robot.id = robot.RequiredInt("id");
   layout.robot.size_m = robot.RequiredDouble("size_m", 0.0);
@@ -102,8 +100,7 @@ TagLayout ParseTagLayout(const YAML::Node& root, const std::string& source_name)
   layout.robot.offset_m = {robot.OptionalDouble("offset_x_m", 0.0), robot.OptionalDouble("offset_y_m", 0.0)};
   layout.robot.rotation_rad = ReadRotation_rad(robot);
 
-  if (!root["cubes"]) throw ConfigError(source_name + ": missing required key 'cubes'");
-  layout.cubes = ReadCubes(YamlFields(root["cubes"], source_name + ": cubes"));
+  layout.cubes = ReadCubes(top.RequiredMap("cubes"));
 
   std::map<int, std::string> users;
   auto claim = [&](int id, const std::string& user) {

@@ -14,22 +14,18 @@ TrackerOptions ParseTrackerOptions(const YAML::Node& tracking) {
                             "min_corner_tags", "cube_missing_frames", "receptacle_frames", "deadband_m", "deadband_deg",
                             "smoothing", "max_robot_speed_m_per_s", "max_cube_speed_m_per_s", "confirm_jump_frames",
                             "corner_average_frames"});
-  auto integer = [&](const char* key, int fallback) { return fields.Has(key) ? fields.RequiredInt(key) : fallback; };
+  auto integer = [&](const char* key, int fallback) { return fields.OptionalInt(key).value_or(fallback); };
   options.detector.decimate = fields.OptionalDouble("decimate", options.detector.decimate);
   options.detector.blur_sigma_px = fields.OptionalDouble("blur_sigma_px", options.detector.blur_sigma_px);
   options.detector.threads = integer("threads", options.detector.threads);
   options.min_decision_margin = fields.OptionalDouble("min_decision_margin", options.min_decision_margin);
-  options.max_hamming = integer("max_hamming", options.max_hamming);
-  if (options.max_hamming < 0 || options.max_hamming > 3) {
-    throw ConfigError("tracking.max_hamming must be in [0, 3], got " + std::to_string(options.max_hamming));
-  }
+  options.max_hamming = fields.OptionalIntIn("max_hamming", 0, 3).value_or(options.max_hamming);
   options.detector.max_hamming_bits = std::max(options.detector.max_hamming_bits, options.max_hamming);
   options.room_frame.min_corner_tags = integer("min_corner_tags", options.room_frame.min_corner_tags);
   options.cube_missing_frames = integer("cube_missing_frames", options.cube_missing_frames);
   options.corner_average_frames = integer("corner_average_frames", options.corner_average_frames);
   if (options.corner_average_frames < 1) {
-    throw ConfigError("tracking.corner_average_frames must be >= 1, got " +
-                      std::to_string(options.corner_average_frames));
+    fields.Fail("corner_average_frames", "must be >= 1, got " + std::to_string(options.corner_average_frames));
   }
   options.receptacle_frames = integer("receptacle_frames", options.receptacle_frames);
   for (PoseFilterOptions* filter : {&options.robot_filter, &options.cube_filter}) {

@@ -1,4 +1,5 @@
 # Tests of the robot bridge; one folder per part, mirroring robot_bridge/.
+add_subdirectory(config)
 add_subdirectory(bridge)
 add_subdirectory(robots)
 add_subdirectory(control)

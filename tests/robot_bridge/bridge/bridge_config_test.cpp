@@ -71,7 +71,9 @@ TEST(BridgeConfig, TheOptionalTrackingSectionIsKeptForTheVisionPart) {
   EXPECT_EQ(config.stations[0].tracking["decimate"].as<double>(), 3.0);
   EXPECT_TRUE(ParseBridgeConfig(Station(""), "stations.yaml", "/srv/bridge").stations[0].tracking.IsNull());
   const std::string error = ErrorOf(Station("    tracking: fast\n"));
-  EXPECT_NE(error.find("key 'tracking': must be a map"), std::string::npos) << error;
+  EXPECT_NE(error.find("station 'table-1': tracking must be a mapping of keys to values, got 'fast'"),
+            std::string::npos)
+      << error;
 }
 
 TEST(BridgeConfig, LoadReadsAFileAndResolvesAgainstItsFolder) {
@@ -104,11 +106,10 @@ TEST(BridgeConfig, AMeasuredSceneGivesTheMirrorItsObstaclesAndMustFitTheRoom) {
   EXPECT_TRUE(ParseBridgeConfig(Station(""), "stations.yaml", folder).stations[0].scene_path.empty());
 
   const std::string other_room = ErrorOf(Station("    scene: " + folder + "/measured_table.json\n", "LargeColumns"));
-  EXPECT_NE(other_room.find("key 'scene'"), std::string::npos) << other_room;
-  EXPECT_NE(other_room.find("the measured room is 1 x 0.5 m, but room LargeColumns is"), std::string::npos)
+  EXPECT_NE(other_room.find("scene: the measured room is 1 x 0.5 m, but room LargeColumns is"), std::string::npos)
       << other_room;
   const std::string missing = ErrorOf(Station("    scene: " + folder + "/no_such_scene.json\n"));
-  EXPECT_NE(missing.find("cannot read"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("scene: explicit scene: cannot read"), std::string::npos) << missing;
 }
 
 TEST(BridgeConfig, MistakesNameTheFileTheStationAndTheKey) {
@@ -119,25 +120,30 @@ TEST(BridgeConfig, MistakesNameTheFileTheStationAndTheKey) {
   EXPECT_NE(unknown.find("did you mean 'timing'"), std::string::npos) << unknown;
 
   const std::string room = ErrorOf(Station("", "SmallEmty"));
-  EXPECT_NE(room.find("key 'room'"), std::string::npos) << room;
+  EXPECT_NE(room.find("room must be one of SmallEmpty, "), std::string::npos) << room;
+  EXPECT_NE(room.find("got 'SmallEmty'"), std::string::npos) << room;
   EXPECT_NE(room.find("did you mean 'SmallEmpty'"), std::string::npos) << room;
 
   const std::string timing = ErrorOf(Station("    timing: {pose_timeout_s: -1}\n"));
-  EXPECT_NE(timing.find("'timing.pose_timeout_s'"), std::string::npos) << timing;
-  EXPECT_NE(timing.find("'-1'"), std::string::npos) << timing;
+  EXPECT_EQ(timing,
+            "bridge config 'stations.yaml': station 'table-1': timing.pose_timeout_s must be a number in (0, 1e+06], "
+            "got '-1'");
 
   const std::string timing_key = ErrorOf(Station("    timing: {pose_timeout: 1}\n"));
-  EXPECT_NE(timing_key.find("'timing.pose_timeout'"), std::string::npos) << timing_key;
+  EXPECT_NE(timing_key.find("station 'table-1': timing: unknown key 'pose_timeout' (did you mean 'pose_timeout_s'?)"),
+            std::string::npos)
+      << timing_key;
 
   const std::string missing = ErrorOf(
       "stations:\n  - name: table-1\n    room: SmallEmpty\n    tags: t.yaml\n"
       "    robot: {driver: simulated}\n");
-  EXPECT_NE(missing.find("key 'camera': missing"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("station 'table-1': missing required key 'camera'"), std::string::npos) << missing;
 
   const std::string camera = ErrorOf(
       "stations:\n  - name: table-1\n    room: SmallEmpty\n    camera: \"0\"\n"
       "    tags: t.yaml\n    robot: {driver: simulated}\n");
-  EXPECT_NE(camera.find("key 'camera': must be a map"), std::string::npos) << camera;
+  EXPECT_NE(camera.find("station 'table-1': camera must be a mapping of keys to values, got '0'"), std::string::npos)
+      << camera;
 
   const std::string twice = ErrorOf(Station("") +
                                     "  - name: table-1\n    room: SmallEmpty\n    camera: {source: "
@@ -145,7 +151,7 @@ TEST(BridgeConfig, MistakesNameTheFileTheStationAndTheKey) {
   EXPECT_NE(twice.find("'table-1' is used twice"), std::string::npos) << twice;
 
   const std::string unnamed = ErrorOf("stations:\n  - room: SmallEmpty\n");
-  EXPECT_NE(unnamed.find("station #1: key 'name': missing"), std::string::npos) << unnamed;
+  EXPECT_NE(unnamed.find("station #1: missing required key 'name'"), std::string::npos) << unnamed;
 
   EXPECT_NE(ErrorOf("stations: []\n").find("at least one station"), std::string::npos);
   EXPECT_NE(ErrorOf("station: []\n").find("did you mean 'stations'"), std::string::npos);

@@ -79,9 +79,9 @@ TEST(RobotConfigTest, SimulatedDefaultsAndOptions) {
 }
 
 TEST(RobotConfigTest, ErrorsNameTheKeyTheValueAndWhatIsAllowed) {
-  EXPECT_EQ(ErrorOf("{}"), "robot.driver is missing; allowed: vector, simulated");
+  EXPECT_EQ(ErrorOf("{}"), "robot: missing required key 'driver'; allowed: vector, simulated");
   EXPECT_EQ(ErrorOf("{driver: vectr}"),
-            "robot.driver 'vectr' is not a driver; allowed: vector, simulated (did you mean 'vector'?)");
+            "robot.driver must be one of vector, simulated, got 'vectr' (did you mean 'vector'?)");
   EXPECT_NE(ErrorOf("{driver: vector}").find("robot.name is required"), std::string::npos);
   EXPECT_EQ(ErrorOf("{driver: vector, name: V, max_wheel_speed_m_per_s: 0.3}"),
             "robot.max_wheel_speed_m_per_s must be a number in (0, 0.22], got '0.3'");
@@ -91,7 +91,7 @@ TEST(RobotConfigTest, ErrorsNameTheKeyTheValueAndWhatIsAllowed) {
             "robot.command_latency_s must be a number in [0, 1], got '-1'");
   EXPECT_EQ(ErrorOf("{driver: simulated, seed: 1.5}"), "robot.seed must be an integer in [0, 2^64), got '1.5'");
   EXPECT_NE(ErrorOf("{driver: simulated, max_wheel_sped_m_per_s: 0.1}")
-                .find("robot.max_wheel_sped_m_per_s is not a robot key (did you mean 'max_wheel_speed_m_per_s'?)"),
+                .find("robot: unknown key 'max_wheel_sped_m_per_s' (did you mean 'max_wheel_speed_m_per_s'?)"),
             std::string::npos);
   EXPECT_EQ(ErrorOf("{driver: simulated, sdk_config: x.ini}"),
             "robot.sdk_config applies only to driver: vector, this robot's driver is simulated");

@@ -53,8 +53,8 @@ TEST(CameraConfigTest, ErrorsNameTheKeyAndWhatIsAllowed) {
   EXPECT_EQ(ErrorOf("{source: '0', calibration: c.yaml, width_px: 640}"),
             "camera: give both width_px and height_px, or neither");
   EXPECT_EQ(ErrorOf("{source: '0', calibration: c.yaml, width_px: 0, height_px: 4}"),
-            "camera.width_px must be in [1, 16384], got 0");
-  EXPECT_EQ(ErrorOf("[1, 2]"), "camera must be a mapping of keys to values");
+            "camera.width_px must be an integer in [1, 16384], got '0'");
+  EXPECT_EQ(ErrorOf("[1, 2]"), "camera must be a mapping of keys to values, got a list");
 }
 
 }  // namespace

@@ -45,7 +45,7 @@ TEST(TrackerConfigTest, ErrorsNameTheKeyAndWhatIsAllowed) {
   EXPECT_EQ(ErrorOf("{decimat: 2}").substr(0, 52), "tracking: unknown key 'decimat' (did you mean 'decim");
   EXPECT_EQ(ErrorOf("{decimate: 0.5}"), "detector decimate must be a number >= 1, got 0.5");
   EXPECT_EQ(ErrorOf("{smoothing: 2}"), "tracking.smoothing must be in (0, 1], got 2");
-  EXPECT_EQ(ErrorOf("{max_hamming: 5}"), "tracking.max_hamming must be in [0, 3], got 5");
+  EXPECT_EQ(ErrorOf("{max_hamming: 5}"), "tracking.max_hamming must be an integer in [0, 3], got '5'");
   EXPECT_EQ(ErrorOf("{threads: many}"), "tracking.threads must be an integer, got 'many'");
 }
 
