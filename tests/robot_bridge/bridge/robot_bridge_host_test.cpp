@@ -1,6 +1,7 @@
 // sam_robot_bridge's main (RunRobotBridge) in this process: bad flags and configs exit with 2,
-// --fake-world takes its stations from the assembly and runs them on a simulated clock, and a
-// real SIGTERM stops the driving robot within 0.5 s, drains and exits 0.
+// --fake-world takes its stations from the assembly and runs them on a simulated clock (with
+// --real-time on the system clock), and a real SIGTERM or SIGINT stops the driving robot within
+// 0.5 s, drains and exits 0.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -101,7 +102,12 @@ TEST(RobotBridgeHost, BadFlagsAndConfigsDoNotStart) {
   EXPECT_FALSE(recording.made);
 }
 
-TEST(RobotBridgeHost, SigtermStopsTheDrivingRobotDrainsAndExitsZero) {
+// SIGTERM and SIGINT (Ctrl-C) stop the bridge alike.
+class RobotBridgeHostStopSignal : public ::testing::TestWithParam<int> {};
+
+TEST_P(RobotBridgeHostStopSignal, StopsTheDrivingRobotDrainsAndExitsZero) {
+  const int signal_number = GetParam();
+  const std::string signal_name = signal_number == SIGTERM ? "SIGTERM" : "SIGINT";
   RecordingAssembly recording;
   const std::string config = WriteConfig("one_station.yaml", kOneStation);
   const int port = service::FreeLoopbackPort();
@@ -122,32 +128,40 @@ TEST(RobotBridgeHost, SigtermStopsTheDrivingRobotDrainsAndExitsZero) {
   RobotLog* station = recording.robot.get();
   ASSERT_TRUE(station->WaitUntilDriving(10.0));
   const auto start = std::chrono::steady_clock::now();
-  kill(getpid(), SIGTERM);
-  const auto stopped = station->WaitForStop("SIGTERM", 2.0);
+  kill(getpid(), signal_number);
+  const auto stopped = station->WaitForStop(signal_name, 2.0);
   stepper.join();
   bridge.join();
-  ASSERT_TRUE(stopped.has_value());
+  ASSERT_TRUE(stopped.has_value()) << "no stop caused by " << signal_name;
   EXPECT_LT(SecondsBetween(start, *stopped), 0.5);
   EXPECT_EQ(exit_code, 0);
   EXPECT_EQ(station->stop_causes().back(), "sam_robot_bridge exiting");
 }
 
-TEST(RobotBridgeHost, TheFakeWorldServesTheAssemblysStationsOnASimulatedClock) {
-  RecordingAssembly recording;
-  const int port = service::FreeLoopbackPort();
-  std::atomic<int> exit_code{-1};
-  std::thread bridge([&] {
-    exit_code =
-        RunWithFlags({"--fake-world", "--port", std::to_string(port), "--stats-interval", "0"}, recording.Assembly());
-  });
-  auto client = WaitForBridge(port);
-  EXPECT_EQ(client->GetServerInfo().default_env_name, "SmallColumns");
-  EXPECT_TRUE(recording.fake_world);
-  EXPECT_TRUE(recording.simulated_clock);
-  kill(getpid(), SIGINT);
-  bridge.join();
-  EXPECT_EQ(exit_code, 0);
-  EXPECT_EQ(recording.robot->stop_causes().back(), "sam_robot_bridge exiting");
+INSTANTIATE_TEST_SUITE_P(SigtermAndSigint, RobotBridgeHostStopSignal, ::testing::Values(SIGTERM, SIGINT),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return std::string(info.param == SIGTERM ? "Sigterm" : "Sigint");
+                         });
+
+// --fake-world runs on a simulated clock, and with --real-time on the system's.
+TEST(RobotBridgeHost, TheFakeWorldServesTheAssemblysStationsOnASimulatedClockOrInRealTime) {
+  for (const bool real_time : {false, true}) {
+    SCOPED_TRACE(real_time ? "--fake-world --real-time" : "--fake-world");
+    RecordingAssembly recording;
+    const int port = service::FreeLoopbackPort();
+    std::vector<std::string> flags{"--fake-world", "--port", std::to_string(port), "--stats-interval", "0"};
+    if (real_time) flags.push_back("--real-time");
+    std::atomic<int> exit_code{-1};
+    std::thread bridge([&] { exit_code = RunWithFlags(flags, recording.Assembly()); });
+    auto client = WaitForBridge(port);
+    EXPECT_EQ(client->GetServerInfo().default_env_name, "SmallColumns");
+    EXPECT_TRUE(recording.fake_world);
+    EXPECT_EQ(recording.simulated_clock, !real_time);
+    kill(getpid(), SIGINT);
+    bridge.join();
+    EXPECT_EQ(exit_code, 0);
+    EXPECT_EQ(recording.robot->stop_causes().back(), "sam_robot_bridge exiting");
+  }
 }
 
 }  // namespace
