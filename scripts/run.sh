@@ -3,12 +3,14 @@
 # write the pictures. Usage: scripts/run.sh
 #   SAM_EXPERIMENT  experiment YAML      (default config/experiments/base/small_empty.yml)
 #   SAM_NETWORK     paper | unet | small (default: unet on a CPU machine, paper with CUDA). With
-#                   unet, the CPU recipe of docs/RESULTS.md: Adam at 2.5e-4, channels-last
-#                   memory, one LibTorch thread; paper and small train with the config's SGD.
+#                   unet, the CPU recipe of docs/RESULTS.md: Adam at 2.5e-4 without weight
+#                   decay, channels-last memory, one LibTorch thread; paper and small train with
+#                   the config's SGD.
 #   SAM_TRANSITIONS learning transitions after the random warm-up (total_timesteps, as in the
 #                   authors' files; default 20000 with unet, 10000 with small, else the config's).
 #                   The run takes learning_starts (1000) random transitions more than this.
-#   SAM_RUN_DIR     output folder        (default runs/main-<experiment>)
+#   SAM_SEED        training seed: network init, exploration, minibatches (default 0)
+#   SAM_RUN_DIR     output folder        (default runs/main-<experiment>, -s<seed> for another seed)
 # Rerunning resumes an interrupted run; with another SAM_TRANSITIONS it continues the run to
 # the new budget; with another SAM_NETWORK it refuses (use another SAM_RUN_DIR).
 set -euo pipefail
@@ -20,17 +22,23 @@ cmake --build build -j "${SAM_BUILD_JOBS:-2}"
 
 experiment=${SAM_EXPERIMENT:-config/experiments/base/small_empty.yml}
 name=$(basename "$experiment" .yml)
-run_dir=${SAM_RUN_DIR:-runs/main-$name}
+seed=${SAM_SEED:-0}
+[[ "$seed" =~ ^[0-9]+$ ]] || { echo "run.sh: SAM_SEED must be a non-negative integer; got '$seed'" >&2; exit 2; }
+default_run_dir=runs/main-$name
+[ "$seed" != 0 ] && default_run_dir+=-s$seed
+run_dir=${SAM_RUN_DIR:-$default_run_dir}
 if [ -z "${SAM_NETWORK:-}" ]; then
   if command -v nvidia-smi >/dev/null 2>&1 && nvidia-smi >/dev/null 2>&1; then SAM_NETWORK=paper; else SAM_NETWORK=unet; fi
 fi
 transitions=${SAM_TRANSITIONS:-}
-overrides=(--set "network=$SAM_NETWORK")
+overrides=(--set "network=$SAM_NETWORK" --set "seed=$seed")
 threads=()
 case "$SAM_NETWORK" in
   unet)
     [ -z "$transitions" ] && transitions=20000
-    overrides+=(--set optimizer=adam --set learning_rate=0.00025 --set memory_format=channels_last)
+    # No weight decay: Adam's coupled L2 empties most convolutions (docs/RESULTS.md).
+    overrides+=(--set optimizer=adam --set learning_rate=0.00025 --set weight_decay=0
+                --set memory_format=channels_last)
     threads=(--threads 1)  # one thread updates faster than two on these cores (docs/BENCHMARKS.md)
     ;;
   small) [ -z "$transitions" ] && transitions=10000 ;;

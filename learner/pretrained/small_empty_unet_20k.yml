@@ -6,7 +6,7 @@ checkpoints_dir: checkpoints
 collision_penalty: 0.25
 discount_factor: 0.99
 distance_to_receptacle_channel_scale: 0.25
-experiment_name: small_empty-unet-adam-s0
+experiment_name: small_empty
 exploration_timesteps: 6000
 final_exploration: 0.01
 fixed_step_size: null
@@ -17,6 +17,7 @@ learning_starts: 1000
 log_dir: null
 log_freq_steps: 100
 logs_dir: logs
+memory_format: channels_last
 ministep_size: 0.25
 model_path: null
 momentum: 0.9
@@ -39,7 +40,7 @@ shortest_path_channel_scale: 0.25
 spawn_clear_of_obstacles: false
 steering_commands_num_turns: 4
 target_update_freq: 1000
-total_timesteps: 10000
+total_timesteps: 20000
 updates_per_transition: 1
 use_distance_to_receptacle_channel: false
 use_double_dqn: true
@@ -50,4 +51,4 @@ use_shortest_path_partial_rewards: true
 use_shortest_path_to_receptacle_channel: true
 use_steering_commands: false
 visualization_freq_episodes: 10
-weight_decay: 1e-04
+weight_decay: 0
