@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "learner/q_networks/networks.h"
+#include "learner/q_networks/weight_health.h"
 
 namespace sam::learner {
 namespace {
@@ -59,6 +60,24 @@ TEST_P(TorchScriptExport, ReloadsAndGivesTheSameQMap) {
 }
 
 INSTANTIATE_TEST_SUITE_P(ResNetAndUNet, TorchScriptExport, ::testing::Values("small", "unet"));
+
+// What learner/pretrained/ ships loads as it is, beside the config it was trained with, answers a
+// Q map, and has its convolutions whole (a policy trained into a pruned network would show here).
+TEST(PretrainedPolicies, LoadBesideTheirConfigsWithWholeConvolutions) {
+  const std::filesystem::path folder = std::filesystem::path(SAM_SOURCE_DIR) / "learner" / "pretrained";
+  int policies = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    if (entry.path().extension() != ".pt") continue;
+    ++policies;
+    SCOPED_TRACE(entry.path().string());
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(entry.path()).replace_extension(".yml")));
+    EXPECT_LT(std::filesystem::file_size(entry.path()), 5u * 1024 * 1024);
+    TorchScriptPolicy policy(entry.path().string(), 4, 96, 96, "cpu");
+    EXPECT_EQ(policy.num_actions(), 96 * 96);
+    EXPECT_LT(MeasureWeightHealth(policy.Parameters()).share_near_zero, 0.05);
+  }
+  EXPECT_GE(policies, 1);
+}
 
 }  // namespace
 }  // namespace sam::learner
