@@ -7,9 +7,9 @@
 #include <functional>
 #include <memory>
 
-#include "robot_bridge/bridge/bridge_config.h"
 #include "robot_bridge/bridge/clock.h"
 #include "robot_bridge/bridge/station.h"
+#include "robot_bridge/config/bridge_config.h"
 
 namespace sam::bridge {
 

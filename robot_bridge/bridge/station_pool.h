@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "robot_bridge/bridge/bridge_config.h"
 #include "robot_bridge/bridge/station.h"
 #include "robot_bridge/bridge/stop_signal.h"
+#include "robot_bridge/config/bridge_config.h"
 
 namespace sam::bridge {
 

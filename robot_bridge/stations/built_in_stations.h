@@ -5,9 +5,9 @@
 
 #include <memory>
 
-#include "robot_bridge/bridge/bridge_config.h"
 #include "robot_bridge/bridge/clock.h"
 #include "robot_bridge/bridge/robot_bridge_host.h"
+#include "robot_bridge/config/bridge_config.h"
 #include "robot_bridge/fake_world/fake_world.h"
 #include "robot_bridge/stations/tracked_station.h"
 

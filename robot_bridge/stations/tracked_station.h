@@ -29,9 +29,9 @@
 #include <string>
 #include <vector>
 
-#include "robot_bridge/bridge/bridge_config.h"
 #include "robot_bridge/bridge/clock.h"
 #include "robot_bridge/bridge/station.h"
+#include "robot_bridge/config/bridge_config.h"
 #include "robot_bridge/control/waypoint_controller.h"
 #include "robot_bridge/stations/station_hardware.h"
 #include "robot_bridge/vision/scene_tracker.h"

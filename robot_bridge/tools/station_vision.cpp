@@ -1,10 +1,8 @@
 #include "robot_bridge/tools/station_vision.h"
 
-#include <yaml-cpp/yaml.h>
-
-#include <optional>
 #include <vector>
 
+#include "robot_bridge/config/bridge_config.h"
 #include "robot_bridge/config/config_error.h"
 #include "robot_bridge/vision/tracker_config.h"
 #include "server/sim/config.h"
@@ -14,68 +12,45 @@
 
 namespace sam::bridge {
 
-StationVision LoadStationVision(const std::filesystem::path& config_path, const std::string& station_name) {
-  const std::string file = config_path.string();
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError("cannot read bridge config '" + file + "'");
-  } catch (const YAML::Exception& error) {
-    throw ConfigError("bridge config '" + file + "' is not valid YAML: " + error.what());
-  }
-  const YAML::Node stations = root["stations"];
-  if (!stations || !stations.IsSequence() || stations.size() == 0) {
-    throw ConfigError(file + ": 'stations' must be a list of at least one station");
-  }
-  std::vector<std::string> names;
-  std::optional<std::size_t> chosen_index;
-  for (std::size_t i = 0; i < stations.size(); ++i) {
-    const YAML::Node name = stations[i]["name"];
-    if (!name || !name.IsScalar()) throw ConfigError(file + ": stations[" + std::to_string(i) + "] has no name");
-    names.push_back(name.Scalar());
-    if (!chosen_index && (station_name.empty() || name.Scalar() == station_name)) chosen_index = i;
-  }
-  if (!chosen_index) {
-    throw ConfigError(file + ": no station named '" + sim::ExcerptForMessage(station_name) + "'" +
-                      sim::DidYouMean(station_name, names) + "; stations: " + sim::JoinNames(names));
-  }
-  const YAML::Node chosen = stations[*chosen_index];
-  StationVision station;
-  station.name = chosen["name"].Scalar();
-  const std::string where = file + ": station '" + station.name + "'";
-  const std::filesystem::path base_dir = config_path.parent_path();
+namespace {
 
-  const YAML::Node room = chosen["room"];
-  if (!room || !room.IsScalar()) {
-    throw ConfigError(where + ": 'room' must name a room preset (" + sim::JoinNames(sim::PresetNames()) + ")");
+// LoadBridgeConfig has made the station's paths absolute.
+const std::filesystem::path kResolvedPaths = std::filesystem::current_path();
+
+const StationConfig& ChosenStation(const BridgeConfig& config, const std::string& station_name,
+                                   const std::string& file) {
+  if (station_name.empty()) return config.stations.front();
+  std::vector<std::string> names;
+  for (const StationConfig& station : config.stations) {
+    if (station.name == station_name) return station;
+    names.push_back(station.name);
   }
-  station.room_preset = room.Scalar();
-  sim::EnvConfig preset;
-  try {
-    preset = sim::PresetConfig(station.room_preset);
-  } catch (const std::exception& error) {
-    throw ConfigError(where + ": room: " + error.what());
-  }
+  throw ConfigError(file + ": no station named '" + sim::ExcerptForMessage(station_name) + "'" +
+                    sim::DidYouMean(station_name, names) + "; stations: " + sim::JoinNames(names));
+}
+
+}  // namespace
+
+StationVision LoadStationVision(const std::filesystem::path& config_path, const std::string& station_name) {
+  const BridgeConfig config = LoadBridgeConfig(config_path);
+  const std::string file = "bridge config '" + config_path.string() + "'";
+  const StationConfig& chosen = ChosenStation(config, station_name, file);
+  StationVision station;
+  station.name = chosen.name;
+  station.room_preset = chosen.room;
+  const sim::EnvConfig preset = sim::PresetConfig(chosen.room);
   station.room_length_m = preset.room_length;
   station.room_width_m = preset.room_width;
   station.receptacle = {sim::ReceptacleCenter(preset.room_length, preset.room_width), sim::kReceptacleWidth_m / 2,
                         sim::kReceptacleWidth_m / 2};
-
-  if (!chosen["camera"]) throw ConfigError(where + ": missing 'camera'");
+  // The sections the bridge's station parses itself, parsed as it does; their messages name the
+  // section and key, so the file and station go in front.
   try {
-    station.camera = ParseCameraConfig(chosen["camera"], base_dir);
+    station.camera = ParseCameraConfig(chosen.camera, kResolvedPaths);
+    station.layout = LoadTagLayout(chosen.tags_path);
+    station.tracking = ParseTrackerOptions(chosen.tracking);
   } catch (const ConfigError& error) {
-    throw ConfigError(where + ": " + error.what());
-  }
-  const YAML::Node tags = chosen["tags"];
-  if (!tags || !tags.IsScalar()) throw ConfigError(where + ": 'tags' must be the path of a tag layout file");
-  const std::filesystem::path tags_path(tags.Scalar());
-  station.layout = LoadTagLayout(tags_path.is_absolute() ? tags_path : base_dir / tags_path);
-  try {
-    station.tracking = ParseTrackerOptions(chosen["tracking"]);
-  } catch (const ConfigError& error) {
-    throw ConfigError(where + ": " + error.what());
+    throw ConfigError(file + ": station '" + sim::ExcerptForMessage(chosen.name) + "': " + error.what());
   }
   station.tracking.receptacle = station.receptacle;
   return station;

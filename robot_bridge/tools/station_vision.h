@@ -1,6 +1,7 @@
 // What `sam_bridge_tool track` needs of one station of a bridge config: its camera section, its
 // tag layout, its room (a simulation preset: the room's size and receptacle) and its optional
-// tracking section.
+// tracking section. The file is read by LoadBridgeConfig, as sam_robot_bridge reads it, and the
+// sections by the vision part's parsers the bridge's stations use.
 #pragma once
 
 #include <filesystem>
@@ -23,8 +24,9 @@ struct StationVision {
   TrackerOptions tracking;  // receptacle filled in from the room
 };
 
-// `station_name` empty: the first station. Throws ConfigError naming the file, the station
-// and the entry (an unknown station lists the known ones; an unknown room preset lists the presets).
+// `station_name` empty: the first station. Throws ConfigError naming the file, the station and
+// the key: LoadBridgeConfig's for the whole file, and for an unknown station one that lists the
+// known ones.
 StationVision LoadStationVision(const std::filesystem::path& config_path, const std::string& station_name);
 
 }  // namespace sam::bridge

@@ -1,8 +1,7 @@
-# The bridge's host side: config, clock, station pool, and the bridge served over a real
+# The bridge's host side: clock, station pool, and the bridge served over a real
 # loopback gRPC server (the contract, the safety stops, sam_robot_bridge's main) with recording
 # stations (test doubles of a station).
 add_executable(sam_bridge_tests
-  bridge_config_test.cpp
   bridge_contract_test.cpp
   bridge_safety_stop_test.cpp
   clock_test.cpp

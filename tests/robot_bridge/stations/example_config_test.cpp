@@ -2,7 +2,7 @@
 // parts accept as written.
 #include <gtest/gtest.h>
 
-#include "robot_bridge/bridge/bridge_config.h"
+#include "robot_bridge/config/bridge_config.h"
 #include "robot_bridge/robots/robot_config.h"
 #include "robot_bridge/vision/camera_config.h"
 #include "robot_bridge/vision/tag_layout.h"

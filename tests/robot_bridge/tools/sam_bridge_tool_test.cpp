@@ -215,6 +215,26 @@ stations:
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("station 'table-1': detector decimate must be a number >= 1, got 0.5"), std::string::npos)
       << bad.err;
+
+  // The file is read by the bridge's own reader (LoadBridgeConfig): what sam_robot_bridge refuses,
+  // track refuses in the same words.
+  config.replace(config.find("room: SmallEmpty"), 16, "room: SmallEmty");
+  config.replace(config.find("tracking:"), 9, "trackin:");
+  std::ofstream(folder / "bridge.yaml") << config;
+  const ToolRun misspelt =
+      Tool("track --config " + (folder / "bridge.yaml").string() + " --out " + (folder / "views").string());
+  EXPECT_EQ(misspelt.exit_code, 2);
+  EXPECT_NE(misspelt.err.find("bridge config '" + (folder / "bridge.yaml").string() +
+                              "': station 'table-1': unknown key 'trackin' (did you mean 'tracking'?)"),
+            std::string::npos)
+      << misspelt.err;
+  config.replace(config.find("trackin:"), 8, "tracking:");
+  std::ofstream(folder / "bridge.yaml") << config;
+  const ToolRun preset =
+      Tool("track --config " + (folder / "bridge.yaml").string() + " --out " + (folder / "views").string());
+  EXPECT_EQ(preset.exit_code, 2);
+  EXPECT_NE(preset.err.find("station 'table-1': room must be one of SmallEmpty, "), std::string::npos) << preset.err;
+  EXPECT_NE(preset.err.find("got 'SmallEmty' (did you mean 'SmallEmpty'?)"), std::string::npos) << preset.err;
 }
 
 TEST(SamBridgeToolTest, BadInputExitsWithTwoAndSaysWhatIsWrong) {

@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "robot_bridge/bridge/bridge_config.h"
+#include "robot_bridge/config/bridge_config.h"
 #include "robot_bridge/config/config_error.h"
 #include "server/sim/explicit_scene.h"
 #include "tests/server/sim/scenes.h"

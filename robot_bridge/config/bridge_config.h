@@ -8,9 +8,10 @@
 //       robot: {driver: vector, name: Vector-A1B2, sdk_config: ~/.anki_vector/sdk_config.ini}
 //       timing: {pose_timeout_s: 0.5, action_timeout_s: 30, still_time_s: 0.5, reset_timeout_s: 60}
 //       tracking: {decimate: 2}     # optional tracker tuning
-// The camera, robot and tracking sections are parsed by the vision and robot parts (ParseCameraConfig,
-// ParseRobotConfig, ParseTrackerOptions); this file checks the rest and resolves relative paths against the
-// config file's folder.
+// This is the file's one reader: sam_robot_bridge and `sam_bridge_tool track` both load it here, and
+// every key goes through YamlFields. The camera, robot and tracking sections are parsed by the vision
+// and robot parts (ParseCameraConfig, ParseRobotConfig, ParseTrackerOptions); this file checks the rest
+// and resolves relative paths against the config file's folder.
 #pragma once
 
 #include <yaml-cpp/yaml.h>

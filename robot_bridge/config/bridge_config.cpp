@@ -1,4 +1,4 @@
-#include "robot_bridge/bridge/bridge_config.h"
+#include "robot_bridge/config/bridge_config.h"
 
 #include <algorithm>
 #include <cctype>
