@@ -7,7 +7,7 @@
 #                   decay, channels-last memory, one LibTorch thread; paper and small train with
 #                   the config's SGD.
 #   SAM_TRANSITIONS learning transitions after the random warm-up (total_timesteps, as in the
-#                   authors' files; default 20000 with unet, 10000 with small, else the config's).
+#                   authors' files; default 30000 with unet, 10000 with small, else the config's).
 #                   The run takes learning_starts (1000) random transitions more than this.
 #   SAM_SEED        training seed: network init, exploration, minibatches (default 0)
 #   SAM_RUN_DIR     output folder        (default runs/main-<experiment>, -s<seed> for another seed)
@@ -35,7 +35,7 @@ overrides=(--set "network=$SAM_NETWORK" --set "seed=$seed")
 threads=()
 case "$SAM_NETWORK" in
   unet)
-    [ -z "$transitions" ] && transitions=20000
+    [ -z "$transitions" ] && transitions=30000
     # No weight decay: Adam's coupled L2 empties most convolutions (docs/RESULTS.md).
     overrides+=(--set optimizer=adam --set learning_rate=0.00025 --set weight_decay=0
                 --set memory_format=channels_last)

@@ -40,7 +40,7 @@ shortest_path_channel_scale: 0.25
 spawn_clear_of_obstacles: false
 steering_commands_num_turns: 4
 target_update_freq: 1000
-total_timesteps: 20000
+total_timesteps: 30000
 updates_per_transition: 1
 use_distance_to_receptacle_channel: false
 use_double_dqn: true
