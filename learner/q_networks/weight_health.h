@@ -1,6 +1,6 @@
 // How much of a Q-network's convolutions is left: the share of convolution weights whose magnitude
 // is below a threshold. A freshly initialised network has about 1% of them below 1e-3; Adam with
-// coupled L2 weight decay drove 60-90% of them there in our SmallEmpty runs (docs/RESULTS.md), a
+// coupled L2 weight decay drove 53-76% of them there in our SmallEmpty runs (docs/RESULTS.md), a
 // network pruned to a fraction of its width without any error to show for it.
 #pragma once
 

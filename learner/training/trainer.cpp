@@ -106,7 +106,7 @@ class TrainingRun {
       spdlog::warn(
           "optimizer adam with weight_decay {}: the decay is L2 inside Adam's normalised step, which pulls "
           "every weight with a small loss gradient learning_rate ({}) towards zero per update (SmallEmpty "
-          "runs lost 60-90% of their convolution weights this way, docs/RESULTS.md); set weight_decay 0 "
+          "runs lost 53-76% of their convolution weights this way, docs/RESULTS.md); set weight_decay 0 "
           "or use optimizer adamw (decoupled decay)",
           config_.weight_decay, config_.learning_rate);
     }
