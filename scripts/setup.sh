@@ -2,8 +2,9 @@
 # Installs the Debian 12 packages sam needs. Idempotent; run as root (or with sudo).
 #   scripts/setup.sh                     the build set: everything to build, test and run (CI, developers,
 #                                        the image's build stage)
-#   scripts/setup.sh --runtime server    only the shared libraries sam_env_server (and sam_robot_bridge)
-#                                        load: the server image
+#   scripts/setup.sh --runtime server    only the shared libraries sam_env_server loads: the server image
+#   scripts/setup.sh --runtime bridge    only the shared libraries sam_robot_bridge loads (the simulation's,
+#                                        OpenCV for cameras, AprilTag, yaml-cpp): the bridge image
 #   scripts/setup.sh --runtime learner   only the shared libraries sam_learner and sam_eval load, and Python
 #                                        gRPC for the client scripts: the learner image
 #   scripts/setup.sh [--runtime ROLE] --list   print the set, install nothing
@@ -13,7 +14,7 @@
 # here fails the image build instead of the container.
 set -euo pipefail
 
-usage() { echo "usage: $0 [--runtime server|learner] [--list]" >&2; exit 2; }
+usage() { echo "usage: $0 [--runtime server|bridge|learner] [--list]" >&2; exit 2; }
 
 role=build
 list_only=0
@@ -59,6 +60,12 @@ server_runtime_packages=(
   "${sim_runtime_packages[@]}"
 )
 
+bridge_runtime_packages=(
+  "${sim_runtime_packages[@]}"
+  libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406 libopencv-videoio406 libopencv-calib3d406
+  libapriltag3 libyaml-cpp0.7
+)
+
 learner_runtime_packages=(
   "${sim_runtime_packages[@]}"
   libtorch1.13 libopenblas0-openmp
@@ -70,6 +77,7 @@ learner_runtime_packages=(
 case "$role" in
   build) packages=("${build_packages[@]}") ;;
   server) packages=("${server_runtime_packages[@]}") ;;
+  bridge) packages=("${bridge_runtime_packages[@]}") ;;
   learner) packages=("${learner_runtime_packages[@]}") ;;
   *) usage ;;
 esac
