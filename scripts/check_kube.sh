@@ -40,6 +40,19 @@ exited() { [ "$(container_state "$1")" = exited ]; }
 # last_timestep CSV: the learner's last logged timestep (steps.csv has a row every 100).
 last_timestep() { [ -f "$1" ] && tail -n +2 "$1" | tail -1 | cut -d, -f1 | grep -E '^[0-9]+$' || echo 0; }
 reached() { [ "$(last_timestep "$1")" -ge "$2" ] || exited "$3"; }
+# rate_after_loss CSV LOST_AT: the learner's transitions per second in the rows after the loss (steps.csv's
+# steps_per_s, over each 100) against the row before it; a lost server must not stall the others.
+rate_after_loss() {
+  /usr/bin/python3 - "$1" "$2" <<'EOF' || fail "the learner slowed down too much after the server was lost"
+import csv, sys
+rows = [(int(r["timestep"]), float(r["steps_per_s"])) for r in csv.DictReader(open(sys.argv[1]))]
+lost_at = int(sys.argv[2])
+before = [rate for t, rate in rows if t <= lost_at][-1]
+after = [rate for t, rate in rows if t > lost_at]
+print(f"  transitions per second: {before:.2f} up to timestep {lost_at}, then {', '.join(f'{r:.2f}' for r in after)}")
+assert after and min(after) >= before / 3, "a lost server held the other slots back"
+EOF
+}
 # served_steps CONTAINER: the step count of the server's shutdown line ("shut down after N steps").
 served_steps() { podman logs "$1" 2>&1 | sed -n 's/.*shut down after \([0-9]*\) steps.*/\1/p' | tail -1; }
 stop_server() {  # stop_server CONTAINER_OR_POD KIND: SIGTERM with a 30 s grace, then its steps and exit code
@@ -137,7 +150,8 @@ t0=$(date +%s)
 wait_for 600 "the learner reaching timestep $mid_run_timestep" reached "$runs/steps.csv" "$mid_run_timestep" "$learner"
 exited "$learner" && { podman logs --tail 30 "$learner"; fail "the learner ended before the mid-run deletion"; }
 
-step "delete server pod sam-env-pod-1 at timestep $(last_timestep "$runs/steps.csv") of the learner"
+lost_at=$(last_timestep "$runs/steps.csv")
+step "delete server pod sam-env-pod-1 at timestep $lost_at of the learner"
 stop_server sam-env-pod-1 pod sam-env-pod-1-sam-env-server
 podman pod rm sam-env-pod-1 >/dev/null
 echo "deleted; podman has no Deployment controller, so no replacement starts (Kubernetes would start one," \
@@ -147,6 +161,7 @@ times+=("learner Job, $budget_total transitions: $(($(date +%s) - t0)) s after i
 
 step "learner Job finished with nothing lost"
 check_learner "$learner" "$runs"
+rate_after_loss "$runs/steps.csv" "$lost_at"
 stop_server sam-env-pod-0 pod sam-env-pod-0-sam-env-server
 
 step "teardown"
@@ -189,12 +204,14 @@ runs=$compose/runs/large-columns
 t0=$(date +%s)
 wait_for 600 "the compose learner reaching timestep $mid_run_timestep" reached "$runs/steps.csv" "$mid_run_timestep" "$learner"
 exited "$learner" && { podman logs --tail 30 "$learner"; fail "the compose learner ended before the mid-run stop"; }
-step "stop server env-b at timestep $(last_timestep "$runs/steps.csv") of the learner"
+lost_at=$(last_timestep "$runs/steps.csv")
+step "stop server env-b at timestep $lost_at of the learner"
 stop_server samcompose_env-b_1 container samcompose_env-b_1
 wait_for 900 "the compose learner finishing" exited "$learner"
 times+=("compose learner, $budget_total transitions: $(($(date +%s) - t0)) s")
 step "compose learner finished with nothing lost"
 check_learner "$learner" "$runs"
+rate_after_loss "$runs/steps.csv" "$lost_at"
 stop_server samcompose_env-a_1 container samcompose_env-a_1
 podman-compose -p samcompose -f "$compose/compose.yaml" down -t 5 >/dev/null 2>&1
 echo "containers left: $(podman ps -aq --filter label=io.podman.compose.project=samcompose | wc -l)"

@@ -19,6 +19,7 @@ spec:
         - name: find-env-servers
           image: sam-learner:latest  # any image with getent, awk and paste; this one is pulled anyway
           command: ["/bin/sh", "-c"]  # the image's entrypoint is sam_learner; override it
+          workingDir: /shared  # the image's is /runs, which only the learner container mounts
           args:
             - |
               until getent ahostsv4 sam-env >/dev/null; do sleep 2; done

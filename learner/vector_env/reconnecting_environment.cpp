@@ -1,6 +1,7 @@
 #include "learner/vector_env/reconnecting_environment.h"
 
 #include <algorithm>
+#include <future>
 
 #include <spdlog/spdlog.h>
 
@@ -36,8 +37,14 @@ ReconnectingEnvironment::ReconnectingEnvironment(std::unique_ptr<sim::Environmen
 const sim::Observation& ReconnectingEnvironment::Reset(std::optional<std::uint64_t> seed) {
   try {
     if (!instance_) {
-      if (now_() < next_attempt_) throw InstanceLostError("waiting to reconnect to " + address_);
-      instance_ = reconnect_();
+      if (!attempt_.valid()) {
+        if (now_() < next_attempt_) throw InstanceLostError("waiting to reconnect to " + address_);
+        attempt_ = std::async(std::launch::async, reconnect_);
+      }
+      if (attempt_.wait_for(kReconnectAttemptWait) != std::future_status::ready) {
+        throw InstanceLostError("reconnecting to " + address_);
+      }
+      instance_ = attempt_.get();  // rethrows the attempt's error
     }
     const sim::Observation& observation = instance_->Reset(seed);
     delay_ = kFirstRetryDelay;

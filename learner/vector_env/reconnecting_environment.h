@@ -1,15 +1,21 @@
 // A remote instance that outlives its server. An instance lives on the server that created it,
-// so a lost server loses it: the failing call throws InstanceLostError, and the next Reset makes
+// so a lost server loses it: the failing call throws InstanceLostError, and a later Reset makes
 // a new instance (through `reconnect`, on a fresh channel so that gRPC's own connection backoff,
 // which grows to minutes, never holds back a server that is back), but not before a delay that
 // starts at kFirstRetryDelay and doubles up to kMaxRetryDelay, each drawn from
 // [delay / 2, delay] so that instances lost together do not retry together. Until then Reset
 // and Step throw InstanceLostError at once.
+// An attempt runs on a thread of its own: Reset waits for it at most kReconnectAttemptWait and
+// otherwise throws InstanceLostError, and a later Reset takes its result. A server that is gone
+// (an address nobody answers, where connecting takes the whole 10 s connect deadline) so holds
+// back the other slots of a vector step by at most kReconnectAttemptWait per attempt, not 10 s.
+// Destroying the wrapper waits for an attempt in flight (at most the connect and call deadlines).
 #pragma once
 
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <future>
 #include <memory>
 #include <optional>
 #include <random>
@@ -47,6 +53,7 @@ class ReconnectingEnvironment : public sim::EnvironmentInterface {
 
   std::unique_ptr<sim::EnvironmentInterface> instance_;  // null while lost
   Reconnect reconnect_;
+  std::future<std::unique_ptr<sim::EnvironmentInterface>> attempt_;  // valid while an attempt runs
   std::string address_;
   int slot_;
   sim::EnvSpec spec_;

@@ -44,6 +44,9 @@ client::EnvClientOptions ClientOptionsFor(const std::string& address, const Serv
 // from [delay / 2, delay] so that instances lost together do not retry together.
 inline constexpr std::chrono::milliseconds kFirstRetryDelay{250};
 inline constexpr std::chrono::milliseconds kMaxRetryDelay{1000};
+// How long a Reset waits for a reconnection attempt before it gives its slot back (the attempt goes
+// on, and a later Reset takes its result): the most a vector step waits for a lost server.
+inline constexpr std::chrono::milliseconds kReconnectAttemptWait{100};
 
 // "host:port" -> one "address:port" per resolved address (IPv4 preferred); literals unchanged. Throws
 // std::invalid_argument for an entry client::ParseServerAddress refuses, std::runtime_error for a host

@@ -14,6 +14,8 @@ line per change so that the check's log says exactly where the played manifests 
   * Job: its pod template becomes a Pod of the Job's name (restartPolicy kept, init containers kept).
   * Secret volumes: a hostPath directory <secret-dir>/<secretName> (podman 4.3 crashes on secret
     volumes); the caller writes the secret's files there with the Secret's mode.
+  * Container ports without a hostPort are dropped: podman 4.3 publishes them on the host (two
+    replicas would collide there); the pods are reached at their own address, as in Kubernetes.
   * terminationGracePeriodSeconds is kept; podman does not play it (the caller passes `-t`).
   * Probes of kind grpc are kept; podman ignores them (readiness is not played at all), so the
     caller polls the same grpc.health.v1 service itself.
@@ -72,6 +74,14 @@ def rewrite_pod_spec(spec, where, args, changes):
             container["image"] = f"localhost/{name}:{args.image_tag}"
             if tag != args.image_tag:
                 changes.append(f"{where}/{container['name']}: image {name}:{tag} -> {container['image']}")
+        unpublished = [p["containerPort"] for p in container.get("ports", []) if "hostPort" not in p]
+        if unpublished:
+            container["ports"] = [p for p in container["ports"] if "hostPort" in p]
+            if not container["ports"]:
+                del container["ports"]
+            changes.append(f"{where}/{container['name']}: containerPort {unpublished} dropped (podman 4.3 publishes "
+                           "a containerPort on the host, where replicas would collide); pods are reached at "
+                           "their own address on the network, as in Kubernetes")
         for probe_kind in ("readinessProbe", "livenessProbe", "startupProbe"):
             if "grpc" in container.get(probe_kind, {}):
                 changes.append(f"{where}/{container['name']}: {probe_kind} (grpc) kept but not run by podman; "

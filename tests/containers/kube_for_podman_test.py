@@ -50,6 +50,11 @@ class ProjectManifests(unittest.TestCase):
         self.assertEqual(deployment["spec"]["replicas"], 2)
         self.assertNotIn("affinity", deployment["spec"]["template"]["spec"])
 
+    def test_container_ports_are_not_published_on_the_host(self):
+        (container,) = self.servers[0]["spec"]["template"]["spec"]["containers"]
+        self.assertNotIn("ports", container)
+        self.assertIn("containerPort [50051] dropped", self.result.stdout)
+
     def test_headless_service_becomes_the_alias_of_its_pods(self):
         self.assertNotIn("Service", [d["kind"] for d in self.servers])
         self.assertEqual((self.out / "env-server.yaml.aliases").read_text(), "sam-env\n")

@@ -1,10 +1,13 @@
 // The reconnect-with-backoff wrapper of remote instances, on fakes: a lost instance is dropped,
 // nothing is attempted before the jittered delay, the delay doubles while the server stays
-// away and starts again once it answers, and errors that retrying cannot cure pass through.
+// away and starts again once it answers, an attempt that hangs does not hold the slot, and errors
+// that retrying cannot cure pass through.
 // Time is the test's own: it moves a millisecond at a time, so the delays are checked exactly.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
+#include <future>
 
 #include "learner/vector_env/reconnecting_environment.h"
 #include "learner/vector_env/server_connection.h"
@@ -92,6 +95,49 @@ TEST(ReconnectingEnvironment, ALostInstanceIsRetriedAfterADelayThatDoublesUntilT
   EXPECT_THROW(f.env.Step(0), InstanceLostError);
   const auto after_recovery = f.TimeUntilNextAttempt();
   EXPECT_LE(after_recovery.count(), kFirstRetryDelay.count()) << "the delay starts again from the first";
+}
+
+TEST(ReconnectingEnvironment, AnAttemptThatHangsGivesTheSlotBackAndALaterResetTakesItsResult) {
+  // An attempt blocks until the test releases it, as connecting to an address nobody answers takes
+  // the whole connect deadline: Reset must give the slot back meanwhile (were it to wait, this test
+  // would never end), start no second attempt, and take the instance once the attempt is done.
+  FakeWorld world;
+  std::promise<void> release;
+  std::shared_future<void> released = release.get_future().share();
+  std::atomic<int> attempts{0};
+  Clock::time_point now{};
+  ReconnectingEnvironment env(
+      std::make_unique<FakeEnvironment>(world, 0),
+      [&]() -> std::unique_ptr<sim::EnvironmentInterface> {
+        ++attempts;
+        released.wait();
+        return std::make_unique<FakeEnvironment>(world, 0);
+      },
+      "fake:1", 0, 42, [&] { return now; });
+  env.Reset(1);
+  world.server_down = true;
+  EXPECT_THROW(env.Step(0), InstanceLostError);
+  world.server_down = false;
+  now += kMaxRetryDelay;
+  for (int call = 0; call < 3; ++call) {
+    try {
+      env.Reset(1);
+      FAIL() << "a reset while the attempt hangs";
+    } catch (const InstanceLostError& error) {
+      EXPECT_STREQ(error.what(), "reconnecting to fake:1");
+    }
+  }
+  EXPECT_EQ(attempts.load(), 1) << "one attempt at a time";
+  release.set_value();
+  const sim::Observation* observation = nullptr;
+  while (observation == nullptr) {
+    try {
+      observation = &env.Reset(3);
+    } catch (const InstanceLostError&) {
+    }
+  }
+  EXPECT_EQ(observation->data, (std::vector<float>{0, 3, 0, -1}));
+  EXPECT_EQ(attempts.load(), 1);
 }
 
 TEST(ReconnectingEnvironment, ABadActionIsABugAndKeepsTheInstance) {
