@@ -2,7 +2,7 @@
 """Every shared library a shipped binary needs comes with its image's runtime set
 (`scripts/setup.sh --runtime ROLE --list` and what those packages depend on), so an image build's ldd
 check cannot fail for a library CI never saw. Reads the binaries' NEEDED entries (readelf), the package
-of each (dpkg -S) and the set's dependency closure (apt-cache depends --recurse).
+of each (dpkg -S) and the set's dependency closure over the installed packages (dpkg-query).
 
   runtime_sets_test.py server=PATH... bridge=PATH... learner=PATH...
 """
@@ -52,19 +52,34 @@ def packages_of(paths):
 
 
 @functools.lru_cache(maxsize=None)
+def installed_dependencies():
+    """package -> the packages its Depends and Pre-Depends name (every alternative, virtual names
+    resolved to their installed providers), over the installed packages: local, no apt lists needed."""
+    out = subprocess.run(["dpkg-query", "-W", "-f", "${Package}\t${Depends}, ${Pre-Depends}\t${Provides}\n"],
+                         capture_output=True, text=True, check=True).stdout
+    named, providers = {}, {}
+    for line in out.splitlines():
+        package, depends, provides = line.split("\t")
+        named[package] = [alternative.split("(")[0].split(":")[0].strip()
+                          for clause in depends.split(",") for alternative in clause.split("|") if alternative.strip()]
+        for virtual in provides.split(","):
+            if virtual.strip():
+                providers.setdefault(virtual.split("(")[0].strip(), []).append(package)
+    return {package: sorted({p for name in names for p in ([name] if name in named else providers.get(name, []))})
+            for package, names in named.items()}
+
+
+@functools.lru_cache(maxsize=None)
 def runtime_closure(role):
     listed = subprocess.run(["bash", str(ROOT / "scripts/setup.sh"), "--runtime", role, "--list"],
                             capture_output=True, text=True, check=True).stdout.split()
-    out = subprocess.run(["apt-cache", "depends", "--recurse", "--no-recommends", "--no-suggests", "--no-conflicts",
-                          "--no-breaks", "--no-replaces", "--no-enhances", *listed],
-                         capture_output=True, text=True, check=True).stdout
-    closure = set(listed)
-    for line in out.splitlines():
-        line = line.strip()
-        if line.startswith(("Depends:", "PreDepends:")):
-            closure.add(line.split(":", 1)[1].strip().strip("<>").split(":")[0])
-        elif line and not line.startswith("|") and ":" not in line:
-            closure.add(line.strip("<>"))
+    dependencies = installed_dependencies()
+    closure, todo = set(), list(listed)
+    while todo:
+        package = todo.pop()
+        if package not in closure:
+            closure.add(package)
+            todo.extend(dependencies.get(package, []))
     return frozenset(closure)
 
 
