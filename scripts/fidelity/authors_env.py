@@ -6,6 +6,7 @@ bullet3 sources: see ../shared/anchor or docs/SIMULATION.md) and writes one JSON
   authors_env.py --anchor DIR cases --env SmallEmpty --layouts 20 --actions 30 --seed 0 > cases.jsonl
   authors_env.py --anchor DIR replay --cases cases.jsonl --seed 0 --straight > replay.jsonl
   authors_env.py --anchor DIR task --env SmallEmpty --layouts 10 --actions 30 --seed 0 --states states.f32 > task.jsonl
+  authors_env.py --anchor DIR policy --env SmallEmpty --model policy.pt --episodes 20 --seed 0 > episodes.jsonl
   --paced (random and cases): actions only as stdin grants them, for interleave.py's turns
 
 `random`: uniformly random actions with the paper's config of the room; a record per action
@@ -20,6 +21,10 @@ action is played with the room's paper config. Each record has the scene, that f
 step's reward, ministeps and cubes, every cube's partial-reward distance before and after as their
 step computed it (and before, with their path's source and target swapped), the poses of every view the step took (the maps' updates every 250 physics steps
 and the final one), and the state after the step; the states go to --states as float32 arrays.
+`policy`: one of our trained TorchScript policies acting greedily in their environment on their state
+(their channels reordered to ours), an episode per seed; a record per episode (cubes, steps,
+distance, collisions, non-movements), to tell whether what we kept different in the state changes
+what a trained policy delivers (compare_policy.py).
 
 The simulation is only observed: pybullet.stepSimulation and getContactPoints are wrapped to
 count physics steps and see the collision flag, and poses are read; nothing is changed (`replay` only
@@ -480,6 +485,50 @@ def run_task(args, out, yaml, p, environment, observer):
             env.close()
 
 
+# Our state's channels in our order (docs/SIMULATION.md, "State channels, in order").
+OUR_CHANNELS = ['overhead_map', 'robot', 'shortest_path_from_robot', 'shortest_path_to_receptacle']
+
+
+def run_policy(args, out, yaml, p, environment, observer):
+    """A trained TorchScript policy of ours acting greedily in their environment, observing their state
+    (their channels put in our order); one record per episode."""
+    import numpy as np
+    import torch
+    torch.set_num_threads(1)
+    model = torch.jit.load(args.model, map_location='cpu').eval()
+    for episode in range(args.episodes):
+        env = make_env(environment, yaml, args.anchor, args.env, args.seed + episode)
+        observer.env = env
+        state = env.reset()
+        channels = authors_channel_names(env)
+        if sorted(channels) != sorted(OUR_CHANNELS):
+            raise SystemExit(f'authors_env.py policy: their {args.env} config gives channels {channels}; '
+                             f'the policy reads {OUR_CHANNELS}')
+        order = [channels.index(name) for name in OUR_CHANNELS]
+        steps = collisions = nonmovements = 0
+        wall0 = time.perf_counter()
+        while True:
+            x = torch.from_numpy(np.ascontiguousarray(np.transpose(state, (2, 0, 1))[order], dtype=np.float32))
+            with torch.no_grad():
+                action = int(model(x[None]).reshape(-1).argmax())
+            before = robot_pose(p, env)
+            observer.steps, observer.hit = 0, False
+            distance0 = env.robot_cumulative_distance
+            state, _, done, info = env.step(action)
+            after = robot_pose(p, env)
+            moved = info['cumulative_distance'] - distance0
+            turned = abs(math.remainder(after[2] - before[2], 2 * math.pi))
+            steps += 1
+            collisions += bool(observer.hit)
+            nonmovements += bool(moved < 0.005 and turned < math.radians(1))
+            if done:
+                break
+        out.write(json.dumps({'env': args.env, 'episode': episode, 'seed': args.seed + episode,
+                              'cubes': int(info['cumulative_cubes']), 'steps': steps,
+                              'distance_m': float(info['cumulative_distance']), 'collisions': collisions,
+                              'nonmovements': nonmovements, 'wall_s': time.perf_counter() - wall0}) + '\n')
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('--anchor', required=True, help="folder where ../shared/anchor/build.sh built their environment")
@@ -512,7 +561,14 @@ def main():
     task_parser.add_argument('--actions', type=int, default=30)
     task_parser.add_argument('--seed', type=int, default=0)
     task_parser.add_argument('--states', required=True, help='file the states are written to (float32)')
+    policy_parser = sub.add_parser('policy')
+    policy_parser.add_argument('--env', required=True, choices=sorted(ENVS))
+    policy_parser.add_argument('--model', required=True, help='a TorchScript policy of ours (sam_learner policy.pt)')
+    policy_parser.add_argument('--episodes', type=int, default=20)
+    policy_parser.add_argument('--seed', type=int, default=0, help='episode k is their environment seeded with seed + k')
     args = parser.parse_args()
+    if args.mode == 'policy' and not Path(args.model).is_file():
+        parser.error(f'--model {args.model}: no such file')
     if args.mode == 'replay' and not Path(args.cases).is_file():
         parser.error(f'--cases {args.cases}: no such file (write one with the cases mode)')
     if args.mode == 'random' and args.episode_actions < 0:
@@ -520,7 +576,7 @@ def main():
     if not (Path(args.anchor) / 'env' / 'environment.py').exists():
         parser.error(f'--anchor {args.anchor}: no env/environment.py there; build it with ../shared/anchor/build.sh')
     out, yaml, p, environment = load_authors(args.anchor)
-    modes = {'random': run_random, 'cases': run_cases, 'replay': run_replay, 'task': run_task}
+    modes = {'random': run_random, 'cases': run_cases, 'replay': run_replay, 'task': run_task, 'policy': run_policy}
     modes[args.mode](args, out, yaml, p, environment, Observer(p))
 
 
