@@ -19,6 +19,10 @@ set -euo pipefail
 repo=$(git -C "$(dirname "$0")" rev-parse --show-toplevel)
 rebuild=0
 [ "${1:-}" = --rebuild ] && { rebuild=1; shift; }
+case "${1:-}" in
+  -*) echo "check_kube: unknown option '$1'; usage: check_kube.sh [--rebuild] [WORKDIR]" >&2; exit 2 ;;
+esac
+[ $# -le 1 ] || { echo "check_kube: one WORKDIR at most; got $*" >&2; exit 2; }
 W=${1:-/var/tmp/sam-check-kube}
 [ "$(id -u)" -eq 0 ] || { echo "check_kube: run as root" >&2; exit 2; }
 # shellcheck source-path=SCRIPTDIR source=containers/podman_images.sh
