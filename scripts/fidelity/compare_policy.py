@@ -24,12 +24,12 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 
 
-def summary(cubes, steps, collisions):
+def summary(cubes, steps, collision_share, full):
     n = len(cubes)
-    std = statistics.stdev(cubes) if n > 1 else float('nan')
+    std = statistics.stdev(cubes)
     return {'episodes': n, 'mean': statistics.fmean(cubes), 'std': std, 'se': std / math.sqrt(n),
-            'steps': statistics.fmean(steps), 'collision_share': collisions / sum(steps),
-            'all_cubes': None}
+            'steps': statistics.fmean(steps), 'collision_share': collision_share,
+            'all_cubes': sum(c == full for c in cubes)}
 
 
 def main():
@@ -58,12 +58,10 @@ def main():
     if len(records) < 2:
         sys.exit(f'compare_policy: only {len(records)} episodes of theirs in {records_path}')
     cubes = [r['cubes'] for r in records]
-    theirs = summary(cubes, [r['steps'] for r in records], sum(r['collisions'] for r in records))
-    mine = summary(ours['cubes_per_episode'], ours['steps_per_episode'],
-                   ours['behaviour']['collision_share'] * sum(ours['steps_per_episode']))
     full = max(cubes + ours['cubes_per_episode'])
-    theirs['all_cubes'] = sum(c == full for c in cubes)
-    mine['all_cubes'] = sum(c == full for c in ours['cubes_per_episode'])
+    steps = [r['steps'] for r in records]
+    theirs = summary(cubes, steps, sum(r['collisions'] for r in records) / sum(steps), full)
+    mine = summary(ours['cubes_per_episode'], ours['steps_per_episode'], ours['behaviour']['collision_share'], full)
     difference = mine['mean'] - theirs['mean']
     z = difference / math.hypot(mine['se'], theirs['se'])
     print(f"| {args.env}, {Path(args.model).name}, greedy | episodes | cubes per episode (mean ± std) | "
